@@ -28,6 +28,9 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(optimiser)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camgen/CMakeLists.txt)
+  add_subdirectory(camgen)
+endif()
 add_subdirectory(api)
 add_subdirectory(service)
 
