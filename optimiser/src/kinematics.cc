@@ -65,7 +65,7 @@ PitchState<double> EccentricLinkage::pitch(double psi, const Vec2& E) const {
   const double er = E.x * cp + E.y * sp;
   const double et = -E.x * sp + E.y * cp;
   const Taylor2 u{-et, er, et};        // D.t_hat
-  const Taylor2 v{R_ - er, -et, -er};  // D.r_hat
+  const Taylor2 v{R_ - er, -et, er};   // D.r_hat
   const Taylor2 rho2 = u * u + v * v;
   const Taylor2 rho = sqrt(rho2);
   const Taylor2 k = (1.0 / (2.0 * t_)) * ((rho2 + (t_ * t_ - L_ * L_)) / rho);  // K / rho

@@ -1,0 +1,50 @@
+// The performance operation's documents: request -> rotor::PerformanceCase, PerformanceResult -> JSON.
+// The CLI (`cyclo performance`) and the HTTP service (POST /v1/performance) both use exactly these.
+//
+// Other operations extend the performance request with one more top-level member: they call
+// decode_case(root) on their Reader, read their own member, then root.finish().
+#pragma once
+
+#include <optional>
+
+#include "cyclo/api/reader.h"
+#include "cyclo/rotor/model.h"
+
+namespace cyclo::api {
+
+/// Limits on the work one request may ask for (documented in the contract).
+struct Limits {
+  int max_steps_per_revolution = 3600;
+  int max_hhc_inputs = 16;
+  int max_harmonic = 64;
+  double max_hhc_amplitude_deg = 30.0;
+  double max_rpm = 20000.0;
+};
+
+struct PerformanceRequest {
+  rotor::PerformanceCase rotor_case;   ///< eccentricity resolved from the nominal amplitude if given
+  double nominal_amplitude_deg = 0.0;  ///< positive peak of the baseline schedule
+};
+
+/// Reads operating_point, hhc, rotor, air and model from `root` (marks them read; does not finish).
+PerformanceRequest decode_case(Reader& root, const Limits& limits = {});
+
+/// A whole performance request document.
+PerformanceRequest decode_performance_request(const json& body, const Limits& limits = {});
+
+/// The documents' harmonic input form {harmonic, sine_deg, cosine_deg, amplitude_deg, phase_deg}.
+json encode_hhc_input(const rotor::HarmonicInput& h);
+
+/// The response parts that other operations reuse.
+json encode_pitch(const rotor::PerformanceResult& r, const rotor::PerformanceCase& c, double nominal_amplitude_deg,
+                  std::span<const rotor::HarmonicInput> hhc);
+json encode_mean(const rotor::PerformanceResult& r);
+json encode_vibration(const rotor::Vibration& v);
+
+/// The full performance response.
+json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequest& req);
+
+/// Runs a performance request end to end (decode, evaluate, encode).
+json run_performance(const json& body, const Limits& limits = {});
+
+}  // namespace cyclo::api

@@ -1,0 +1,276 @@
+#include "cyclo/api/performance.h"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+namespace cyclo::api {
+namespace {
+
+using rotor::kDegPerRad;
+using rotor::kRadPerDeg;
+
+std::string num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+
+void decode_rotor(Reader r, rotor::RotorGeometry& g) {
+  g.radius_m = r.number("radius_m", g.radius_m, {.min = 0.005, .max = 5.0});
+  g.span_m = r.number("span_m", g.span_m, {.min = 0.005, .max = 20.0});
+  g.chord_m = r.number("chord_m", g.chord_m, {.min = 0.001, .max = 2.0});
+  g.blade_count = r.integer("blade_count", g.blade_count, {.min = 1, .max = 12});
+  g.pitch_axis_chord_fraction = r.number("pitch_axis_chord_fraction", g.pitch_axis_chord_fraction, {.min = 0, .max = 1});
+  g.pitch_pin_chord_fraction = r.number("pitch_pin_chord_fraction", g.pitch_pin_chord_fraction, {.min = 0, .max = 1.5});
+  g.lift_slope_2d_per_rad = r.number("lift_slope_2d_per_rad", g.lift_slope_2d_per_rad, {.min = 0, .max = 10, .min_exclusive = true});
+  if (auto d = r.optional_object("drag")) {
+    g.drag_d0 = d->number("d0", g.drag_d0, {.min = 0, .max = 1});
+    g.drag_d1 = d->number("d1", g.drag_d1, {.min = 0, .max = 10});
+    g.drag_d2 = d->number("d2", g.drag_d2, {.min = 0, .max = 100});
+    d->finish();
+  }
+  g.end_plate_diameter_m = r.number("end_plate_diameter_m", g.end_plate_diameter_m, {.min = 0, .max = 20});
+  g.end_plate_thickness_m = r.number("end_plate_thickness_m", g.end_plate_thickness_m, {.min = 0, .max = 1});
+  r.finish();
+  if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
+    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
+                     "a pin position behind the pitch axis (> " + num(g.pitch_axis_chord_fraction) + ")",
+                     num(g.pitch_pin_chord_fraction));
+  }
+  if (!(g.pin_offset_m() < g.radius_m)) {
+    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
+                     "a pin offset (x_pin - x_p) c smaller than the radius " + num(g.radius_m) + " m",
+                     num(g.pin_offset_m()) + " m");
+  }
+}
+
+void decode_air(Reader r, rotor::AirProperties& a) {
+  a.pressure_pa = r.number("pressure_pa", a.pressure_pa, {.min = 1000, .max = 2e6});
+  a.temperature_k = r.number("temperature_k", a.temperature_k, {.min = 150, .max = 500});
+  a.gas_constant_j_per_kg_k = r.number("gas_constant_j_per_kg_k", a.gas_constant_j_per_kg_k, {.min = 50, .max = 5000});
+  a.gamma = r.number("gamma", a.gamma, {.min = 1, .max = 2, .min_exclusive = true});
+  a.viscosity_pa_s = r.number("viscosity_pa_s", a.viscosity_pa_s, {.min = 1e-7, .max = 1e-2});
+  r.finish();
+}
+
+void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
+  m.steps_per_revolution = r.integer("steps_per_revolution", m.steps_per_revolution,
+                                     {.min = 36, .max = double(limits.max_steps_per_revolution)});
+  m.inflow_factor = r.number("inflow_factor", m.inflow_factor, {.min = 0, .max = 5});
+  m.inflow_relaxation = r.number("inflow_relaxation", m.inflow_relaxation, {.min = 0, .max = 1, .min_exclusive = true});
+  m.inflow_tolerance = r.number("inflow_tolerance", m.inflow_tolerance, {.min = 1e-12, .max = 1e-2});
+  m.max_inflow_iterations = r.integer("max_inflow_iterations", m.max_inflow_iterations, {.min = 1, .max = 10000});
+  const std::string aero = r.string("aerodynamics", "indicial", {"indicial", "quasi_steady"});
+  m.aero = aero == "indicial" ? rotor::AeroModel::kIndicial : rotor::AeroModel::kQuasiSteady;
+  m.apparent_mass = r.boolean("apparent_mass", m.apparent_mass);
+  m.end_plates = r.boolean("end_plates", m.end_plates);
+  m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.min = 1, .max = 8});
+  m.harmonic_count = r.integer("harmonics", m.harmonic_count, {.min = 1, .max = double(limits.max_harmonic)});
+  m.time_history = r.boolean("time_history", m.time_history);
+  r.finish();
+}
+
+std::vector<rotor::HarmonicInput> decode_hhc(const json& arr, const std::string& ptr, const Limits& limits) {
+  std::vector<rotor::HarmonicInput> out;
+  std::set<int> seen;
+  for (std::size_t i = 0; i < arr.size(); ++i) {
+    const std::string p = pointer_index(ptr, i);
+    Reader h(arr[i], p);
+    const int n = [&] {
+      const json* v = h.raw("harmonic");
+      if (!v) throw FieldError(code::kMissingField, h.pointer_of("harmonic"), "an integer in [1, " + std::to_string(limits.max_harmonic) + "]", "absent");
+      return Reader::check_integer(*v, h.pointer_of("harmonic"), {.min = 1, .max = double(limits.max_harmonic)});
+    }();
+    if (!seen.insert(n).second) {
+      throw FieldError(code::kInvalidValue, h.pointer_of("harmonic"), "each harmonic at most once",
+                       std::to_string(n) + " (repeated)");
+    }
+    const bool polar = h.has("amplitude_deg") || h.has("phase_deg");
+    const bool cart = h.has("sine_deg") || h.has("cosine_deg");
+    if (polar && cart) {
+      throw FieldError(code::kConflict, h.pointer_of(h.has("sine_deg") ? "sine_deg" : "cosine_deg"),
+                       "either amplitude_deg/phase_deg or sine_deg/cosine_deg, not both", "both forms");
+    }
+    const double amax = limits.max_hhc_amplitude_deg;
+    if (polar) {
+      const double a = h.required_number("amplitude_deg", {.min = 0, .max = amax});
+      const double ph = h.number("phase_deg", 0.0, {.min = -3600, .max = 3600});
+      out.push_back(rotor::harmonic_from_polar(n, a * kRadPerDeg, ph * kRadPerDeg));
+    } else {
+      const double s = h.number("sine_deg", 0.0, {.min = -amax, .max = amax});
+      const double c = h.number("cosine_deg", 0.0, {.min = -amax, .max = amax});
+      if (std::hypot(s, c) > amax) {
+        throw FieldError(code::kOutOfRange, p, "an amplitude hypot(sine_deg, cosine_deg) <= " + num(amax),
+                         num(std::hypot(s, c)));
+      }
+      out.push_back({n, s * kRadPerDeg, c * kRadPerDeg});
+    }
+    h.finish();
+  }
+  return out;
+}
+
+json encode_harmonics(const std::vector<rotor::Harmonic>& hs) {
+  json a = json::array();
+  for (const auto& h : hs) {
+    a.push_back({{"n", h.n}, {"sine", h.sine}, {"cosine", h.cosine}, {"amplitude", h.amplitude},
+                 {"phase_deg", h.phase_rad * kDegPerRad}});
+  }
+  return a;
+}
+
+}  // namespace
+
+PerformanceRequest decode_case(Reader& root, const Limits& limits) {
+  PerformanceRequest req;
+  rotor::PerformanceCase& c = req.rotor_case;
+  decode_rotor(root.object("rotor"), c.rotor);
+  decode_air(root.object("air"), c.air);
+  decode_model(root.object("model"), c.model, limits);
+  const int top = std::max(c.model.harmonic_count, c.model.vibration_harmonic_count * c.rotor.blade_count);
+  if (2 * top >= c.model.steps_per_revolution) {
+    throw FieldError(code::kOutOfRange, "/model/steps_per_revolution",
+                     "more than twice the highest harmonic analysed (" + std::to_string(2 * top) + ")",
+                     std::to_string(c.model.steps_per_revolution));
+  }
+
+  Reader op = root.object("operating_point");
+  c.rpm = op.number("rpm", 600.0, {.min = 0, .max = limits.max_rpm, .min_exclusive = true});
+  Reader pitch = op.object("pitch");
+  const rotor::EccentricLinkage linkage(c.rotor);
+  const auto amp = pitch.optional_number("amplitude_deg", {.min = 0, .max = 90});
+  const auto ecc = pitch.optional_number("eccentricity_mm", {.min = 0});
+  if (amp && ecc) {
+    throw FieldError(code::kConflict, pitch.pointer_of("eccentricity_mm"),
+                     "either amplitude_deg or eccentricity_mm, not both", "both");
+  }
+  if (ecc) {
+    const double emax_mm = linkage.max_eccentricity_m() * 1e3;
+    if (!(*ecc < emax_mm)) {
+      throw FieldError(code::kInfeasible, pitch.pointer_of("eccentricity_mm"),
+                       "an eccentricity in [0, " + num(emax_mm) + ") mm (the linkage toggles at e_max = t + R - L)",
+                       num(*ecc));
+    }
+    c.eccentricity_m = *ecc * 1e-3;
+  } else {
+    const double a = amp.value_or(40.0);
+    const double top_deg = linkage.max_peak_rad() * kDegPerRad;
+    if (!(a > 0.0)) {
+      c.eccentricity_m = 0.0;
+    } else if (!(a <= top_deg)) {
+      throw FieldError(code::kInfeasible, pitch.pointer_of("amplitude_deg"),
+                       "a nominal amplitude in (0, " + num(top_deg) + "] deg, the peaks this linkage reaches",
+                       num(a));
+    } else {
+      c.eccentricity_m = linkage.eccentricity_for_peak(a * kRadPerDeg);
+    }
+  }
+  c.eccentric_rotation_rad = pitch.number("phase_deg", 0.0, {.min = -360, .max = 360}) * kRadPerDeg;
+  pitch.finish();
+  op.finish();
+  req.nominal_amplitude_deg =
+      c.eccentricity_m > 0 ? linkage.peak_for_eccentricity(c.eccentricity_m) * kDegPerRad : 0.0;
+
+  const std::string hhc_ptr = root.pointer_of("hhc");
+  c.harmonics = decode_hhc(root.array("hhc", limits.max_hhc_inputs), hhc_ptr, limits);
+  return req;
+}
+
+PerformanceRequest decode_performance_request(const json& body, const Limits& limits) {
+  Reader root(body);
+  PerformanceRequest req = decode_case(root, limits);
+  root.finish();
+  return req;
+}
+
+json encode_hhc_input(const rotor::HarmonicInput& h) {
+  const auto p = rotor::harmonic_to_polar(h);
+  return {{"harmonic", h.harmonic}, {"sine_deg", h.sine_rad * kDegPerRad}, {"cosine_deg", h.cosine_rad * kDegPerRad},
+          {"amplitude_deg", p.amplitude_rad * kDegPerRad}, {"phase_deg", p.phase_rad * kDegPerRad}};
+}
+
+json encode_pitch(const rotor::PerformanceResult& r, const rotor::PerformanceCase& c, double nominal_amplitude_deg,
+                  std::span<const rotor::HarmonicInput> hhc) {
+  json inputs = json::array();
+  for (const auto& h : hhc) inputs.push_back(encode_hhc_input(h));
+  return {{"eccentricity_mm", c.eccentricity_m * 1e3},
+          {"amplitude_deg", nominal_amplitude_deg},
+          {"phase_deg", c.eccentric_rotation_rad * kDegPerRad},
+          {"peak_deg", r.peak.value_rad * kDegPerRad},
+          {"peak_azimuth_deg", r.peak.psi_rad * kDegPerRad},
+          {"trough_deg", r.trough.value_rad * kDegPerRad},
+          {"trough_azimuth_deg", r.trough.psi_rad * kDegPerRad},
+          {"hhc", inputs}};
+}
+
+json encode_mean(const rotor::PerformanceResult& r) {
+  const auto& m = r.mean;
+  return {{"ct", m.ct},
+          {"ctx", m.ctx},
+          {"cty", m.cty},
+          {"cp", m.cp},
+          {"cq", m.cq},
+          {"thrust_n", m.thrust_n},
+          {"fx_n", m.fx_n},
+          {"fy_n", m.fy_n},
+          {"thrust_direction_deg", m.thrust_direction_rad * kDegPerRad},
+          {"power_w", m.power_w},
+          {"aero_power_w", m.aero_power_w},
+          {"end_plate_power_w", m.end_plate_power_w},
+          {"torque_n_m", m.torque_n_m},
+          {"power_loading_n_per_w", m.power_loading_n_per_w},
+          {"disc_loading_n_per_m2", m.disc_loading_n_per_m2}};
+}
+
+json encode_vibration(const rotor::Vibration& v) {
+  return {{"labels", v.labels}, {"z", v.z}, {"j", v.j}, {"v", v.v}};
+}
+
+json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequest& req) {
+  const auto& c = req.rotor_case;
+  json out;
+  out["operating_point"] = {{"rpm", c.rpm},
+                            {"omega_rad_s", r.omega_rad_s},
+                            {"tip_speed_m_s", r.tip_speed_m_s},
+                            {"density_kg_m3", r.density_kg_m3},
+                            {"steps_per_revolution", c.model.steps_per_revolution}};
+  out["pitch"] = encode_pitch(r, c, req.nominal_amplitude_deg, c.harmonics);
+  out["mean"] = encode_mean(r);
+  out["inflow"] = {{"velocity_m_s", r.inflow.velocity_m_s}, {"direction_deg", r.inflow.direction_rad * kDegPerRad}};
+  out["harmonics"] = {{"ctx", encode_harmonics(r.ctx)}, {"cty", encode_harmonics(r.cty)}, {"cq", encode_harmonics(r.cq)}};
+  out["vibration"] = encode_vibration(r.vibration);
+  out["convergence"] = {{"converged", r.inflow.converged},
+                        {"inflow_iterations", r.inflow.iterations},
+                        {"inflow_residual_velocity", r.inflow.residual_velocity},
+                        {"inflow_residual_direction_rad", r.inflow.residual_direction_rad},
+                        {"inflow_tolerance", c.model.inflow_tolerance},
+                        {"periodic_solution", "closed_form"}};
+  if (c.model.time_history) {
+    const auto& h = r.history;
+    std::vector<double> psi_deg, theta_deg, alpha_deg, alpha_e_deg;
+    for (std::size_t j = 0; j < h.psi_rad.size(); ++j) {
+      psi_deg.push_back(h.psi_rad[j] * kDegPerRad);
+      theta_deg.push_back(h.theta_rad[j] * kDegPerRad);
+      alpha_deg.push_back(h.alpha_rad[j] * kDegPerRad);
+      alpha_e_deg.push_back(h.alpha_e_rad[j] * kDegPerRad);
+    }
+    out["time_history"] = {
+        {"azimuth_deg", psi_deg},
+        {"hub", {{"fx_n", h.hub_fx_n}, {"fy_n", h.hub_fy_n}, {"torque_n_m", h.hub_torque_n_m},
+                 {"ctx", h.ctx}, {"cty", h.cty}, {"cq", h.cq}}},
+        {"blade", {{"theta_deg", theta_deg}, {"pitch_rate_rad_s", h.dtheta_rad_s}, {"alpha_deg", alpha_deg},
+                   {"alpha_effective_deg", alpha_e_deg}, {"cl", h.cl}, {"cd", h.cd}, {"speed_m_s", h.speed_m_s},
+                   {"fx_n", h.blade_fx_n}, {"fy_n", h.blade_fy_n}}}};
+  }
+  return out;
+}
+
+json run_performance(const json& body, const Limits& limits) {
+  const PerformanceRequest req = decode_performance_request(body, limits);
+  const rotor::RotorModel model(req.rotor_case);
+  return encode_performance(model.evaluate(), req);
+}
+
+}  // namespace cyclo::api
