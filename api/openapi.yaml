@@ -1,0 +1,327 @@
+openapi: 3.1.0
+info:
+  title: cyclo
+  version: 0.1.0
+  summary: Cycloidal-rotor performance, hub vibration, HHC optimisation and cam generation.
+  description: |
+    cyclo predicts a hovering cycloidal rotor's mean performance and hub vibration with a reduced-order
+    unsteady blade-element model (uniform momentum inflow, Wagner/Leishman-Beddoes indicial attached-flow
+    aerodynamics), finds higher-harmonic pitch inputs (HHC) that cancel the vibration, and turns the pitch
+    schedule into a face-cam groove for selective laser sintering.
+
+    Conventions (MODEL.md): X side force, Y lift, Z rotor axis; the rotor turns counter-clockwise seen from
+    +Z; azimuth psi from +X towards +Y. Angles are degrees, speed RPM, cam geometry millimetres, everything
+    else SI; every field name carries its unit where it is not SI-obvious. Coefficients use the rotor
+    planform area A_R = 2 R S and the tip speed omega R. Harmonics f = mean + sum amplitude cos(n psi - phase),
+    with sine = (2/N) sum f sin(n psi) and cosine = (2/N) sum f cos(n psi).
+
+    Every request member is optional; what is absent takes the default of the University of Bath rig.
+    Unknown members, wrong types, out-of-range values and invalid JSON are rejected with an Error naming the
+    field by JSON pointer, what was expected and what was given.
+servers:
+  - url: http://127.0.0.1:8080
+paths:
+  /v1/performance:
+    post:
+      operationId: performance
+      summary: Mean performance and hub-load harmonics of one operating point
+      description: The same document as `cyclo performance`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/PerformanceRequest'}
+            example: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}}
+      responses:
+        '200':
+          description: The converged periodic solution.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/PerformanceResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+# --- paths added by later operations go above this line ---
+components:
+  responses:
+    BadRequest:
+      description: Malformed JSON.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Unprocessable:
+      description: Valid JSON, but an invalid or infeasible request.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+  schemas:
+    Error:
+      type: object
+      description: |
+        One request error. `code` is one of a fixed set:
+        invalid_json (not parseable), wrong_type, unknown_field, missing_field, out_of_range,
+        invalid_value (e.g. an unknown enumeration value), conflicting_fields (members that exclude each
+        other), infeasible (valid, but the mechanism or physics cannot do it).
+      required: [code, pointer, message, expected, got]
+      additionalProperties: false
+      properties:
+        code:
+          type: string
+          enum: [invalid_json, wrong_type, unknown_field, missing_field, out_of_range, invalid_value,
+                 conflicting_fields, infeasible]
+        pointer: {type: string, description: 'JSON pointer (RFC 6901) of the offending field; empty for the document.'}
+        message: {type: string}
+        expected: {type: string}
+        got: {type: string, description: 'The value given, as compact JSON, or "absent".'}
+    Problem:
+      type: object
+      description: RFC 9457 problem document.
+      required: [type, title, status, detail]
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer}
+        detail: {type: string}
+        code: {type: string}
+        pointer: {type: string}
+        errors:
+          type: array
+          items: {$ref: '#/components/schemas/Error'}
+    HarmonicInput:
+      description: |
+        One higher-harmonic pitch input theta_n(psi) = sine sin(n psi) + cosine cos(n psi)
+        = amplitude sin(n (psi + phase)), given either as amplitude/phase or as sine/cosine components.
+      oneOf:
+        - type: object
+          title: amplitude and phase
+          required: [harmonic, amplitude_deg]
+          additionalProperties: false
+          properties:
+            harmonic: {type: integer, minimum: 1, maximum: 64}
+            amplitude_deg: {type: number, minimum: 0, maximum: 30}
+            phase_deg: {type: number, default: 0, minimum: -3600, maximum: 3600}
+        - type: object
+          title: sine and cosine components
+          required: [harmonic]
+          additionalProperties: false
+          properties:
+            harmonic: {type: integer, minimum: 1, maximum: 64}
+            sine_deg: {type: number, default: 0, minimum: -30, maximum: 30}
+            cosine_deg: {type: number, default: 0, minimum: -30, maximum: 30}
+    HarmonicInputResolved:
+      type: object
+      description: A harmonic input in both forms; phase_deg in [0, 360/n).
+      required: [harmonic, sine_deg, cosine_deg, amplitude_deg, phase_deg]
+      additionalProperties: false
+      properties:
+        harmonic: {type: integer, minimum: 1}
+        sine_deg: {type: number}
+        cosine_deg: {type: number}
+        amplitude_deg: {type: number, minimum: 0}
+        phase_deg: {type: number}
+    OperatingPoint:
+      type: object
+      additionalProperties: false
+      properties:
+        rpm: {type: number, exclusiveMinimum: 0, maximum: 20000, default: 600}
+        pitch:
+          type: object
+          additionalProperties: false
+          description: Give amplitude_deg (the positive peak of the eccentric schedule) or eccentricity_mm, not both.
+          properties:
+            amplitude_deg: {type: number, minimum: 0, maximum: 90, default: 40,
+                            description: 'Nominal amplitude: the positive peak of the baseline schedule. The default linkage reaches up to about 56.9 deg.'}
+            eccentricity_mm: {type: number, minimum: 0, description: 'Eccentric offset; below the toggle limit t + R - L (18.02 mm for the default rotor).'}
+            phase_deg: {type: number, minimum: -360, maximum: 360, default: 0,
+                        description: 'Eccentric rotation (thrust vectoring): theta(psi) -> theta(psi - phase).'}
+    Rotor:
+      type: object
+      additionalProperties: false
+      properties:
+        radius_m: {type: number, minimum: 0.005, maximum: 5, default: 0.1}
+        span_m: {type: number, minimum: 0.005, maximum: 20, default: 0.23}
+        chord_m: {type: number, minimum: 0.001, maximum: 2, default: 0.05}
+        blade_count: {type: integer, minimum: 1, maximum: 12, default: 4}
+        pitch_axis_chord_fraction: {type: number, minimum: 0, maximum: 1, default: 0.25}
+        pitch_pin_chord_fraction: {type: number, minimum: 0, maximum: 1.5, default: 0.65}
+        lift_slope_2d_per_rad: {type: number, exclusiveMinimum: 0, maximum: 10, default: 5.2}
+        drag:
+          type: object
+          additionalProperties: false
+          description: Profile drag C_D = d0 + d1 |alpha| + d2 alpha^2 (alpha in rad).
+          properties:
+            d0: {type: number, minimum: 0, maximum: 1, default: 0.031}
+            d1: {type: number, minimum: 0, maximum: 10, default: 0}
+            d2: {type: number, minimum: 0, maximum: 100, default: 2.4}
+        end_plate_diameter_m: {type: number, minimum: 0, maximum: 20, default: 0.27}
+        end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
+    Air:
+      type: object
+      additionalProperties: false
+      properties:
+        pressure_pa: {type: number, minimum: 1000, maximum: 2000000, default: 101325}
+        temperature_k: {type: number, minimum: 150, maximum: 500, default: 288.15}
+        gas_constant_j_per_kg_k: {type: number, minimum: 50, maximum: 5000, default: 287.05}
+        gamma: {type: number, exclusiveMinimum: 1, maximum: 2, default: 1.4}
+        viscosity_pa_s: {type: number, minimum: 1.0e-7, maximum: 0.01, default: 1.81e-5}
+    ModelOptions:
+      type: object
+      additionalProperties: false
+      properties:
+        steps_per_revolution: {type: integer, minimum: 36, maximum: 3600, default: 360,
+                               description: 'Must exceed twice the highest harmonic analysed.'}
+        inflow_factor: {type: number, minimum: 0, maximum: 5, default: 1, description: 'kappa in V_i = kappa sqrt(T / (2 rho A_R)).'}
+        inflow_relaxation: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+        inflow_tolerance: {type: number, minimum: 1.0e-12, maximum: 0.01, default: 1.0e-4,
+                           description: 'Relative on V_i, absolute (rad) on direction.'}
+        max_inflow_iterations: {type: integer, minimum: 1, maximum: 10000, default: 200}
+        aerodynamics: {type: string, enum: [indicial, quasi_steady], default: indicial}
+        apparent_mass: {type: boolean, default: true}
+        end_plates: {type: boolean, default: false, description: 'Add end-plate friction power (thesis 5.64-5.70).'}
+        vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4, description: 'K: z holds k Nb/Rev, k = 1..K.'}
+        harmonics: {type: integer, minimum: 1, maximum: 64, default: 16, description: 'Harmonics reported, n = 1..this.'}
+        time_history: {type: boolean, default: false, description: 'Include the periodic revolution, hub and blade 1.'}
+    PerformanceRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc:
+          type: array
+          maxItems: 16
+          items: {$ref: '#/components/schemas/HarmonicInput'}
+          description: Higher-harmonic pitch inputs superposed on the eccentric schedule; each harmonic at most once.
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+    Pitch:
+      type: object
+      required: [eccentricity_mm, amplitude_deg, phase_deg, peak_deg, peak_azimuth_deg, trough_deg, trough_azimuth_deg, hhc]
+      additionalProperties: false
+      properties:
+        eccentricity_mm: {type: number}
+        amplitude_deg: {type: number, description: Nominal amplitude (positive peak of the eccentric schedule alone).}
+        phase_deg: {type: number, description: Eccentric rotation.}
+        peak_deg: {type: number, description: Positive peak of the total schedule (with HHC).}
+        peak_azimuth_deg: {type: number}
+        trough_deg: {type: number}
+        trough_azimuth_deg: {type: number}
+        hhc:
+          type: array
+          items: {$ref: '#/components/schemas/HarmonicInputResolved'}
+    Mean:
+      type: object
+      required: [ct, ctx, cty, cp, cq, thrust_n, fx_n, fy_n, thrust_direction_deg, power_w, aero_power_w,
+                 end_plate_power_w, torque_n_m, power_loading_n_per_w, disc_loading_n_per_m2]
+      additionalProperties: false
+      properties:
+        ct: {type: number, description: '|mean F| / (rho A_R (omega R)^2)'}
+        ctx: {type: number}
+        cty: {type: number}
+        cp: {type: number, description: 'P / (rho A_R (omega R)^3)'}
+        cq: {type: number, description: 'Shaft torque / (rho A_R (omega R)^2 R); equals cp without end plates.'}
+        thrust_n: {type: number}
+        fx_n: {type: number}
+        fy_n: {type: number}
+        thrust_direction_deg: {type: number, description: 'Direction of the mean hub force from +X towards +Y.'}
+        power_w: {type: number}
+        aero_power_w: {type: number}
+        end_plate_power_w: {type: number}
+        torque_n_m: {type: number}
+        power_loading_n_per_w: {type: number}
+        disc_loading_n_per_m2: {type: number}
+    Harmonic:
+      type: object
+      required: [n, sine, cosine, amplitude, phase_deg]
+      additionalProperties: false
+      properties:
+        n: {type: integer, minimum: 1}
+        sine: {type: number}
+        cosine: {type: number}
+        amplitude: {type: number, minimum: 0}
+        phase_deg: {type: number, description: 'atan2(sine, cosine), in (-180, 180].'}
+    Vibration:
+      type: object
+      required: [labels, z, j, v]
+      additionalProperties: false
+      properties:
+        labels:
+          type: array
+          items: {type: string, pattern: '^ct[xy]_[sc]_[0-9]+$'}
+          description: 'ctx_s_4, ctx_c_4, cty_s_4, cty_c_4, ctx_s_8, ... (s sine, c cosine component, then the harmonic).'
+        z:
+          type: array
+          items: {type: number}
+        j: {type: number, minimum: 0, description: 'J = z^T z'}
+        v: {type: number, minimum: 0, description: 'V = sqrt(J)'}
+    PerformanceResponse:
+      type: object
+      required: [operating_point, pitch, mean, inflow, harmonics, vibration, convergence]
+      additionalProperties: false
+      properties:
+        operating_point:
+          type: object
+          required: [rpm, omega_rad_s, tip_speed_m_s, density_kg_m3, steps_per_revolution]
+          additionalProperties: false
+          properties:
+            rpm: {type: number}
+            omega_rad_s: {type: number}
+            tip_speed_m_s: {type: number}
+            density_kg_m3: {type: number}
+            steps_per_revolution: {type: integer}
+        pitch: {$ref: '#/components/schemas/Pitch'}
+        mean: {$ref: '#/components/schemas/Mean'}
+        inflow:
+          type: object
+          required: [velocity_m_s, direction_deg]
+          additionalProperties: false
+          properties:
+            velocity_m_s: {type: number, minimum: 0}
+            direction_deg: {type: number, description: 'Direction the induced flow moves (opposite the mean thrust).'}
+        harmonics:
+          type: object
+          required: [ctx, cty, cq]
+          additionalProperties: false
+          properties:
+            ctx: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+            cty: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+            cq: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+        vibration: {$ref: '#/components/schemas/Vibration'}
+        convergence:
+          type: object
+          required: [converged, inflow_iterations, inflow_residual_velocity, inflow_residual_direction_rad, inflow_tolerance, periodic_solution]
+          additionalProperties: false
+          properties:
+            converged: {type: boolean}
+            inflow_iterations: {type: integer}
+            inflow_residual_velocity: {type: number}
+            inflow_residual_direction_rad: {type: number}
+            inflow_tolerance: {type: number}
+            periodic_solution: {type: string, enum: [closed_form]}
+        time_history:
+          type: object
+          required: [azimuth_deg, hub, blade]
+          properties:
+            azimuth_deg: {type: array, items: {type: number}}
+            hub:
+              type: object
+              properties:
+                fx_n: {type: array, items: {type: number}}
+                fy_n: {type: array, items: {type: number}}
+                torque_n_m: {type: array, items: {type: number}}
+                ctx: {type: array, items: {type: number}}
+                cty: {type: array, items: {type: number}}
+                cq: {type: array, items: {type: number}}
+            blade:
+              type: object
+              description: Blade 1; the other blades run the same function of their own azimuth.
+              properties:
+                theta_deg: {type: array, items: {type: number}}
+                pitch_rate_rad_s: {type: array, items: {type: number}}
+                alpha_deg: {type: array, items: {type: number}}
+                alpha_effective_deg: {type: array, items: {type: number}}
+                cl: {type: array, items: {type: number}}
+                cd: {type: array, items: {type: number}}
+                speed_m_s: {type: array, items: {type: number}}
+                fx_n: {type: array, items: {type: number}}
+                fy_n: {type: array, items: {type: number}}
+# --- schemas added by later operations go above this line ---
