@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "cyclo/rotor/indicial.h"
@@ -21,6 +22,8 @@ std::string fmt(const char* f, double a, double b = 0.0) {
   std::snprintf(buf, sizeof buf, f, a, b);
   return buf;
 }
+
+constexpr double kZeroThrustRel = 1e-12;  // of rho A_R (omega R)^2
 
 double wrap_pi(double a) {
   a = std::remainder(a, 2.0 * kPi);
@@ -291,7 +294,10 @@ HubRevolution<T> RotorModel::revolution(const Kinematics<T>& kin, const T& vix, 
 template <typename T>
 void RotorModel::inflow_update(const T& mfx, const T& mfy, T* velocity, T* direction) const {
   const T thrust = sqrt(mfx * mfx + mfy * mfy);
-  if (value(thrust) <= 0.0) {
+  // Zero thrust gives zero inflow. "Zero" is round-off relative to the force scale: V_i = 0 is a
+  // repelling fixed point of V -> sqrt(T(V)) (infinite slope at 0), so a 1e-17 N residue of a
+  // symmetric (zero-pitch) rotor would otherwise seed a spurious self-sustained inflow branch.
+  if (value(thrust) <= kZeroThrustRel * force_ref_) {
     *velocity = 0.0;
     *direction = 0.0;
     return;
@@ -326,41 +332,124 @@ std::vector<std::string> RotorModel::vibration_labels() const {
   return l;
 }
 
-InflowState RotorModel::solve_inflow(const Kinematics<double>& kin, HubRevolution<double>* hub) const {
+namespace {
+
+struct InflowResidual {
+  double velocity = 0.0;   // | |g| - |x| | / |g|
+  double direction = 0.0;  // angle between g and x (rad)
+  double norm = 0.0;       // |g - x| (m/s)
+};
+
+InflowResidual inflow_residual(double x, double y, double gx, double gy) {
+  InflowResidual r;
+  const double vg = std::hypot(gx, gy), vx = std::hypot(x, y);
+  r.norm = std::hypot(gx - x, gy - y);
+  if (vg == 0.0) return r;
+  r.velocity = std::abs(vg - vx) / vg;
+  r.direction = vx == 0.0 ? kPi : std::abs(wrap_pi(std::atan2(gy, gx) - std::atan2(y, x)));
+  return r;
+}
+
+}  // namespace
+
+InflowState RotorModel::solve_inflow(const Kinematics<double>& kin, HubRevolution<double>* hub,
+                                     const InflowState* start) const {
+  // Unknown: the induced-velocity vector x (m/s). Map: g(x) = -kappa sqrt(T / (2 rho A_R)) e_T(x).
+  // Under-relaxed fixed-point iteration x <- x + lambda (g(x) - x) (MODEL 5). Relaxing the vector
+  // rather than (V_i, direction) separately keeps a direction swing from pumping V_i up. Where the
+  // map is too steep for any fixed lambda (low pitch: thrust small and dominated by the drag-like
+  // crossflow force, so e_T swings with x), the iteration stops contracting; it is then finished by
+  // damped Newton on the same residual g(x) - x with the exact Jacobian from the Jet<2> kernel.
+  // Either way the stopping rule is MODEL 5's, on the un-relaxed change.
   const auto& opt = case_.model;
   InflowState st;
-  double v = 0.0, dir = 0.5 * kPi + case_.eccentric_rotation_rad;  // thrust direction guess
+  double x = 0.0, y = 0.0;
+  if (start && start->velocity_m_s > 0.0) {  // warm start from a converged state
+    x = start->velocity_m_s * std::cos(start->direction_rad);
+    y = start->velocity_m_s * std::sin(start->direction_rad);
+  }
   HubRevolution<double> h;
-  for (int it = 1; it <= opt.max_inflow_iterations; ++it) {
-    h = revolution<double>(kin, -v * std::cos(dir), -v * std::sin(dir));
-    double v_new, dir_new;
-    inflow_update(h.mean_fx, h.mean_fy, &v_new, &dir_new);
-    st.iterations = it;
-    if (v_new == 0.0) {  // no thrust, no inflow
-      st.residual_velocity = 0.0, st.residual_direction_rad = 0.0;
-      st.converged = (v == 0.0);
-      v = 0.0;
-      if (st.converged) break;
+  auto g_of = [&](const HubRevolution<double>& hr, double* gx, double* gy) {
+    double v, d;
+    inflow_update(hr.mean_fx, hr.mean_fy, &v, &d);
+    *gx = -v * std::cos(d);
+    *gy = -v * std::sin(d);
+  };
+  auto converged = [&](const InflowResidual& r, double gx, double gy) {
+    st.residual_velocity = r.velocity;
+    st.residual_direction_rad = r.direction;
+    if (gx == 0.0 && gy == 0.0) return x == 0.0 && y == 0.0;  // no thrust, no inflow
+    return r.velocity < opt.inflow_tolerance && r.direction < opt.inflow_tolerance;
+  };
+  double last_norm = std::numeric_limits<double>::infinity();
+  int stalls = 0;
+  bool newton = false;
+  int it = 0;
+  while (it < opt.max_inflow_iterations) {
+    ++it;
+    double gx, gy;
+    if (!newton) {
+      h = revolution<double>(kin, x, y);
+      g_of(h, &gx, &gy);
+      const InflowResidual r = inflow_residual(x, y, gx, gy);
+      if (converged(r, gx, gy)) { st.converged = true; break; }
+      stalls = (r.norm > 0.9 * last_norm) ? stalls + 1 : 0;
+      last_norm = r.norm;
+      if (stalls >= 3) { newton = true; st.newton = true; continue; }
+      x += opt.inflow_relaxation * (gx - x);
+      y += opt.inflow_relaxation * (gy - y);
       continue;
     }
-    const double ddir = wrap_pi(dir_new - dir);
-    st.residual_velocity = std::abs(v_new - v) / v_new;
-    st.residual_direction_rad = std::abs(ddir);
-    if (st.residual_velocity < opt.inflow_tolerance && st.residual_direction_rad < opt.inflow_tolerance) {
+    // Newton step with the exact 2x2 Jacobian of the residual.
+    using J2 = Jet<2>;
+    const Kinematics<J2> kin2 = lift_kinematics(kin);
+    const HubRevolution<J2> hj = revolution<J2>(kin2, J2::variable(x, 0), J2::variable(y, 1));
+    J2 v, d;
+    inflow_update(hj.mean_fx, hj.mean_fy, &v, &d);
+    const J2 gxj = -v * cos(d), gyj = -v * sin(d);
+    gx = gxj.v, gy = gyj.v;
+    const InflowResidual r = inflow_residual(x, y, gx, gy);
+    if (converged(r, gx, gy)) {
       st.converged = true;
+      h = revolution<double>(kin, x, y);
       break;
     }
-    const double lam = it == 1 ? 1.0 : opt.inflow_relaxation;  // first step from zero inflow: take it whole
-    v += lam * (v_new - v);
-    dir = wrap_pi(dir + lam * ddir);
+    const double a = gxj.d[0] - 1.0, b = gxj.d[1], c = gyj.d[0], dd = gyj.d[1] - 1.0;
+    const double det = a * dd - b * c;
+    const double rx = gx - x, ry = gy - y;
+    double sx = -(dd * rx - b * ry) / det, sy = -(-c * rx + a * ry) / det;
+    if (!std::isfinite(sx) || !std::isfinite(sy)) { sx = opt.inflow_relaxation * rx; sy = opt.inflow_relaxation * ry; }
+    // Backtrack until the residual norm decreases.
+    double t = 1.0;
+    const double norm0 = r.norm;
+    for (int k = 0; k < 8; ++k, t *= 0.5) {
+      const HubRevolution<double> ht = revolution<double>(kin, x + t * sx, y + t * sy);
+      double tx, ty;
+      g_of(ht, &tx, &ty);
+      if (std::hypot(tx - (x + t * sx), ty - (y + t * sy)) < norm0) break;
+    }
+    x += t * sx;
+    y += t * sy;
   }
-  st.velocity_m_s = v;
-  st.direction_rad = wrap_pi(dir + kPi);
+  if (!st.converged) h = revolution<double>(kin, x, y);
+  st.iterations = it;
+  st.velocity_m_s = std::hypot(x, y);
+  st.direction_rad = st.velocity_m_s > 0 ? std::atan2(y, x) : wrap_pi(1.5 * kPi + case_.eccentric_rotation_rad);
   if (hub) *hub = std::move(h);
   return st;
 }
 
-PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics) const {
+RotorModel::Kinematics<Jet<2>> RotorModel::lift_kinematics(const Kinematics<double>& k) {
+  Kinematics<Jet<2>> out;
+  out.grids.resize(k.grids.size());
+  for (std::size_t q = 0; q < k.grids.size(); ++q) {
+    out.grids[q].reserve(k.grids[q].size());
+    for (const auto& s : k.grids[q]) out.grids[q].push_back({s.sin_theta, s.cos_theta, s.dtheta_rad_s, s.d2theta_rad_s2});
+  }
+  return out;
+}
+
+PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics, const InflowState* start) const {
   const auto& g = case_.rotor;
   const auto& opt = case_.model;
   PerformanceResult r;
@@ -376,7 +465,7 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics)
 
   const Kinematics<double> kin = kinematics<double>(harmonics);
   HubRevolution<double> hub;
-  r.inflow = solve_inflow(kin, &hub);
+  r.inflow = solve_inflow(kin, &hub, start);
   if (opt.time_history) {  // re-run the converged revolution with the trace on
     const double v = r.inflow.velocity_m_s, d = r.inflow.direction_rad;
     hub = revolution<double>(kin, v * std::cos(d), v * std::sin(d), &r.history);

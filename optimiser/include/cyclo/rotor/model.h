@@ -72,6 +72,7 @@ struct InflowState {
   double residual_velocity = 0;   ///< last |g(V) - V| / V
   double residual_direction_rad = 0;
   bool converged = false;
+  bool newton = false;  ///< the relaxed iteration stopped contracting and Newton finished the solve
 };
 
 struct Vibration {
@@ -118,8 +119,10 @@ class RotorModel {
 
   /// Full solve with the case's own harmonic inputs.
   PerformanceResult evaluate() const { return evaluate(case_.harmonics); }
-  /// Full solve with other harmonic inputs on the same baseline (used by HHC).
-  PerformanceResult evaluate(std::span<const HarmonicInput> harmonics) const;
+  /// Full solve with other harmonic inputs on the same baseline (used by HHC). `start`, when given,
+  /// warm-starts the inflow fixed point from a converged state (e.g. the baseline's); the
+  /// convergence test is unchanged, so the answer agrees with a cold start to the inflow tolerance.
+  PerformanceResult evaluate(std::span<const HarmonicInput> harmonics, const InflowState* start = nullptr) const;
 
   /// Pitch kinematics of every distinct blade grid for given harmonic inputs. It does not depend
   /// on the inflow, so one table serves every iteration of the inflow fixed point.
@@ -155,8 +158,14 @@ class RotorModel {
   double power_reference_w() const { return power_ref_; }   ///< rho A_R (omega R)^3
   double end_plate_power_w() const { return end_plate_power_; }
 
-  /// Solves the inflow fixed point (double), returning the converged state.
-  InflowState solve_inflow(const Kinematics<double>& kin, HubRevolution<double>* hub) const;
+  /// Solves the inflow fixed point (double), returning the converged state. `start` (optional) is a
+  /// warm start: a previously converged state (velocity_m_s, direction_rad as reported); without it the
+  /// iteration starts from zero inflow. `hub` receives the revolution at the returned inflow.
+  InflowState solve_inflow(const Kinematics<double>& kin, HubRevolution<double>* hub,
+                           const InflowState* start = nullptr) const;
+
+  /// A double kinematics table as Jet<2> constants (for the Newton Jacobian in the inflow).
+  static Kinematics<Jet<2>> lift_kinematics(const Kinematics<double>& k);
 
  private:
   struct BladeGrid {
