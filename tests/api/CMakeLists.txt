@@ -1,0 +1,3 @@
+cyclo_test(api_tests
+  SOURCES performance_codec_test.cc cli_test.cc
+  LIBS cyclo::api)

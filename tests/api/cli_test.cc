@@ -1,0 +1,87 @@
+// The cyclo binary as a user runs it: exit status, stdout, stderr.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "cyclo/api/reader.h"
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args, const std::string& input) {
+  const char* bin = std::getenv("CYCLO_BIN");
+  const std::string dir = bin ? bin : "build/bin";
+  const std::string in = testing::TempDir() + "cli_in.json", err = testing::TempDir() + "cli_err.txt";
+  std::ofstream(in) << input;
+  const std::string cmd = dir + "/cyclo " + args + " < " + in + " 2> " + err;
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err);
+  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  return r;
+}
+
+TEST(Cli, PerformanceAnswersTheMinimumRequest) {
+  const CliRun r = run("performance -", R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = cyclo::api::parse_json(r.out);
+  EXPECT_GT(j["mean"]["thrust_n"].get<double>(), 0.0);
+  EXPECT_EQ(j["vibration"]["labels"][0], "ctx_s_4");
+}
+
+TEST(Cli, BadInputExitsTwoWithThePointerOnStderr) {
+  const CliRun r = run("performance", R"({"operating_point": {"rpm": "fast"}})");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(r.out.empty());
+  const auto j = cyclo::api::parse_json(r.err);
+  EXPECT_EQ(j["error"]["pointer"], "/operating_point/rpm");
+  EXPECT_EQ(j["error"]["code"], "wrong_type");
+}
+
+TEST(Cli, MalformedJsonExitsTwo) {
+  const CliRun r = run("performance", "{nope");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(r.err)["error"]["code"], "invalid_json");
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  const CliRun top = run("--help", "");
+  EXPECT_EQ(top.status, 0);
+  EXPECT_NE(top.out.find("performance"), std::string::npos);
+  // Every command listed in the overview answers --help with exit 0.
+  std::size_t pos = top.out.find("Commands:");
+  ASSERT_NE(pos, std::string::npos);
+  int listed = 0;
+  for (std::size_t line = top.out.find('\n', pos); line != std::string::npos; line = top.out.find('\n', line + 1)) {
+    if (top.out.compare(line + 1, 2, "  ") != 0) continue;
+    const std::size_t start = line + 3, end = top.out.find(' ', start);
+    const std::string name = top.out.substr(start, end - start);
+    if (name.empty()) continue;
+    const CliRun h = run(name + " --help", "");
+    EXPECT_EQ(h.status, 0) << name;
+    EXPECT_NE(h.out.find("usage: cyclo " + name), std::string::npos) << name;
+    ++listed;
+  }
+  EXPECT_GE(listed, 1);
+}
+
+TEST(Cli, UnknownCommandAndOptionExitTwo) {
+  EXPECT_EQ(run("perf", "{}").status, 2);
+  EXPECT_EQ(run("performance --fast", "{}").status, 2);
+}
+
+}  // namespace

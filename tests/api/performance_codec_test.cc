@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cyclo/api/performance.h"
+
+namespace cyclo::api {
+namespace {
+
+struct BadRequest {
+  const char* name;
+  const char* body;
+  const char* code;
+  const char* pointer;
+};
+
+class InvalidPerformanceRequest : public ::testing::TestWithParam<BadRequest> {};
+
+TEST_P(InvalidPerformanceRequest, IsRejectedNamingTheField) {
+  const BadRequest& b = GetParam();
+  try {
+    run_performance(parse_json(b.body));
+    FAIL() << "accepted: " << b.body;
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.code, b.code) << e.what();
+    EXPECT_EQ(e.pointer, b.pointer) << e.what();
+    EXPECT_FALSE(e.expected.empty());
+    EXPECT_FALSE(e.got.empty());
+    EXPECT_NE(std::string(e.what()).find(e.pointer.empty() ? "document" : e.pointer), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, InvalidPerformanceRequest,
+    ::testing::Values(
+        BadRequest{"invalid_json", R"({"operating_point": )", code::kInvalidJson, ""},
+        BadRequest{"trailing_garbage", R"({} x)", code::kInvalidJson, ""},
+        BadRequest{"not_an_object", R"([1, 2])", code::kWrongType, ""},
+        BadRequest{"unknown_top", R"({"operating_pint": {}})", code::kUnknownField, "/operating_pint"},
+        BadRequest{"unknown_nested", R"({"operating_point": {"rpm": 600, "pitch": {"amp": 40}}})", code::kUnknownField,
+                   "/operating_point/pitch/amp"},
+        BadRequest{"rpm_string", R"({"operating_point": {"rpm": "600"}})", code::kWrongType, "/operating_point/rpm"},
+        BadRequest{"rpm_zero", R"({"operating_point": {"rpm": 0}})", code::kOutOfRange, "/operating_point/rpm"},
+        BadRequest{"rpm_negative", R"({"operating_point": {"rpm": -5}})", code::kOutOfRange, "/operating_point/rpm"},
+        BadRequest{"rpm_huge", R"({"operating_point": {"rpm": 1e9}})", code::kOutOfRange, "/operating_point/rpm"},
+        BadRequest{"pitch_not_object", R"({"operating_point": {"pitch": 40}})", code::kWrongType, "/operating_point/pitch"},
+        BadRequest{"amplitude_unreachable", R"({"operating_point": {"pitch": {"amplitude_deg": 70}}})", code::kInfeasible,
+                   "/operating_point/pitch/amplitude_deg"},
+        BadRequest{"amplitude_negative", R"({"operating_point": {"pitch": {"amplitude_deg": -1}}})", code::kOutOfRange,
+                   "/operating_point/pitch/amplitude_deg"},
+        BadRequest{"eccentricity_toggle", R"({"operating_point": {"pitch": {"eccentricity_mm": 18.5}}})",
+                   code::kInfeasible, "/operating_point/pitch/eccentricity_mm"},
+        BadRequest{"both_pitch_forms", R"({"operating_point": {"pitch": {"eccentricity_mm": 10, "amplitude_deg": 30}}})",
+                   code::kConflict, "/operating_point/pitch/eccentricity_mm"},
+        BadRequest{"hhc_not_array", R"({"hhc": {"harmonic": 3}})", code::kWrongType, "/hhc"},
+        BadRequest{"hhc_item_not_object", R"({"hhc": [3]})", code::kWrongType, "/hhc/0"},
+        BadRequest{"hhc_harmonic_zero", R"({"hhc": [{"harmonic": 0, "amplitude_deg": 1}]})", code::kOutOfRange,
+                   "/hhc/0/harmonic"},
+        BadRequest{"hhc_harmonic_fraction", R"({"hhc": [{"harmonic": 2.5, "amplitude_deg": 1}]})", code::kWrongType,
+                   "/hhc/0/harmonic"},
+        BadRequest{"hhc_harmonic_missing", R"({"hhc": [{"amplitude_deg": 1}]})", code::kMissingField, "/hhc/0/harmonic"},
+        BadRequest{"hhc_repeated", R"({"hhc": [{"harmonic": 3, "amplitude_deg": 1}, {"harmonic": 3, "sine_deg": 1}]})",
+                   code::kInvalidValue, "/hhc/1/harmonic"},
+        BadRequest{"hhc_mixed_forms", R"({"hhc": [{"harmonic": 3, "amplitude_deg": 1, "sine_deg": 1}]})",
+                   code::kConflict, "/hhc/0/sine_deg"},
+        BadRequest{"hhc_amplitude_big", R"({"hhc": [{"harmonic": 3, "amplitude_deg": 31}]})", code::kOutOfRange,
+                   "/hhc/0/amplitude_deg"},
+        BadRequest{"hhc_phase_without_amplitude", R"({"hhc": [{"harmonic": 3, "phase_deg": 10}]})", code::kMissingField,
+                   "/hhc/0/amplitude_deg"},
+        BadRequest{"hhc_unknown", R"({"hhc": [{"harmonic": 3, "sine_deg": 1, "gain": 2}]})", code::kUnknownField,
+                   "/hhc/0/gain"},
+        BadRequest{"rotor_blade_count", R"({"rotor": {"blade_count": 0}})", code::kOutOfRange, "/rotor/blade_count"},
+        BadRequest{"rotor_pin_ahead", R"({"rotor": {"pitch_pin_chord_fraction": 0.2}})", code::kOutOfRange,
+                   "/rotor/pitch_pin_chord_fraction"},
+        BadRequest{"rotor_drag_unknown", R"({"rotor": {"drag": {"d3": 1}}})", code::kUnknownField, "/rotor/drag/d3"},
+        BadRequest{"air_temperature", R"({"air": {"temperature_k": -3}})", code::kOutOfRange, "/air/temperature_k"},
+        BadRequest{"model_steps_low", R"({"model": {"steps_per_revolution": 20}})", code::kOutOfRange,
+                   "/model/steps_per_revolution"},
+        BadRequest{"model_steps_vs_harmonics", R"({"model": {"steps_per_revolution": 64, "harmonics": 40}})",
+                   code::kOutOfRange, "/model/steps_per_revolution"},
+        BadRequest{"model_aero_enum", R"({"model": {"aerodynamics": "cfd"}})", code::kInvalidValue, "/model/aerodynamics"},
+        BadRequest{"model_bool", R"({"model": {"time_history": "yes"}})", code::kWrongType, "/model/time_history"},
+        BadRequest{"escaped_pointer", R"({"a/b~c": 1})", code::kUnknownField, "/a~1b~0c"}),
+    [](const ::testing::TestParamInfo<BadRequest>& i) { return std::string(i.param.name); });
+
+TEST(PerformanceCodec, MinimumRequestGivesTheDocumentedFields) {
+  const json r = run_performance(parse_json(R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})"));
+  for (const char* k : {"eccentricity_mm", "peak_deg", "trough_deg"}) EXPECT_TRUE(r["pitch"].contains(k)) << k;
+  for (const char* k : {"ct", "ctx", "cty", "cp", "thrust_n", "power_w", "power_loading_n_per_w"})
+    EXPECT_TRUE(r["mean"].contains(k)) << k;
+  for (const char* s : {"ctx", "cty", "cq"}) {
+    ASSERT_EQ(r["harmonics"][s].size(), 16u);
+    for (const char* k : {"n", "sine", "cosine", "amplitude", "phase_deg"}) EXPECT_TRUE(r["harmonics"][s][0].contains(k));
+  }
+  const auto labels = r["vibration"]["labels"];
+  ASSERT_EQ(labels.size(), 16u);
+  EXPECT_EQ(labels[0], "ctx_s_4");
+  EXPECT_EQ(labels[1], "ctx_c_4");
+  EXPECT_EQ(labels[2], "cty_s_4");
+  EXPECT_EQ(labels[3], "cty_c_4");
+  EXPECT_EQ(labels[4], "ctx_s_8");
+  EXPECT_NEAR(r["pitch"]["peak_deg"].get<double>(), 40.0, 1e-9);
+  EXPECT_TRUE(r["convergence"]["converged"].get<bool>());
+}
+
+TEST(PerformanceCodec, EmptyRequestIsTheDefaultCase) {
+  const json a = run_performance(parse_json("{}"));
+  const json b = run_performance(parse_json(R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})"));
+  EXPECT_EQ(a, b);
+}
+
+TEST(PerformanceCodec, EccentricityAndAmplitudeFormsAgree) {
+  const json a = run_performance(parse_json(R"({"operating_point": {"pitch": {"amplitude_deg": 35}}})"));
+  const double e = a["pitch"]["eccentricity_mm"].get<double>();
+  const json b = run_performance(json{{"operating_point", {{"pitch", {{"eccentricity_mm", e}}}}}});
+  EXPECT_NEAR(b["pitch"]["amplitude_deg"].get<double>(), 35.0, 1e-9);
+  EXPECT_NEAR(b["mean"]["ct"].get<double>(), a["mean"]["ct"].get<double>(), 1e-12);
+}
+
+TEST(PerformanceCodec, HhcFormsAgree) {
+  // theta_ns = A cos(n phi), theta_nc = A sin(n phi)
+  const double A = 2.0, phi = 10.0, n = 3;
+  const double s = A * std::cos(n * phi * M_PI / 180), c = A * std::sin(n * phi * M_PI / 180);
+  const json a = run_performance(parse_json(R"({"hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]})"));
+  const json b = run_performance(json{{"hhc", {{{"harmonic", 3}, {"sine_deg", s}, {"cosine_deg", c}}}}});
+  EXPECT_NEAR(a["mean"]["ct"].get<double>(), b["mean"]["ct"].get<double>(), 1e-12);
+  const json h = a["pitch"]["hhc"][0];
+  EXPECT_NEAR(h["sine_deg"].get<double>(), s, 1e-12);
+  EXPECT_NEAR(h["cosine_deg"].get<double>(), c, 1e-12);
+  EXPECT_NEAR(h["amplitude_deg"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(h["phase_deg"].get<double>(), 10.0, 1e-12);
+}
+
+TEST(PerformanceCodec, TimeHistoryOnlyWhenAsked) {
+  EXPECT_FALSE(run_performance(parse_json("{}")).contains("time_history"));
+  const json r = run_performance(parse_json(R"({"model": {"time_history": true}})"));
+  ASSERT_TRUE(r.contains("time_history"));
+  EXPECT_EQ(r["time_history"]["azimuth_deg"].size(), 360u);
+  EXPECT_EQ(r["time_history"]["blade"]["cl"].size(), 360u);
+}
+
+}  // namespace
+}  // namespace cyclo::api
