@@ -108,33 +108,38 @@ PitchState<double> PitchSchedule::operator()(double psi) const {
   return add_harmonics<double>(baseline(psi), psi, harmonics_);
 }
 
-Extremum PitchSchedule::extremum(int sign) const {
-  // Coarse scan, then Newton on dtheta/dpsi = 0 from the best sample (analytic second derivative).
-  constexpr int kScan = 1440;
-  double best = -std::numeric_limits<double>::infinity();
-  double best_psi = 0.0;
-  for (int i = 0; i < kScan; ++i) {
-    const double psi = 2.0 * kPi * i / kScan;
-    const double v = sign * (*this)(psi).theta;
-    if (v > best) best = v, best_psi = psi;
-  }
-  double psi = best_psi;
+std::pair<Extremum, Extremum> PitchSchedule::extrema() const {
+  // One coarse scan for both, then Newton on dtheta/dpsi = 0 from each best sample (analytic second
+  // derivative). 720 samples resolve harmonics up to n = 64 with 11 samples per period.
+  constexpr int kScan = 720;
   const double h = 2.0 * kPi / kScan;
-  for (int it = 0; it < 50; ++it) {
-    const auto s = (*this)(psi);
-    if (s.d2theta_dpsi2 == 0.0) break;
-    double step = -s.dtheta_dpsi / s.d2theta_dpsi2;
-    step = std::clamp(step, -h, h);  // stay in the sampled basin
-    psi += step;
-    if (std::abs(step) < 1e-13) break;
+  double best[2] = {-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  double best_psi[2] = {0.0, 0.0};
+  for (int i = 0; i < kScan; ++i) {
+    const double psi = h * i;
+    const double v = (*this)(psi).theta;
+    if (v > best[0]) best[0] = v, best_psi[0] = psi;
+    if (-v > best[1]) best[1] = -v, best_psi[1] = psi;
   }
-  const auto s = (*this)(psi);
-  if (sign * s.theta < best) psi = best_psi;  // Newton wandered: keep the sample
-  return {(*this)(psi).theta, wrap_positive(psi, 2.0 * kPi)};
+  Extremum out[2];
+  for (int k = 0; k < 2; ++k) {
+    const double sign = k == 0 ? 1.0 : -1.0;
+    double psi = best_psi[k];
+    for (int it = 0; it < 50; ++it) {
+      const auto s = (*this)(psi);
+      if (s.d2theta_dpsi2 == 0.0) break;
+      const double step = std::clamp(-s.dtheta_dpsi / s.d2theta_dpsi2, -h, h);  // stay in the sampled basin
+      psi += step;
+      if (std::abs(step) < 1e-13) break;
+    }
+    if (sign * (*this)(psi).theta < best[k]) psi = best_psi[k];  // Newton wandered: keep the sample
+    out[k] = {(*this)(psi).theta, wrap_positive(psi, 2.0 * kPi)};
+  }
+  return {out[0], out[1]};
 }
 
-Extremum PitchSchedule::peak() const { return extremum(+1); }
-Extremum PitchSchedule::trough() const { return extremum(-1); }
+Extremum PitchSchedule::peak() const { return extrema().first; }
+Extremum PitchSchedule::trough() const { return extrema().second; }
 
 double EccentricLinkage::peak_for_eccentricity(double e) const {
   return PitchSchedule(*this, e, 0.0).peak().value_rad;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <tuple>
 #include <stdexcept>
 
 #include "cyclo/rotor/indicial.h"
@@ -85,13 +86,22 @@ bool PerformanceCase::IsValid(std::string* why) const {
   return true;
 }
 
-std::vector<Harmonic> fourier(std::span<const double> f, int count) {
+TrigTable::TrigTable(std::size_t n) : sin(n), cos(n) {
+  for (std::size_t k = 0; k < n; ++k) {
+    sin[k] = std::sin(2.0 * kPi * double(k) / double(n));
+    cos[k] = std::cos(2.0 * kPi * double(k) / double(n));
+  }
+}
+
+std::vector<Harmonic> fourier(std::span<const double> f, int count) { return fourier(f, count, TrigTable(f.size())); }
+
+std::vector<Harmonic> fourier(std::span<const double> f, int count, const TrigTable& table) {
   std::vector<Harmonic> out;
   out.reserve(count);
   for (int n = 1; n <= count; ++n) {
     Harmonic h;
     h.n = n;
-    fourier_component<double>(f, n, &h.sine, &h.cosine);
+    fourier_component<double>(f, n, &h.sine, &h.cosine, table);
     h.amplitude = std::hypot(h.sine, h.cosine);
     h.phase_rad = std::atan2(h.sine, h.cosine);
     out.push_back(h);
@@ -100,14 +110,17 @@ std::vector<Harmonic> fourier(std::span<const double> f, int count) {
 }
 
 template <typename T>
-void fourier_component(std::span<const T> f, int n, T* sine, T* cosine) {
+void fourier_component(std::span<const T> f, int n, T* sine, T* cosine, const TrigTable& table) {
   const std::size_t N = f.size();
   T s = 0.0, c = 0.0;
+  // Index arithmetic modulo N keeps the angle exact for any n.
+  std::size_t k = 0;
+  const std::size_t step = static_cast<std::size_t>(n) % N;
   for (std::size_t j = 0; j < N; ++j) {
-    // Index arithmetic modulo N keeps the angle exact for large n.
-    const double ang = 2.0 * kPi * static_cast<double>((static_cast<std::size_t>(n) * j) % N) / N;
-    s += f[j] * std::sin(ang);
-    c += f[j] * std::cos(ang);
+    s += f[j] * table.sin[k];
+    c += f[j] * table.cos[k];
+    k += step;
+    if (k >= N) k -= N;
   }
   *sine = s * (2.0 / N);
   *cosine = c * (2.0 / N);
@@ -141,6 +154,7 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
   force_ref_ = rho_ * g.planform_area_m2() * std::pow(omega_ * g.radius_m, 2);
   power_ref_ = force_ref_ * omega_ * g.radius_m;
   lift_slope_ = g.lift_slope_3d_per_rad();
+  trig_ = TrigTable(n);
   end_plate_power_ = case_.model.end_plates ? rotor::end_plate_power_w(g, case_.air, omega_) : 0.0;
 
   const PitchSchedule schedule(EccentricLinkage(g), case_.eccentricity_m, case_.eccentric_rotation_rad);
@@ -313,9 +327,9 @@ std::vector<T> RotorModel::vibration_vector(const HubRevolution<T>& hub) const {
   z.reserve(4 * case_.model.vibration_harmonic_count);
   for (int k = 1; k <= case_.model.vibration_harmonic_count; ++k) {
     T s, c;
-    fourier_component<T>(hub.fx, k * nb, &s, &c);
+    fourier_component<T>(hub.fx, k * nb, &s, &c, trig_);
     z.push_back(s / force_ref_), z.push_back(c / force_ref_);
-    fourier_component<T>(hub.fy, k * nb, &s, &c);
+    fourier_component<T>(hub.fy, k * nb, &s, &c, trig_);
     z.push_back(s / force_ref_), z.push_back(c / force_ref_);
   }
   return z;
@@ -460,8 +474,7 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
   r.eccentric_rotation_rad = case_.eccentric_rotation_rad;
   const PitchSchedule schedule(EccentricLinkage(g), case_.eccentricity_m, case_.eccentric_rotation_rad,
                                std::vector<HarmonicInput>(harmonics.begin(), harmonics.end()));
-  r.peak = schedule.peak();
-  r.trough = schedule.trough();
+  std::tie(r.peak, r.trough) = schedule.extrema();
 
   const Kinematics<double> kin = kinematics<double>(harmonics);
   HubRevolution<double> hub;
@@ -507,9 +520,9 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
     cty[j] = hub.fy[j] / force_ref_;
     cq[j] = -hub.qz[j] / (force_ref_ * g.radius_m);
   }
-  r.ctx = fourier(ctx, count);
-  r.cty = fourier(cty, count);
-  r.cq = fourier(cq, count);
+  r.ctx = fourier(ctx, count, trig_);
+  r.cty = fourier(cty, count, trig_);
+  r.cq = fourier(cq, count, trig_);
 
   r.vibration.labels = vibration_labels();
   r.vibration.z = vibration_vector(hub);
@@ -526,7 +539,7 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
                                                       TimeHistory*) const;                              \
   template void RotorModel::inflow_update<T>(const T&, const T&, T*, T*) const;                          \
   template std::vector<T> RotorModel::vibration_vector<T>(const HubRevolution<T>&) const;                \
-  template void fourier_component<T>(std::span<const T>, int, T*, T*);
+  template void fourier_component<T>(std::span<const T>, int, T*, T*, const TrigTable&);
 CYCLO_INSTANTIATE_MODEL(double)
 CYCLO_INSTANTIATE_MODEL(Jet<2>)
 CYCLO_INSTANTIATE_MODEL(Jet<4>)

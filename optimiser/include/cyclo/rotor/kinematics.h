@@ -15,6 +15,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cyclo/rotor/rotor.h"
@@ -125,9 +126,10 @@ class PitchSchedule {
   /// Peak and trough of the total schedule, located to 1e-12 rad by Newton on dtheta/dpsi.
   Extremum peak() const;
   Extremum trough() const;
+  /// Peak and trough from one scan (cheaper than asking for each).
+  std::pair<Extremum, Extremum> extrema() const;
 
  private:
-  Extremum extremum(int sign) const;
   EccentricLinkage linkage_;
   double e_, delta_;
   Vec2 E_;

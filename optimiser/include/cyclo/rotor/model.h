@@ -48,12 +48,20 @@ struct Harmonic {
   double phase_rad = 0.0;  ///< atan2(b_n, a_n), in (-pi, pi]
 };
 
+
+/// sin and cos of 2 pi k / N for k = 0..N-1: the only angles a DFT over N samples needs.
+struct TrigTable {
+  explicit TrigTable(std::size_t n);
+  std::vector<double> sin, cos;
+};
+
 /// Harmonics n = 1..count of samples taken at psi_j = 2 pi j / N.
 std::vector<Harmonic> fourier(std::span<const double> samples, int count);
+std::vector<Harmonic> fourier(std::span<const double> samples, int count, const TrigTable& table);
 
 /// Sine and cosine components of harmonic n, generic in the scalar (for exact derivatives).
 template <typename T>
-void fourier_component(std::span<const T> samples, int n, T* sine, T* cosine);
+void fourier_component(std::span<const T> samples, int n, T* sine, T* cosine, const TrigTable& table);
 
 struct MeanLoads {
   double ct = 0, ctx = 0, cty = 0, cp = 0, cq = 0;
@@ -177,6 +185,7 @@ class RotorModel {
   PerformanceCase case_;
   double omega_ = 0, rho_ = 0, dt_ = 0, force_ref_ = 0, power_ref_ = 0, end_plate_power_ = 0;
   double lift_slope_ = 0;
+  TrigTable trig_{1};
   std::vector<BladeGrid> grids_;  ///< one per blade; grids_[0] is blade 1
 };
 
