@@ -1,7 +1,10 @@
 add_library(cyclo_api
+  src/cam.cc
   src/performance.cc
   src/reader.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)
 target_include_directories(cyclo_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cyclo_api PUBLIC cyclo::optimiser nlohmann_json::nlohmann_json)
+# The cam operation's header exposes camgen's option and check structs.
+target_link_libraries(cyclo_api PUBLIC cyclo::camgen)

@@ -1,0 +1,52 @@
+// The cam operation's documents: a performance request plus "cam" -> camgen options; the generated
+// cam -> a manifest and the file artifacts. The CLI (`cyclo cam`) and the HTTP service share these.
+//
+//   {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
+//    "hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}],
+//    "cam": {"bearing_od_mm": 10, "clearance_mm": 0.3, "bolts": {"count": 6}, "draft": false}}
+//
+// Every "cam" member is optional (defaults in camgen/cam.h and the contract, api/openapi.yaml
+// CamRequest). A cam that fails a manufacturability check is not cut: run_cam throws CamCheckFailed
+// with the whole check report, unless the request says "draft": true, in which case the artifacts
+// are produced and the manifest says which checks failed.
+#pragma once
+
+#include <string>
+
+#include "cyclo/api/performance.h"
+#include "cyclo/camgen/cam.h"
+
+namespace cyclo::api {
+
+struct CamRequest {
+  PerformanceRequest performance;
+  camgen::CamOptions cam;
+  bool draft = false;
+};
+
+/// Reads the whole document (the performance members plus "cam"); every bad field is a FieldError.
+CamRequest decode_cam_request(const json& body, const Limits& limits = {});
+
+/// A cam that fails its checks: code "infeasible", pointer "/cam"; report holds
+/// {"passed": false, "failed": [names], "checks": [CamCheck...]} for a 422 response body.
+class CamCheckFailed : public FieldError {
+ public:
+  CamCheckFailed(std::string got, std::string detail, json report);
+  const json report;
+};
+
+struct CamArtifacts {
+  json manifest;
+  std::string stl;            ///< binary STL, mm
+  std::string dxf;            ///< DXF R2000, mm
+  std::string svg;            ///< plan preview
+  std::string departure_svg;  ///< radial departure from the baseline circle against azimuth
+};
+
+/// The check list as documents (CamCheck in the contract).
+json encode_cam_checks(const std::vector<camgen::Check>& checks);
+
+/// Decode, generate, check, evaluate the schedule with the rotor model, write the files.
+CamArtifacts run_cam(const json& body, const Limits& limits = {});
+
+}  // namespace cyclo::api

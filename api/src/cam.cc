@@ -1,0 +1,247 @@
+#include "cyclo/api/cam.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "cyclo/camgen/export.h"
+
+namespace cyclo::api {
+namespace {
+
+using rotor::kDegPerRad;
+
+std::string num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+std::string fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json optional_number(const std::optional<double>& v) { return v ? finite_or_null(*v) : json(nullptr); }
+
+void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft) {
+  o.bearing_od_mm = cam.number("bearing_od_mm", o.bearing_od_mm, {.min = 0, .max = 100, .min_exclusive = true});
+  o.clearance_mm = cam.number("clearance_mm", o.clearance_mm, {.min = 0, .max = 5});
+  o.groove_depth_mm = cam.number("groove_depth_mm", o.groove_depth_mm, {.min = 0, .max = 200, .min_exclusive = true});
+  o.plate_thickness_mm = cam.number("plate_thickness_mm", o.plate_thickness_mm, {.min = 0, .max = 200, .min_exclusive = true});
+  if (auto v = cam.optional_number("outer_diameter_mm", {.min = 0, .max = 5000, .min_exclusive = true})) o.outer_diameter_mm = *v;
+  if (auto v = cam.optional_number("bore_diameter_mm", {.min = 0, .max = 5000, .min_exclusive = true})) o.bore_diameter_mm = *v;
+  if (auto b = cam.optional_object("bolts")) {
+    o.bolts.count = b->integer("count", o.bolts.count, {.min = 0, .max = 64});
+    o.bolts.diameter_mm = b->number("diameter_mm", o.bolts.diameter_mm, {.min = 0, .max = 100, .min_exclusive = true});
+    if (auto v = b->optional_number("pitch_circle_mm", {.min = 0, .max = 5000, .min_exclusive = true})) {
+      o.bolts.pitch_circle_mm = *v;
+    }
+    b->finish();
+  }
+  o.min_wall_mm = cam.number("min_wall_mm", o.min_wall_mm, {.min = 0, .max = 100, .min_exclusive = true});
+  o.chord_tolerance_mm = cam.number("chord_tolerance_mm", o.chord_tolerance_mm, {.min = 1e-4, .max = 1});
+  o.pressure_angle_limit_deg =
+      cam.number("pressure_angle_limit_deg", o.pressure_angle_limit_deg, {.min = 0, .max = 90, .min_exclusive = true, .max_exclusive = true});
+  o.pressure_angle_warning_deg = std::min(o.pressure_angle_warning_deg, o.pressure_angle_limit_deg);
+  *draft = cam.boolean("draft", false);
+  cam.finish();
+  if (!(o.groove_depth_mm < o.plate_thickness_mm)) {
+    throw FieldError(code::kOutOfRange, cam.pointer_of("groove_depth_mm"),
+                     "a groove shallower than the plate thickness " + num(o.plate_thickness_mm) + " mm",
+                     num(o.groove_depth_mm));
+  }
+  if (o.outer_diameter_mm && o.bore_diameter_mm && !(*o.bore_diameter_mm < *o.outer_diameter_mm)) {
+    throw FieldError(code::kConflict, cam.pointer_of("bore_diameter_mm"),
+                     "a bore smaller than the outer diameter " + num(*o.outer_diameter_mm) + " mm",
+                     num(*o.bore_diameter_mm));
+  }
+  std::string why;
+  if (!o.IsValid(&why)) throw FieldError(code::kInvalidValue, cam.pointer(), "valid cam options", "", why);
+}
+
+json encode_options(const camgen::CamOptions& o, bool draft) {
+  return {{"bearing_od_mm", o.bearing_od_mm},
+          {"clearance_mm", o.clearance_mm},
+          {"groove_depth_mm", o.groove_depth_mm},
+          {"plate_thickness_mm", o.plate_thickness_mm},
+          {"outer_diameter_mm", optional_number(o.outer_diameter_mm)},
+          {"bore_diameter_mm", optional_number(o.bore_diameter_mm)},
+          {"bolts", {{"count", o.bolts.count}, {"diameter_mm", o.bolts.diameter_mm},
+                     {"pitch_circle_mm", optional_number(o.bolts.pitch_circle_mm)}}},
+          {"min_wall_mm", o.min_wall_mm},
+          {"chord_tolerance_mm", o.chord_tolerance_mm},
+          {"pressure_angle_limit_deg", o.pressure_angle_limit_deg},
+          {"pressure_angle_warning_deg", o.pressure_angle_warning_deg},
+          {"notch_width_mm", o.notch_width_mm},
+          {"notch_depth_mm", o.notch_depth_mm},
+          {"draft", draft}};
+}
+
+json encode_geometry(const camgen::CamResult& r) {
+  const auto& g = r.geometry;
+  double dmax = 0.0;
+  for (double d : g.departure_mm) dmax = std::max(dmax, std::abs(d));
+  const auto& m = r.mesh_report;
+  return {{"outer_diameter_mm", g.outer_diameter_mm},
+          {"bore_diameter_mm", g.bore_diameter_mm},
+          {"groove_width_mm", 2.0 * g.groove_half_width_mm},
+          {"groove_depth_mm", g.groove_depth_mm},
+          {"plate_thickness_mm", g.plate_thickness_mm},
+          {"bolts", {{"count", g.bolt_count}, {"diameter_mm", g.bolt_diameter_mm},
+                     {"pitch_circle_mm", g.bolt_pitch_circle_mm}}},
+          {"notch", {{"width_mm", g.notch_width_mm}, {"depth_mm", g.notch_depth_mm}, {"azimuth_deg", 0.0}}},
+          {"baseline_circle", {{"centre_x_mm", g.eccentric_mm.x}, {"centre_y_mm", g.eccentric_mm.y},
+                               {"radius_mm", g.link_length_mm}}},
+          {"centreline_length_mm", g.centreline_length_mm},
+          {"centreline_points", g.centreline.points.size()},
+          {"max_departure_mm", dmax},
+          {"chord_tolerance_mm", g.chord_tolerance_mm},
+          {"frame", "XY of MODEL.md 1 seen from +Z; grooved face at z = plate thickness, rotor on its +Z side; "
+                    "index notch on +X (psi = 0)"},
+          {"mesh", {{"triangles", m.triangle_count}, {"vertices", m.vertex_count}, {"two_manifold", m.two_manifold},
+                    {"closed", m.closed}, {"outward_oriented", m.outward_oriented},
+                    {"self_intersecting", m.self_intersecting}, {"volume_mm3", m.volume_mm3},
+                    {"analytic_volume_mm3", m.analytic_volume_mm3}, {"message", m.message}}}};
+}
+
+std::vector<std::string> text_lines(const CamRequest& req, const camgen::CamResult& r) {
+  const auto& c = req.performance.rotor_case;
+  const auto& f = r.figures;
+  std::vector<std::string> t;
+  t.push_back("cyclo face cam (mm; seen from +Z, rotor side; notch = psi 0)");
+  t.push_back(fmt("rotor R = %.2f mm, pin offset t = %.2f mm, link L = %.3f mm, %.0f blades", c.rotor.radius_m * 1e3,
+                  c.rotor.pin_offset_m() * 1e3, c.rotor.link_length_m() * 1e3, double(c.rotor.blade_count)));
+  t.push_back(fmt("eccentricity %.4f mm, rotation %.3f deg, nominal amplitude %.3f deg", c.eccentricity_m * 1e3,
+                  c.eccentric_rotation_rad * kDegPerRad, req.performance.nominal_amplitude_deg));
+  for (const auto& h : c.harmonics) {
+    const auto p = rotor::harmonic_to_polar(h);
+    t.push_back(fmt("HHC %.0f/rev: amplitude %.4f deg, phase %.3f deg", double(h.harmonic), p.amplitude_rad * kDegPerRad,
+                    p.phase_rad * kDegPerRad) +
+                fmt(" (sine %.4f, cosine %.4f deg)", h.sine_rad * kDegPerRad, h.cosine_rad * kDegPerRad));
+  }
+  if (c.harmonics.empty()) t.push_back("no HHC input (baseline four-bar circle)");
+  t.push_back(fmt("pitch peak %+.3f deg at psi %.2f, trough %+.3f deg at psi %.2f", f.peak_deg, f.peak_azimuth_deg,
+                  f.trough_deg, f.trough_azimuth_deg));
+  t.push_back(fmt("bearing OD %.2f, clearance %.2f, groove width %.2f, depth %.2f", req.cam.bearing_od_mm,
+                  req.cam.clearance_mm, 2 * r.geometry.groove_half_width_mm, r.geometry.groove_depth_mm));
+  t.push_back(fmt("plate OD %.1f, bore %.1f, thickness %.1f, max pressure angle %.2f deg", r.geometry.outer_diameter_mm,
+                  r.geometry.bore_diameter_mm, r.geometry.plate_thickness_mm, f.max_pressure_angle_deg));
+  if (req.draft && !r.passed()) t.push_back("DRAFT: fails manufacturability checks");
+  return t;
+}
+
+std::string caption(const CamRequest& req, const camgen::CamResult& r) {
+  const auto& c = req.performance.rotor_case;
+  std::string s = fmt("e = %.3f mm (peak %+.2f deg)", c.eccentricity_m * 1e3, r.figures.peak_deg);
+  for (const auto& h : c.harmonics) {
+    const auto p = rotor::harmonic_to_polar(h);
+    s += fmt(", %.0f/rev %.2f deg @ %.1f deg", double(h.harmonic), p.amplitude_rad * kDegPerRad, p.phase_rad * kDegPerRad);
+  }
+  if (c.harmonics.empty()) s += ", no HHC";
+  return s;
+}
+
+}  // namespace
+
+CamCheckFailed::CamCheckFailed(std::string got, std::string detail, json r)
+    : FieldError(code::kInfeasible, "/cam", "a cam that passes every manufacturability check (or \"draft\": true)",
+                 std::move(got), std::move(detail)),
+      report(std::move(r)) {}
+
+CamRequest decode_cam_request(const json& body, const Limits& limits) {
+  Reader root(body);
+  CamRequest req;
+  req.performance = decode_case(root, limits);
+  decode_cam(root.object("cam"), req.cam, &req.draft);
+  root.finish();
+  return req;
+}
+
+json encode_cam_checks(const std::vector<camgen::Check>& checks) {
+  json a = json::array();
+  for (const auto& c : checks) {
+    a.push_back({{"name", c.name},
+                 {"value", finite_or_null(c.value)},
+                 {"limit", optional_number(c.limit)},
+                 {"margin", c.limit ? finite_or_null(c.margin) : json(nullptr)},
+                 {"unit", c.unit},
+                 {"passed", c.passed},
+                 {"severity", camgen::to_string(c.severity)},
+                 {"where", c.where},
+                 {"azimuth_deg", optional_number(c.azimuth_deg)},
+                 {"advice", c.advice}});
+  }
+  return a;
+}
+
+CamArtifacts run_cam(const json& body, const Limits& limits) {
+  const CamRequest req = decode_cam_request(body, limits);
+  const auto& c = req.performance.rotor_case;
+  const rotor::EccentricLinkage linkage(c.rotor);
+  const rotor::PitchSchedule schedule(linkage, c.eccentricity_m, c.eccentric_rotation_rad, c.harmonics);
+  const camgen::CamResult cam = camgen::generate_cam(schedule, req.cam, c.rpm);
+
+  json failed = json::array();
+  std::string failed_text;
+  for (const camgen::Check* f : cam.failures()) {
+    failed.push_back(f->name);
+    failed_text += (failed_text.empty() ? "" : ", ") + f->name;
+  }
+  const json checks = encode_cam_checks(cam.checks);
+  if (!cam.passed() && !req.draft) {
+    std::string detail = "the cam fails " + failed_text + ":";
+    for (const camgen::Check* f : cam.failures()) detail += " " + f->name + " " + num(f->value) + " " + f->unit +
+                                                             " (limit " + num(f->limit.value_or(0)) + "): " + f->advice + ";";
+    detail += " set \"cam\": {\"draft\": true} to cut it anyway";
+    throw CamCheckFailed("failed checks: " + failed_text, detail,
+                         {{"passed", false}, {"failed", failed}, {"checks", checks}});
+  }
+
+  const rotor::RotorModel model(c);
+  const rotor::PerformanceResult perf = model.evaluate();
+
+  CamArtifacts out;
+  json& m = out.manifest;
+  m["format"] = "cyclo-cam/1";
+  m["units"] = {{"length", "mm"}, {"angle", "deg"}, {"rate", "deg/s"}};
+  m["passed"] = cam.passed();
+  m["draft"] = req.draft;
+  m["failed"] = failed;
+  m["inputs"] = {{"request", body},
+                 {"resolved", {{"rotor", {{"radius_m", c.rotor.radius_m},
+                                          {"pin_offset_m", c.rotor.pin_offset_m()},
+                                          {"link_length_m", c.rotor.link_length_m()},
+                                          {"blade_count", c.rotor.blade_count}}},
+                               {"rpm", c.rpm},
+                               {"cam", encode_options(req.cam, req.draft)}}}};
+  m["pitch"] = encode_pitch(perf, c, req.performance.nominal_amplitude_deg, c.harmonics);
+  const auto& f = cam.figures;
+  m["kinematics"] = {{"max_pitch_rate_deg_per_deg", f.max_rate_deg_per_deg},
+                     {"max_pitch_rate_azimuth_deg", f.max_rate_azimuth_deg},
+                     {"max_pitch_rate_deg_s", f.max_rate_deg_s},
+                     {"max_pressure_angle_deg", f.max_pressure_angle_deg},
+                     {"max_pressure_angle_azimuth_deg", f.max_pressure_angle_azimuth_deg},
+                     {"pin_load_factor", f.pin_load_factor},
+                     {"min_radius_of_curvature_mm", f.min_radius_of_curvature_mm},
+                     {"min_radius_of_curvature_azimuth_deg", f.min_radius_azimuth_deg}};
+  m["checks"] = checks;
+  m["geometry"] = encode_geometry(cam);
+  m["performance"] = {{"mean", encode_mean(perf)},
+                      {"vibration", encode_vibration(perf.vibration)},
+                      {"converged", perf.inflow.converged},
+                      {"inflow_iterations", perf.inflow.iterations}};
+  m["files"] = {{"stl", "cam.stl"}, {"dxf", "cam.dxf"}, {"svg", "preview.svg"}, {"departure_svg", "departure.svg"},
+                {"manifest", "manifest.json"}};
+
+  const std::string cap = caption(req, cam);
+  out.stl = camgen::stl_binary(cam.mesh, "cyclo cam, mm: " + cap);
+  out.dxf = camgen::dxf_r2000(cam.geometry, text_lines(req, cam));
+  out.svg = camgen::preview_svg(cam.geometry, cap);
+  out.departure_svg = camgen::departure_svg(cam.geometry, "Groove departure from the baseline circle: " + cap);
+  return out;
+}
+
+}  // namespace cyclo::api
