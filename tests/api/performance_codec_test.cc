@@ -14,6 +14,8 @@ struct BadRequest {
   const char* pointer;
 };
 
+void PrintTo(const BadRequest& b, std::ostream* os) { *os << b.name << ": " << b.body; }
+
 class InvalidPerformanceRequest : public ::testing::TestWithParam<BadRequest> {};
 
 TEST_P(InvalidPerformanceRequest, IsRejectedNamingTheField) {
