@@ -1,0 +1,6 @@
+cyclo_test(camgen_tests
+  SOURCES centreline_test.cc cam_test.cc export_test.cc
+  LIBS cyclo::camgen nlohmann_json::nlohmann_json)
+cyclo_test(cam_api_tests
+  SOURCES cam_api_test.cc
+  LIBS cyclo::api)

@@ -1,0 +1,153 @@
+// The cam operation's documents: invalid fields give their JSON pointer, a failed check is a 422-style
+// CamCheckFailed carrying the report, a draft is cut anyway, and `cyclo cam` writes its files.
+#include "cyclo/api/cam.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "test_util.h"
+
+namespace cyclo::api {
+namespace {
+
+using camgen::testing::env;
+using camgen::testing::run;
+using camgen::testing::TempDir;
+
+struct BadCase {
+  const char* body;
+  const char* code;
+  const char* pointer;
+};
+
+TEST(CamApi, InvalidFieldsNameTheirPointer) {
+  const BadCase cases[] = {
+      {R"({"cam": {"bearing_od_mm": -1}})", code::kOutOfRange, "/cam/bearing_od_mm"},
+      {R"({"cam": {"bearing_od_mm": "10"}})", code::kWrongType, "/cam/bearing_od_mm"},
+      {R"({"cam": {"clearance_mm": 9}})", code::kOutOfRange, "/cam/clearance_mm"},
+      {R"({"cam": {"groove_depth_mm": 12}})", code::kOutOfRange, "/cam/groove_depth_mm"},
+      {R"({"cam": {"plate_thickness_mm": 0}})", code::kOutOfRange, "/cam/plate_thickness_mm"},
+      {R"({"cam": {"outer_diameter_mm": 100, "bore_diameter_mm": 120}})", code::kConflict, "/cam/bore_diameter_mm"},
+      {R"({"cam": {"bolts": {"count": 2.5}}})", code::kWrongType, "/cam/bolts/count"},
+      {R"({"cam": {"bolts": {"diameter_mm": 0}}})", code::kOutOfRange, "/cam/bolts/diameter_mm"},
+      {R"({"cam": {"bolts": {"pitch": 200}}})", code::kUnknownField, "/cam/bolts/pitch"},
+      {R"({"cam": {"min_wall_mm": 0}})", code::kOutOfRange, "/cam/min_wall_mm"},
+      {R"({"cam": {"chord_tolerance_mm": 0}})", code::kOutOfRange, "/cam/chord_tolerance_mm"},
+      {R"({"cam": {"pressure_angle_limit_deg": 90}})", code::kOutOfRange, "/cam/pressure_angle_limit_deg"},
+      {R"({"cam": {"draft": "yes"}})", code::kWrongType, "/cam/draft"},
+      {R"({"cam": {"colour": "red"}})", code::kUnknownField, "/cam/colour"},
+      {R"({"cam": 3})", code::kWrongType, "/cam"},
+      {R"({"cams": {}})", code::kUnknownField, "/cams"},
+      {R"({"operating_point": {"rpm": -5}})", code::kOutOfRange, "/operating_point/rpm"},
+  };
+  for (const auto& c : cases) {
+    try {
+      decode_cam_request(parse_json(c.body));
+      ADD_FAILURE() << "accepted " << c.body;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.code, c.code) << c.body << ": " << e.what();
+      EXPECT_EQ(e.pointer, c.pointer) << c.body << ": " << e.what();
+      EXPECT_FALSE(e.expected.empty());
+    }
+  }
+}
+
+TEST(CamApi, DefaultsDecode) {
+  const CamRequest r = decode_cam_request(parse_json("{}"));
+  EXPECT_EQ(r.cam.bearing_od_mm, 10.0);
+  EXPECT_EQ(r.cam.clearance_mm, 0.3);
+  EXPECT_EQ(r.cam.groove_depth_mm, 5.0);
+  EXPECT_EQ(r.cam.plate_thickness_mm, 10.0);
+  EXPECT_EQ(r.cam.min_wall_mm, 1.5);
+  EXPECT_EQ(r.cam.chord_tolerance_mm, 0.01);
+  EXPECT_EQ(r.cam.pressure_angle_limit_deg, 65.0);
+  EXPECT_EQ(r.cam.bolts.count, 6);
+  EXPECT_FALSE(r.draft);
+}
+
+TEST(CamApi, HhcCamManifest) {
+  const auto a = run_cam(parse_json(R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
+      "hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]})"));
+  const json& m = a.manifest;
+  EXPECT_TRUE(m["passed"].get<bool>());
+  EXPECT_EQ(m["inputs"]["request"]["hhc"][0]["harmonic"], 3);
+  EXPECT_EQ(m["inputs"]["resolved"]["cam"]["bearing_od_mm"], 10.0);
+  EXPECT_GT(m["performance"]["mean"]["thrust_n"].get<double>(), 0.0);
+  EXPECT_EQ(m["performance"]["vibration"]["z"].size(), 16u);
+  EXPECT_TRUE(m["geometry"]["mesh"]["closed"].get<bool>());
+  EXPECT_GT(m["geometry"]["max_departure_mm"].get<double>(), 0.0);
+  EXPECT_LT(m["geometry"]["max_departure_mm"].get<double>(), 1.0);
+  bool saw_pa = false;
+  for (const auto& c : m["checks"]) {
+    for (const char* k : {"name", "value", "limit", "margin", "unit", "passed", "severity", "where", "azimuth_deg", "advice"}) {
+      EXPECT_TRUE(c.contains(k)) << k;
+    }
+    if (c["name"] == "pressure_angle") saw_pa = true;
+  }
+  EXPECT_TRUE(saw_pa);
+  EXPECT_FALSE(a.stl.empty());
+  EXPECT_NE(a.dxf.find("AC1015"), std::string::npos);
+  EXPECT_NE(a.svg.find("<svg"), std::string::npos);
+  EXPECT_NE(a.departure_svg.find("<svg"), std::string::npos);
+}
+
+constexpr const char* kUndercut =
+    R"({"hhc": [{"harmonic": 16, "amplitude_deg": 10}], "cam": {"bearing_od_mm": 30}})";
+
+TEST(CamApi, FailedCheckThrowsWithTheReport) {
+  try {
+    run_cam(parse_json(kUndercut));
+    FAIL() << "an undercutting cam was cut";
+  } catch (const CamCheckFailed& e) {
+    EXPECT_EQ(e.code, code::kInfeasible);
+    EXPECT_EQ(e.pointer, "/cam");
+    EXPECT_FALSE(e.report["passed"].get<bool>());
+    const auto& failed = e.report["failed"];
+    EXPECT_NE(std::find(failed.begin(), failed.end(), "radius_of_curvature"), failed.end()) << failed.dump();
+    EXPECT_NE(std::string(e.what()).find("radius_of_curvature"), std::string::npos);
+    EXPECT_GT(e.report["checks"].size(), 5u);
+  }
+}
+
+TEST(CamApi, DraftIsCutAnyway) {
+  json body = parse_json(kUndercut);
+  body["cam"]["draft"] = true;
+  const auto a = run_cam(body);
+  EXPECT_FALSE(a.manifest["passed"].get<bool>());
+  EXPECT_TRUE(a.manifest["draft"].get<bool>());
+  EXPECT_FALSE(a.dxf.empty());
+}
+
+TEST(CamApi, CliWritesEveryFile) {
+  const std::string bin = env("CYCLO_BIN");
+  ASSERT_FALSE(bin.empty()) << "CYCLO_BIN not set";
+  TempDir dir;
+  const auto req = dir.write("req.json", R"({"hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]})");
+  const auto out = dir.path() / "out";
+  const auto r = run(bin + "/cyclo cam " + req.string() + " --out " + out.string() + " --compact");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const json printed = parse_json(r.out);
+  EXPECT_TRUE(printed["passed"].get<bool>());
+  for (const char* f : {"cam.stl", "cam.dxf", "preview.svg", "departure.svg", "manifest.json"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(out / f)) << f;
+    EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
+  }
+  std::ifstream mf(out / "manifest.json");
+  const json written = json::parse(mf);
+  EXPECT_EQ(written["checks"], printed["checks"]);
+
+  const auto bad = dir.write("bad.json", kUndercut);
+  const auto rb = run(bin + "/cyclo cam " + bad.string() + " --out " + (dir.path() / "bad").string() + " --quiet 2>&1");
+  EXPECT_EQ(rb.status, 2) << rb.out;
+  EXPECT_NE(rb.out.find("\"infeasible\""), std::string::npos) << rb.out;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.path() / "bad" / "checks.json"));
+
+  const auto help = run(bin + "/cyclo cam --help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("--out DIR"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cyclo::api
