@@ -8,3 +8,5 @@ function(cyclo_benchmark name)
 endfunction()
 
 cyclo_benchmark(cyclo-bench bench_model.cc)
+cyclo_benchmark(cyclo-bench-cam bench_cam.cc)
+target_link_libraries(cyclo-bench-cam PRIVATE cyclo::camgen)
