@@ -324,4 +324,163 @@ components:
                 speed_m_s: {type: array, items: {type: number}}
                 fx_n: {type: array, items: {type: number}}
                 fy_n: {type: array, items: {type: number}}
+    CamOptions:
+      type: object
+      additionalProperties: false
+      description: |
+        The face cam (MODEL.md 9); every member optional. Defaults follow SLS PA12 practice with a 623
+        miniature bearing (3 x 10 x 4 mm) on each pitch pin. The plate's outer and bore diameters follow from
+        the groove plus the minimum wall unless given; the bolt pitch circle defaults to just outside the
+        groove (a land of max(min_wall_mm, diameter_mm / 2) each side of the holes).
+      properties:
+        bearing_od_mm: {type: number, exclusiveMinimum: 0, maximum: 100, default: 10}
+        clearance_mm: {type: number, minimum: 0, maximum: 5, default: 0.3, description: Running clearance per side.}
+        groove_depth_mm: {type: number, exclusiveMinimum: 0, maximum: 200, default: 5, description: Less than plate_thickness_mm.}
+        plate_thickness_mm: {type: number, exclusiveMinimum: 0, maximum: 200, default: 10}
+        outer_diameter_mm: {type: number, exclusiveMinimum: 0, maximum: 5000}
+        bore_diameter_mm: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Less than outer_diameter_mm.}
+        bolts:
+          type: object
+          additionalProperties: false
+          properties:
+            count: {type: integer, minimum: 0, maximum: 64, default: 6}
+            diameter_mm: {type: number, exclusiveMinimum: 0, maximum: 100, default: 3.4, description: M3 clearance.}
+            pitch_circle_mm: {type: number, exclusiveMinimum: 0, maximum: 5000, description: Diameter; holes sit half a pitch off the notch.}
+        min_wall_mm: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.5}
+        chord_tolerance_mm: {type: number, minimum: 0.0001, maximum: 1, default: 0.01, description: Largest chord-to-curve distance of every exported polyline.}
+        pressure_angle_limit_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 65, description: A warning is given above 45 deg.}
+        draft: {type: boolean, default: false, description: Cut the cam even when a check fails (the manifest lists the failures).}
+    CamRequest:
+      description: |
+        A performance request plus "cam". When the build includes the optimisation operation, a request may
+        instead carry "optimisation" (the OptimisationRequest member): the optimum is computed and its
+        inputs are cut. A failing check gives 422 with code infeasible, pointer /cam, and the check report.
+      type: object
+      additionalProperties: false
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc:
+          type: array
+          maxItems: 16
+          items: {$ref: '#/components/schemas/HarmonicInput'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+        optimisation: {type: object, description: As in the optimisation request.}
+        cam: {$ref: '#/components/schemas/CamOptions'}
+    CamCheck:
+      type: object
+      description: |
+        One manufacturability check. margin > 0 is the safe side (value - limit for a minimum, limit - value
+        for a maximum). severity: ok, info (a figure without a limit), warning (passes), error (fails the cut).
+        Names: centreline_closed, centreline_simple, radius_of_curvature (vs the groove half-width: no
+        undercut), groove_walls_simple, wall_outer_edge, wall_bore, wall_bolt_holes, wall_notch,
+        floor_thickness, pressure_angle (groove normal vs the pin's free direction, normal to the
+        pivot-to-pin arm), pin_load_factor (1 / cos of it), peak_pitch, pitch_rate (deg per deg of azimuth),
+        pitch_rate_at_rpm (deg/s), solid_valid (closed, 2-manifold, outward, no self-intersection).
+      required: [name, value, limit, margin, unit, passed, severity, where, azimuth_deg, advice]
+      properties:
+        name: {type: string}
+        value: {type: [number, 'null']}
+        limit: {type: [number, 'null']}
+        margin: {type: [number, 'null']}
+        unit: {type: string}
+        passed: {type: boolean}
+        severity: {type: string, enum: [ok, info, warning, error]}
+        where: {type: string}
+        azimuth_deg: {type: [number, 'null'], description: Rotor azimuth psi of the governing value, when it belongs to the groove.}
+        advice: {type: string, description: What to change; empty when nothing needs changing.}
+    CamCheckReport:
+      type: object
+      description: The report a failed cut carries (in the 422 problem document as "report").
+      required: [passed, failed, checks]
+      properties:
+        passed: {type: boolean}
+        failed: {type: array, items: {type: string}}
+        checks: {type: array, items: {$ref: '#/components/schemas/CamCheck'}}
+    CamManifest:
+      type: object
+      description: |
+        Written as manifest.json beside cam.stl (binary, mm), cam.dxf (R2000, $INSUNITS = 4; closed polylines
+        on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE; parameters on TEXT),
+        preview.svg and departure.svg. Frame: MODEL.md 1's XY seen from +Z, grooved face at
+        z = plate_thickness_mm with the rotor on its +Z side, index notch on +X (psi = 0).
+      required: [format, units, passed, draft, failed, inputs, pitch, kinematics, checks, geometry, performance, files]
+      properties:
+        format: {type: string, const: cyclo-cam/1}
+        units: {type: object}
+        passed: {type: boolean}
+        draft: {type: boolean}
+        failed: {type: array, items: {type: string}}
+        inputs:
+          type: object
+          properties:
+            request: {type: object, description: The request as given.}
+            resolved:
+              type: object
+              properties:
+                rotor: {type: object}
+                rpm: {type: number}
+                cam: {type: object, description: CamOptions with every default filled in.}
+        optimisation:
+          type: object
+          description: Present when the request carried "optimisation"; method, status, message, inputs, reduction.
+        pitch: {$ref: '#/components/schemas/Pitch'}
+        kinematics:
+          type: object
+          properties:
+            max_pitch_rate_deg_per_deg: {type: number}
+            max_pitch_rate_azimuth_deg: {type: number}
+            max_pitch_rate_deg_s: {type: number}
+            max_pressure_angle_deg: {type: number}
+            max_pressure_angle_azimuth_deg: {type: number}
+            pin_load_factor: {type: number}
+            min_radius_of_curvature_mm: {type: number}
+            min_radius_of_curvature_azimuth_deg: {type: number}
+        checks: {type: array, items: {$ref: '#/components/schemas/CamCheck'}}
+        geometry:
+          type: object
+          properties:
+            outer_diameter_mm: {type: number}
+            bore_diameter_mm: {type: number}
+            groove_width_mm: {type: number}
+            groove_depth_mm: {type: number}
+            plate_thickness_mm: {type: number}
+            bolts: {type: object, properties: {count: {type: integer}, diameter_mm: {type: number}, pitch_circle_mm: {type: number}}}
+            notch: {type: object, properties: {width_mm: {type: number}, depth_mm: {type: number}, azimuth_deg: {type: number}}}
+            baseline_circle: {type: object, description: The four-bar circle, radius L about the eccentric point E.,
+                              properties: {centre_x_mm: {type: number}, centre_y_mm: {type: number}, radius_mm: {type: number}}}
+            centreline_length_mm: {type: number}
+            centreline_points: {type: integer}
+            max_departure_mm: {type: number, description: Largest radial departure of the centreline from the baseline circle.}
+            chord_tolerance_mm: {type: number}
+            frame: {type: string}
+            mesh:
+              type: object
+              properties:
+                triangles: {type: integer}
+                vertices: {type: integer}
+                two_manifold: {type: boolean}
+                closed: {type: boolean}
+                outward_oriented: {type: boolean}
+                self_intersecting: {type: boolean}
+                volume_mm3: {type: number}
+                analytic_volume_mm3: {type: number}
+                message: {type: string}
+        performance:
+          type: object
+          description: The schedule's predicted performance and hub vibration from the rotor model.
+          properties:
+            mean: {$ref: '#/components/schemas/Mean'}
+            vibration: {$ref: '#/components/schemas/Vibration'}
+            converged: {type: boolean}
+            inflow_iterations: {type: integer}
+        files:
+          type: object
+          properties:
+            stl: {type: string}
+            dxf: {type: string}
+            svg: {type: string}
+            departure_svg: {type: string}
+            manifest: {type: string}
 # --- schemas added by later operations go above this line ---

@@ -5,6 +5,15 @@
 
 #include "cyclo/camgen/export.h"
 
+// The optimisation operation is built alongside; when it is part of the build, a cam request may carry
+// an "optimisation" member, and the optimum it finds is what gets cut.
+#if __has_include("cyclo/api/hhc.h")
+#include "cyclo/api/hhc.h"
+#define CYCLO_CAM_CUTS_OPTIMISATIONS 1
+#else
+#define CYCLO_CAM_CUTS_OPTIMISATIONS 0
+#endif
+
 namespace cyclo::api {
 namespace {
 
@@ -178,7 +187,25 @@ json encode_cam_checks(const std::vector<camgen::Check>& checks) {
 }
 
 CamArtifacts run_cam(const json& body, const Limits& limits) {
-  const CamRequest req = decode_cam_request(body, limits);
+  // An optimisation request: run it, then cut its optimised inputs as the request's "hhc".
+  json cut = body;
+  json optimisation;
+  if (body.is_object() && body.contains("optimisation")) {
+#if CYCLO_CAM_CUTS_OPTIMISATIONS
+    json opt_request = body;
+    opt_request.erase("cam");
+    optimisation = run_optimisation(opt_request, limits);
+    json hhc = json::array();
+    for (const auto& in : optimisation.at("inputs")) {
+      hhc.push_back({{"harmonic", in.at("harmonic")}, {"sine_deg", in.at("sine_deg")}, {"cosine_deg", in.at("cosine_deg")}});
+    }
+    cut.erase("optimisation");
+    cut["hhc"] = hhc;
+#else
+    throw FieldError(code::kUnknownField, "/optimisation", "no \"optimisation\" member (not in this build)", "present");
+#endif
+  }
+  const CamRequest req = decode_cam_request(cut, limits);
   const auto& c = req.performance.rotor_case;
   const rotor::EccentricLinkage linkage(c.rotor);
   const rotor::PitchSchedule schedule(linkage, c.eccentricity_m, c.eccentric_rotation_rad, c.harmonics);
@@ -217,6 +244,13 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
                                           {"blade_count", c.rotor.blade_count}}},
                                {"rpm", c.rpm},
                                {"cam", encode_options(req.cam, req.draft)}}}};
+  if (!optimisation.is_null()) {
+    m["optimisation"] = {{"method", optimisation.value("method", json())},
+                         {"status", optimisation.value("status", json())},
+                         {"message", optimisation.value("message", json())},
+                         {"inputs", optimisation.value("inputs", json())},
+                         {"reduction", optimisation.value("reduction", json())}};
+  }
   m["pitch"] = encode_pitch(perf, c, req.performance.nominal_amplitude_deg, c.harmonics);
   const auto& f = cam.figures;
   m["kinematics"] = {{"max_pitch_rate_deg_per_deg", f.max_rate_deg_per_deg},

@@ -151,3 +151,24 @@ TEST(CamApi, CliWritesEveryFile) {
 
 }  // namespace
 }  // namespace cyclo::api
+
+namespace cyclo::api {
+namespace {
+
+#if __has_include("cyclo/api/hhc.h")
+TEST(CamApi, OptimisationRequestCutsItsOptimum) {
+  const auto a = run_cam(parse_json(R"({"optimisation": {"harmonics": [3]}, "cam": {"bolts": {"count": 4}}})"));
+  const json& m = a.manifest;
+  ASSERT_TRUE(m.contains("optimisation"));
+  const json& in = m["optimisation"]["inputs"];
+  ASSERT_EQ(in.size(), 1u);
+  // The cut schedule is the optimum: the manifest's pitch inputs are the optimiser's.
+  EXPECT_EQ(m["pitch"]["hhc"][0]["harmonic"], 3);
+  EXPECT_DOUBLE_EQ(m["pitch"]["hhc"][0]["sine_deg"].get<double>(), in[0]["sine_deg"].get<double>());
+  EXPECT_DOUBLE_EQ(m["pitch"]["hhc"][0]["cosine_deg"].get<double>(), in[0]["cosine_deg"].get<double>());
+  EXPECT_TRUE(m["passed"].get<bool>());
+}
+#endif
+
+}  // namespace
+}  // namespace cyclo::api
