@@ -1,4 +1,10 @@
 add_library(cyclo_optimiser
+  src/hhc/ipopt_solver.cc
+  src/hhc/nlopt_solver.cc
+  src/hhc/optimise.cc
+  src/hhc/response.cc
+  src/hhc/sensitivity.cc
+  src/hhc/sweep.cc
   src/indicial.cc
   src/kinematics.cc
   src/model.cc
@@ -6,3 +12,10 @@ add_library(cyclo_optimiser
 add_library(cyclo::optimiser ALIAS cyclo_optimiser)
 target_include_directories(cyclo_optimiser PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cyclo_optimiser PUBLIC Eigen3::Eigen)
+
+# HHC solvers: Ipopt (pkg-config) and NLopt, both private to the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(NLopt REQUIRED)
+find_package(Threads REQUIRED)
+target_link_libraries(cyclo_optimiser PRIVATE PkgConfig::IPOPT NLopt::nlopt Threads::Threads)

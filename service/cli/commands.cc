@@ -1,10 +1,12 @@
 #include "commands.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
 #include "cyclo/api/cam.h"
+#include "cyclo/api/hhc.h"
 #include "cyclo/api/performance.h"
 
 namespace cyclo::cli {
@@ -54,6 +56,92 @@ and prints the response. Everything is optional; the defaults are the Bath rig a
 The contract is api/openapi.yaml (operation performance). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
        false, [](const api::json& req, const Options&) { return api::run_performance(req); }},
+      {"sensitivity", "HHC sensitivity matrix dz/du of the hub vibration to harmonic pitch inputs",
+       R"(usage: cyclo sensitivity [FILE|-] [--compact]
+
+Reads a sensitivity request (JSON): the performance request (operating_point, hhc, rotor, air,
+model) plus an optional "sensitivity" member, and prints the matrix T = dz/du (MODEL.md 8): one row
+per vibration-vector entry (ctx_s_4, ctx_c_4, cty_s_4, ...), one column per input (1s, 1c, 2s, ...),
+per degree of input, beside the baseline's pitch, mean and vibration objects.
+
+"sensitivity" members, all optional:
+  harmonics         [1, ..., 16]   input harmonics n (two columns each: sine, cosine)
+  perturbation_deg  1.0            difference step (forward and central schemes)
+  scheme            "forward"      "forward" | "central" | "exact" (derivatives through the model)
+
+Example (the thesis figure 8.3 layout, 32 columns, exact):
+
+  echo '{"sensitivity": {"scheme": "exact"}}' | cyclo sensitivity
+
+The contract is api/openapi.yaml (operation sensitivity). Exit status: 0 on success, 2 on bad input
+(the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
+       false, [](const api::json& req, const Options&) { return api::run_sensitivity(req); }},
+      {"optimise", "HHC inputs that minimise hub vibration: single step, Ipopt or NLopt",
+       R"(usage: cyclo optimise [FILE|-] [--compact]
+
+Reads an optimisation request (JSON): the performance request plus an optional "optimisation"
+member, and minimises J = U^T Wz U + u^T Wu u, U = z_ref - z(u), over the sine and cosine inputs of
+the chosen harmonics (MODEL.md 8). Prints the inputs, the baseline and optimised pitch, mean and
+vibration objects, both reductions (1 - J/J_bl and 1 - V/V_bl), thrust/power/power-loading ratios,
+constraint margins, solver status and statistics; a single step also prints its linear prediction.
+
+"optimisation" members, all optional:
+  method               "single_step"  "single_step" | "ipopt" | "nlopt"
+  harmonics            [3]            input harmonics, e.g. [3, 5]
+  max_amplitude_deg    10             A_max, one number or one per harmonic
+  reference_z          zeros          z_ref, one entry per z entry
+  output_weights       1              diagonal of Wz, one number or one per z entry
+  input_weight_per_deg2 0             diagonal of Wu (u in deg), one number or one per input
+  constraints          {}             min_thrust_ratio, min_power_loading_ratio (to the baseline),
+                                      max_abs_pitch_deg (peak |theta_s|)
+  nlopt_algorithm      "LD_SLSQP"     "LN_COBYLA" | "LD_SLSQP" | "LD_MMA" | "GN_ISRES" (method nlopt)
+  start                "zero"         "zero" | "single_step"
+  gradient             "exact"        "exact" | "finite_difference"
+  finite_difference_step_deg 0.01
+  tolerance 1e-8, constraint_tolerance 1e-6, max_iterations 100 (Ipopt),
+  max_evaluations 2000 (NLopt), sensitivity_scheme "exact" and perturbation_deg 1.0 (single step),
+  rank_tolerance 1e-10 (pseudo-inverse), seed (GN_ISRES)
+
+status is one of converged, iteration_limit (the best point found is returned), infeasible, failed.
+Example:
+
+  echo '{"optimisation": {"method": "ipopt", "harmonics": [3],
+                          "constraints": {"min_thrust_ratio": 1.0}}}' | cyclo optimise
+
+The contract is api/openapi.yaml (operation optimisation). Exit status: 0 on success (whatever the
+status), 2 on bad input (error document on standard error), 1 on an internal error.)",
+       false, [](const api::json& req, const Options&) { return api::run_optimisation(req); }},
+      {"sweep", "amplitude x phase grids of single HHC harmonics: J, V and reductions",
+       R"(usage: cyclo sweep [FILE|-] [--compact] [--quiet]
+
+Reads a sweep request (JSON): the performance request plus an optional "sweep" member. For each
+harmonic n, runs the model over amplitudes A and phases phi in [0, 360/n) deg of
+theta_n = A sin(n (psi + phi)), and prints J = z^T z, V = sqrt(J) and both reductions at every grid
+point (rows: amplitudes, columns: phases) and the best point per harmonic (thesis figures 8.5, 8.7).
+Uses two threads; progress goes to standard error unless --quiet.
+
+"sweep" members, all optional:
+  harmonics        [1, ..., 16]
+  amplitudes_deg   {"min": 0, "max": 10, "count": 11}
+  phase_count      24
+
+Example:
+
+  echo '{"sweep": {"harmonics": [3, 5], "amplitudes_deg": {"max": 6, "count": 13}}}' | cyclo sweep
+
+The contract is api/openapi.yaml (operation sweep; the result is the SweepResult schema). Exit
+status: 0 on success, 2 on bad input (error document on standard error), 1 on an internal error.)",
+       false, [](const api::json& req, const Options& opt) {
+         std::function<void(double)> progress;
+         if (!opt.quiet) {
+           progress = [](double f) {
+             std::fprintf(stderr, "\rsweep: %5.1f%%", 100.0 * f);
+             if (f >= 1.0) std::fprintf(stderr, "\n");
+             std::fflush(stderr);
+           };
+         }
+         return api::run_sweep(req, api::Limits{}, progress, nullptr);
+       }},
       {"cam", "cut the pitch schedule into a face cam: STL, DXF, SVG previews and a manifest",
        R"(usage: cyclo cam [FILE|-] --out DIR [--compact] [--quiet]
 

@@ -19,6 +19,14 @@ struct Limits {
   int max_harmonic = 64;
   double max_hhc_amplitude_deg = 30.0;
   double max_rpm = 20000.0;
+  // HHC operations (api/hhc.h).
+  int max_sensitivity_harmonics = 32;     ///< columns = 2 x harmonics
+  int max_optimisation_harmonics = 8;     ///< inputs = 2 x harmonics
+  int max_optimisation_iterations = 1000; ///< Ipopt iterations
+  int max_optimisation_evaluations = 20000;  ///< NLopt objective evaluations
+  int max_sweep_harmonics = 32;
+  long max_sweep_points = 100000;         ///< harmonics x amplitudes x phases
+  int sweep_threads = 2;                  ///< worker threads per sweep
 };
 
 struct PerformanceRequest {

@@ -1,0 +1,144 @@
+// The response of a rotor to higher harmonic pitch inputs, as the HHC optimiser sees it (MODEL.md 8).
+//
+// The optimiser works on an abstract ResponseModel: inputs u -> vibration vector z plus the mean
+// performance the constraints need, with optional exact derivatives. RotorResponse is the real rotor
+// (blade-element model, uniform inflow); LinearResponse is an exactly linear stand-in z = z0 + T u
+// used to check that the single step lands on the optimum and that the nonlinear solvers agree.
+//
+// Inputs are ordered per harmonic, sine then cosine, in radians:
+//
+//   u = [theta_{n1,s}, theta_{n1,c}, theta_{n2,s}, theta_{n2,c}, ...]
+//
+//   rotor::RotorModel model(c);
+//   hhc::RotorResponse response(model, {3, 5});        // four inputs
+//   hhc::Jacobian jac;
+//   hhc::Evaluation e = response.Evaluate(Eigen::VectorXd::Zero(4), &jac);   // jac.z = dz/du
+//
+// Exact derivatives (RotorResponse): the inflow (V_i, direction) is a fixed point x = g(x, u). The
+// fixed point is solved in double; then one forward-mode pass (rotor::Jet) seeded on both x and u
+// gives g_x, g_u, z_x, z_u, and by the implicit function theorem
+//
+//   dx/du = (I - g_x)^-1 g_u,     dz/du = z_u + z_x dx/du
+//
+// (likewise thrust, power and power loading). This is exact up to the fixed-point tolerance.
+#pragma once
+
+#include <Eigen/Core>
+#include <atomic>
+#include <string>
+#include <vector>
+
+#include "cyclo/rotor/model.h"
+
+namespace cyclo::hhc {
+
+/// Value of the response at one input vector.
+struct Evaluation {
+  Eigen::VectorXd z;                  ///< vibration vector (MODEL 7), C_T units
+  double thrust_n = 0.0;              ///< |mean hub force|
+  double power_w = 0.0;               ///< shaft power, end plates included when the model has them
+  double power_loading_n_per_w = 0.0; ///< thrust / power
+  double peak_pitch_rad = 0.0;        ///< max over psi of theta_s (when the model computes extrema)
+  double trough_pitch_rad = 0.0;      ///< min over psi of theta_s
+  bool converged = true;              ///< the inflow fixed point met its tolerance
+};
+
+/// Derivatives with respect to u (per radian of input).
+struct Jacobian {
+  Eigen::MatrixXd z;  ///< dz/du: one row per z entry, one column per input
+  Eigen::RowVectorXd thrust_n, power_w, power_loading_n_per_w, peak_pitch_rad, trough_pitch_rad;
+};
+
+/// Work counters (monotone; thread-safe).
+struct Counters {
+  long solves = 0;             ///< converged model evaluations (inflow fixed point solved)
+  long derivative_passes = 0;  ///< forward-mode passes giving exact derivatives
+  long revolutions = 0;        ///< blade-element revolutions computed in all, both kinds
+};
+
+class ResponseModel {
+ public:
+  virtual ~ResponseModel() = default;
+  virtual int input_count() const = 0;
+  virtual int output_count() const = 0;
+  /// The harmonic of each input pair (input_count() / 2 entries).
+  virtual std::vector<int> harmonics() const = 0;
+  virtual std::vector<std::string> output_labels() const = 0;
+  /// Response at u. When `jacobian` is non-null it receives exact derivatives at u.
+  /// Must be safe to call concurrently from several threads.
+  virtual Evaluation Evaluate(const Eigen::VectorXd& u, Jacobian* jacobian) const = 0;
+  virtual Counters counters() const = 0;
+};
+
+/// The rotor blade-element model seen through its harmonic inputs, added on top of the case's own
+/// schedule (the case's `harmonics` stay part of the baseline).
+class RotorResponse final : public ResponseModel {
+ public:
+  struct Options {
+    /// Start each inflow fixed point from the baseline's converged inflow (same convergence test).
+    bool warm_start = true;
+    /// Locate the pitch peak and trough at every evaluation (needed only for a pitch constraint).
+    bool pitch_extrema = true;
+  };
+
+  /// `model` must outlive this object. Harmonics must be >= 1 and distinct.
+  RotorResponse(const rotor::RotorModel& model, std::vector<int> harmonics, Options options);
+  RotorResponse(const rotor::RotorModel& model, std::vector<int> harmonics)
+      : RotorResponse(model, std::move(harmonics), Options{}) {}
+
+  int input_count() const override { return 2 * static_cast<int>(harmonics_.size()); }
+  int output_count() const override { return output_count_; }
+  std::vector<int> harmonics() const override { return harmonics_; }
+  std::vector<std::string> output_labels() const override { return model_.vibration_labels(); }
+  Evaluation Evaluate(const Eigen::VectorXd& u, Jacobian* jacobian) const override;
+  Counters counters() const override;
+
+  const rotor::RotorModel& model() const { return model_; }
+  /// The full schedule's harmonic inputs for u: the case's own, then u's (same harmonic may repeat;
+  /// the kinematics add them).
+  std::vector<rotor::HarmonicInput> schedule(const Eigen::VectorXd& u) const;
+  /// u's harmonic inputs alone.
+  std::vector<rotor::HarmonicInput> inputs(const Eigen::VectorXd& u) const;
+  /// The converged baseline inflow (u = 0), used for warm starts.
+  const rotor::InflowState& baseline_inflow() const { return baseline_inflow_; }
+
+ private:
+  template <int N>
+  void derivative_pass(const Eigen::VectorXd& u, const rotor::InflowState& inflow, int first, int count,
+                       Eigen::Matrix2d* g_x, Eigen::MatrixXd* g_u, Eigen::MatrixXd* f_x,
+                       Eigen::MatrixXd* f_u) const;
+  const rotor::RotorModel& model_;
+  std::vector<int> harmonics_;
+  Options options_;
+  int output_count_ = 0;
+  rotor::InflowState baseline_inflow_;
+  mutable std::atomic<long> solves_{0}, passes_{0}, revolutions_{0};
+};
+
+/// An exactly linear stand-in: z = z0 + T u; thrust, power linear in u too (power loading is their
+/// ratio); pitch extrema peak0 + p u, trough0 + q u.
+class LinearResponse final : public ResponseModel {
+ public:
+  LinearResponse(std::vector<int> harmonics, Eigen::VectorXd z0, Eigen::MatrixXd t);
+
+  double thrust0_n = 1.0, power0_w = 1.0, peak0_rad = 0.7, trough0_rad = -0.8;
+  Eigen::RowVectorXd dthrust, dpower, dpeak, dtrough;  ///< zero unless set (sized input_count())
+
+  int input_count() const override { return static_cast<int>(t_.cols()); }
+  int output_count() const override { return static_cast<int>(t_.rows()); }
+  std::vector<int> harmonics() const override { return harmonics_; }
+  std::vector<std::string> output_labels() const override;
+  Evaluation Evaluate(const Eigen::VectorXd& u, Jacobian* jacobian) const override;
+  Counters counters() const override;
+
+ private:
+  std::vector<int> harmonics_;
+  Eigen::VectorXd z0_;
+  Eigen::MatrixXd t_;
+  mutable std::atomic<long> solves_{0}, passes_{0};
+};
+
+/// Column labels for inputs: "3s", "3c", "5s", ...
+std::vector<std::string> input_labels(const std::vector<int>& harmonics);
+
+}  // namespace cyclo::hhc

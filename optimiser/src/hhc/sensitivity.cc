@@ -1,0 +1,90 @@
+#include "cyclo/hhc/sensitivity.h"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+namespace cyclo::hhc {
+namespace {
+
+Counters operator-(const Counters& a, const Counters& b) {
+  return {a.solves - b.solves, a.derivative_passes - b.derivative_passes, a.revolutions - b.revolutions};
+}
+
+// Differences of every response quantity between two evaluations, divided by `step`.
+void difference_column(const Evaluation& plus, const Evaluation& minus, double step, int col, Jacobian* j) {
+  j->z.col(col) = (plus.z - minus.z) / step;
+  j->thrust_n[col] = (plus.thrust_n - minus.thrust_n) / step;
+  j->power_w[col] = (plus.power_w - minus.power_w) / step;
+  j->power_loading_n_per_w[col] = (plus.power_loading_n_per_w - minus.power_loading_n_per_w) / step;
+  j->peak_pitch_rad[col] = (plus.peak_pitch_rad - minus.peak_pitch_rad) / step;
+  j->trough_pitch_rad[col] = (plus.trough_pitch_rad - minus.trough_pitch_rad) / step;
+}
+
+}  // namespace
+
+const char* to_string(Scheme s) {
+  switch (s) {
+    case Scheme::kForward: return "forward";
+    case Scheme::kCentral: return "central";
+    case Scheme::kExact: return "exact";
+  }
+  return "?";
+}
+
+bool SensitivityOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
+  if (harmonics.empty()) return fail("at least one harmonic is needed");
+  std::set<int> seen;
+  for (int n : harmonics) {
+    if (n < 1) return fail("harmonics must be >= 1");
+    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
+  }
+  if (scheme != Scheme::kExact && !(perturbation_rad > 0.0 && std::isfinite(perturbation_rad)))
+    return fail("the perturbation must be > 0");
+  return true;
+}
+
+Eigen::MatrixXd sensitivity_at(const ResponseModel& model, const Eigen::VectorXd& u0, const Evaluation& at_u0,
+                               Scheme scheme, double h, Jacobian* full) {
+  const int k = model.input_count(), m = model.output_count();
+  Jacobian j;
+  if (scheme == Scheme::kExact) {
+    model.Evaluate(u0, &j);
+  } else {
+    j.z.resize(m, k);
+    j.thrust_n = j.power_w = j.power_loading_n_per_w = j.peak_pitch_rad = j.trough_pitch_rad =
+        Eigen::RowVectorXd::Zero(k);
+    for (int i = 0; i < k; ++i) {
+      Eigen::VectorXd up = u0;
+      up[i] += h;
+      const Evaluation plus = model.Evaluate(up, nullptr);
+      if (scheme == Scheme::kForward) {
+        difference_column(plus, at_u0, h, i, &j);
+      } else {
+        Eigen::VectorXd um = u0;
+        um[i] -= h;
+        difference_column(plus, model.Evaluate(um, nullptr), 2.0 * h, i, &j);
+      }
+    }
+  }
+  Eigen::MatrixXd t = j.z;
+  if (full) *full = std::move(j);
+  return t;
+}
+
+SensitivitySummary compute_sensitivity(const ResponseModel& model, const SensitivityOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Counters c0 = model.counters();
+  SensitivitySummary s;
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(model.input_count());
+  s.baseline = model.Evaluate(u0, nullptr);
+  s.matrix = sensitivity_at(model, u0, s.baseline, o.scheme, o.perturbation_rad);
+  s.rows = model.output_labels();
+  s.columns = input_labels(model.harmonics());
+  s.work = model.counters() - c0;
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace cyclo::hhc
