@@ -31,7 +31,11 @@ std::string escape(std::string_view s) {
 std::string loop_path(const Polyline& l) {
   std::string d;
   for (std::size_t i = 0; i < l.points.size(); ++i) {
-    d += (i == 0 ? "M" : "L") + f(l.points[i].x) + "," + f(l.points[i].y) + " ";
+    d += i == 0 ? 'M' : 'L';
+    d += f(l.points[i].x);
+    d += ',';
+    d += f(l.points[i].y);
+    d += ' ';
   }
   return d + "Z ";
 }
@@ -147,7 +151,11 @@ std::string departure_svg(const CamGeometry& g, std::string_view caption) {
   // The curve (vertices are in increasing azimuth).
   std::string d;
   for (std::size_t i = 0; i < g.departure_mm.size(); ++i) {
-    d += (i == 0 ? "M" : "L") + f(X(g.psi_rad[i] * 180.0 / kPi)) + "," + f(Y(g.departure_mm[i])) + " ";
+    d += i == 0 ? 'M' : 'L';
+    d += f(X(g.psi_rad[i] * 180.0 / kPi));
+    d += ',';
+    d += f(Y(g.departure_mm[i]));
+    d += ' ';
   }
   if (!g.departure_mm.empty()) d += "L" + f(X(360.0)) + "," + f(Y(g.departure_mm.front()));
   s += "<path d=\"" + d + "\" fill=\"none\" stroke=\"#1f4e9c\" stroke-width=\"1.6\"/>\n";
