@@ -40,6 +40,83 @@ paths:
               schema: {$ref: '#/components/schemas/PerformanceResponse'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+  /v1/sensitivity:
+    post:
+      operationId: sensitivity
+      summary: HHC sensitivity matrix T = dz/du (per degree of input)
+      description: |
+        The same document as `cyclo sensitivity`: the performance request plus an optional `sensitivity`
+        member. One row per vibration-vector entry, one column per input (`3s`, `3c`, ...), by forward or
+        central differences of the converged model or exactly (forward-mode derivatives through the model and
+        the implicit function theorem on the inflow fixed point). The default, harmonics 1..16, is the 32-column
+        layout of the thesis figure 8.3.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/SensitivityRequest'}
+            example: {sensitivity: {harmonics: [3, 5], scheme: exact}}
+      responses:
+        '200':
+          description: The matrix and the baseline it was taken at.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/SensitivityResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+  /v1/optimisations:
+    post:
+      operationId: optimisation
+      summary: HHC inputs that minimise hub vibration (single step, Ipopt or NLopt)
+      description: |
+        The same document as `cyclo optimise`: the performance request plus an optional `optimisation` member.
+        Minimises J = U^T Wz U + u^T Wu u, U = z_ref - z(u), over the sine and cosine inputs of the chosen
+        harmonics, subject to the amplitude limits and optional constraints (MODEL.md 8). A solver that stops
+        early, finds no feasible point or fails still answers 200: see `status`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/OptimisationRequest'}
+            example: {optimisation: {method: ipopt, harmonics: [3], constraints: {min_thrust_ratio: 1.0}}}
+      responses:
+        '200':
+          description: The optimisation result, baseline and optimised states side by side.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/OptimisationResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+  /v1/sweeps:
+    post:
+      operationId: sweep
+      summary: Amplitude x phase sweep of single HHC harmonics (asynchronous job)
+      description: |
+        The same document as `cyclo sweep`: the performance request plus an optional `sweep` member. The request
+        is validated at once (400/422 as for the other operations); the grid then runs as a job, which reports
+        progress and can be cancelled. The finished job's result is a `SweepResult` (the document `cyclo sweep`
+        prints); a cancelled job's result holds the points finished before the cancellation.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/SweepRequest'}
+            example: {sweep: {harmonics: [3, 5], amplitudes_deg: {min: 0, max: 6, count: 13}, phase_count: 24}}
+      responses:
+        '202':
+          description: Accepted; the job resource (its `result`, once finished, is a SweepResult).
+          content:
+            application/json:
+              schema:
+                type: object
+                description: The job resource created for the sweep.
+                required: [id]
+                properties:
+                  id: {type: string}
+                  status: {type: string}
+                  result: {$ref: '#/components/schemas/SweepResult'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -483,4 +560,295 @@ components:
             svg: {type: string}
             departure_svg: {type: string}
             manifest: {type: string}
+    HarmonicList:
+      type: array
+      minItems: 1
+      uniqueItems: true
+      items: {type: integer, minimum: 1, maximum: 64, description: 'Also below steps_per_revolution / 2.'}
+    PerformanceState:
+      type: object
+      description: One evaluated schedule as the performance operation reports it.
+      required: [pitch, mean, vibration]
+      additionalProperties: false
+      properties:
+        pitch: {$ref: '#/components/schemas/Pitch'}
+        mean: {$ref: '#/components/schemas/Mean'}
+        vibration: {$ref: '#/components/schemas/Vibration'}
+    HhcStatistics:
+      type: object
+      required: [model_evaluations, derivative_evaluations, revolutions, wall_time_s]
+      additionalProperties: false
+      properties:
+        model_evaluations: {type: integer, description: 'Converged model solves (inflow fixed point solved).'}
+        derivative_evaluations: {type: integer, description: 'Forward-mode passes giving exact derivatives.'}
+        revolutions: {type: integer, description: 'Blade-element revolutions computed in all.'}
+        wall_time_s: {type: number}
+        iterations: {type: integer, description: 'Optimisation only: Ipopt iterations; NLopt objective evaluations; 1 for a single step.'}
+        gradient: {type: string, enum: [exact, finite_difference, none], description: 'Optimisation only: how derivatives were obtained (none for derivative-free NLopt algorithms).'}
+        points: {type: integer, description: 'Sweep only: grid points in all.'}
+        points_done: {type: integer, description: 'Sweep only: grid points finished.'}
+        threads: {type: integer, description: 'Sweep only.'}
+    SensitivityRequest:
+      type: object
+      additionalProperties: false
+      description: A PerformanceRequest plus `sensitivity`.
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc: {$ref: '#/components/schemas/PerformanceRequest/properties/hhc'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+        sensitivity:
+          type: object
+          additionalProperties: false
+          properties:
+            harmonics:
+              allOf: [{$ref: '#/components/schemas/HarmonicList'}]
+              maxItems: 32
+              default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
+            perturbation_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.0}
+            scheme: {type: string, enum: [forward, central, exact], default: forward}
+    SensitivityResponse:
+      type: object
+      required: [scheme, perturbation_deg, harmonics, units, rows, columns, matrix, baseline, statistics]
+      additionalProperties: false
+      properties:
+        scheme: {type: string, enum: [forward, central, exact]}
+        perturbation_deg: {type: [number, 'null'], description: 'null for the exact scheme.'}
+        harmonics: {type: array, items: {type: integer}}
+        units: {type: string, enum: [per_deg], description: 'Each entry is dz_i / du_j per degree of input.'}
+        rows:
+          type: array
+          items: {type: string}
+          description: The z labels (ctx_s_4, ctx_c_4, cty_s_4, ...).
+        columns:
+          type: array
+          items: {type: string, pattern: '^[0-9]+[sc]$'}
+          description: 'Inputs: harmonic then s (sine component) or c (cosine component).'
+        matrix:
+          type: array
+          description: Row-major, rows x columns.
+          items: {type: array, items: {type: number}}
+        baseline: {$ref: '#/components/schemas/PerformanceState'}
+        statistics: {$ref: '#/components/schemas/HhcStatistics'}
+    OptimisationRequest:
+      type: object
+      additionalProperties: false
+      description: A PerformanceRequest plus `optimisation`. The request's own `hhc` stays part of the baseline; the optimised inputs are added on top.
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc: {$ref: '#/components/schemas/PerformanceRequest/properties/hhc'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+        optimisation:
+          type: object
+          additionalProperties: false
+          properties:
+            method: {type: string, enum: [single_step, ipopt, nlopt], default: single_step}
+            harmonics:
+              allOf: [{$ref: '#/components/schemas/HarmonicList'}]
+              maxItems: 8
+              default: [3]
+            max_amplitude_deg:
+              description: A_max, one value for every harmonic or one per harmonic (same order).
+              default: 10
+              oneOf:
+                - {type: number, exclusiveMinimum: 0, maximum: 30}
+                - {type: array, items: {type: number, exclusiveMinimum: 0, maximum: 30}}
+            reference_z:
+              type: array
+              items: {type: number}
+              description: z_ref, one entry per z entry (default zero).
+            output_weights:
+              description: Diagonal of Wz, one value or one per z entry (default 1).
+              oneOf:
+                - {type: number, minimum: 0}
+                - {type: array, items: {type: number, minimum: 0}}
+            input_weight_per_deg2:
+              description: Diagonal of Wu with u in degrees, one value or one per input (sine then cosine per harmonic); default 0.
+              oneOf:
+                - {type: number, minimum: 0}
+                - {type: array, items: {type: number, minimum: 0}}
+            constraints:
+              type: object
+              additionalProperties: false
+              properties:
+                min_thrust_ratio: {type: number, minimum: 0, maximum: 10, description: 'thrust >= ratio x baseline thrust'}
+                min_power_loading_ratio: {type: number, minimum: 0, maximum: 10, description: 'T/P >= ratio x baseline T/P'}
+                max_abs_pitch_deg: {type: number, exclusiveMinimum: 0, maximum: 90, description: 'peak |theta_s| <= this'}
+            nlopt_algorithm:
+              type: string
+              enum: [LN_COBYLA, LD_SLSQP, LD_MMA, GN_ISRES]
+              default: LD_SLSQP
+              description: 'Only with method nlopt. LN_COBYLA derivative-free local, LD_SLSQP and LD_MMA gradient local, GN_ISRES global (stochastic, fixed seed; runs to max_evaluations).'
+            tolerance: {type: number, minimum: 1.0e-14, maximum: 0.1, default: 1.0e-8, description: 'Ipopt tol; NLopt relative objective and step tolerance.'}
+            constraint_tolerance: {type: number, minimum: 1.0e-12, maximum: 0.1, default: 1.0e-6}
+            max_iterations: {type: integer, minimum: 1, maximum: 1000, default: 100, description: Ipopt iterations.}
+            max_evaluations: {type: integer, minimum: 1, maximum: 20000, default: 2000, description: NLopt objective evaluations.}
+            start: {type: string, enum: [zero, single_step], default: zero}
+            gradient: {type: string, enum: [exact, finite_difference], default: exact}
+            finite_difference_step_deg: {type: number, minimum: 1.0e-6, maximum: 1, default: 0.01}
+            sensitivity_scheme: {type: string, enum: [forward, central, exact], default: exact, description: 'Single step: how T is obtained.'}
+            perturbation_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.0, description: 'Single step: difference step for T.'}
+            rank_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 1.0e-10, description: 'Singular values below this fraction of the largest are dropped from the pseudo-inverse.'}
+            seed: {type: integer, minimum: 0, maximum: 2147483647, description: GN_ISRES random seed.}
+    Reduction:
+      type: object
+      required: [value, percent, definition]
+      additionalProperties: false
+      properties:
+        value: {type: number}
+        percent: {type: number}
+        definition: {type: string}
+    Reductions:
+      type: object
+      description: Both reductions, each labelled (MODEL.md 7).
+      required: [j, v]
+      additionalProperties: false
+      properties:
+        j: {$ref: '#/components/schemas/Reduction'}
+        v: {$ref: '#/components/schemas/Reduction'}
+    OptimisationResponse:
+      type: object
+      required: [method, status, message, inputs, baseline, optimised, objective, reduction, ratios, constraints, statistics]
+      additionalProperties: false
+      properties:
+        method: {type: string, enum: [single_step, ipopt, nlopt]}
+        nlopt_algorithm: {type: string, enum: [LN_COBYLA, LD_SLSQP, LD_MMA, GN_ISRES], description: With method nlopt.}
+        status:
+          type: string
+          enum: [converged, iteration_limit, infeasible, failed]
+          description: 'iteration_limit: the best point found is returned. infeasible: no point satisfying every constraint was found (a single step does not enforce constraints and reports a violating re-run as infeasible).'
+        message: {type: string}
+        inputs:
+          type: array
+          description: The optimised HHC inputs (added to the request's own hhc), one per harmonic.
+          items: {$ref: '#/components/schemas/HarmonicInputResolved'}
+        baseline: {$ref: '#/components/schemas/PerformanceState'}
+        optimised: {$ref: '#/components/schemas/PerformanceState'}
+        objective:
+          type: object
+          required: [definition, baseline_j, optimised_j, baseline_v, optimised_v, input_penalty]
+          additionalProperties: false
+          properties:
+            definition: {type: string}
+            baseline_j: {type: number, description: 'U^T Wz U at the baseline (= vibration.j with the defaults).'}
+            optimised_j: {type: number}
+            baseline_v: {type: number}
+            optimised_v: {type: number}
+            input_penalty: {type: number, description: 'u^T Wu u at the optimum.'}
+        reduction: {$ref: '#/components/schemas/Reductions'}
+        ratios:
+          type: object
+          description: Optimised over baseline.
+          required: [thrust, power, power_loading]
+          additionalProperties: false
+          properties:
+            thrust: {type: [number, 'null']}
+            power: {type: [number, 'null']}
+            power_loading: {type: [number, 'null']}
+        constraints:
+          type: array
+          items:
+            type: object
+            required: [name, value, limit, kind, satisfied]
+            additionalProperties: false
+            properties:
+              name: {type: string, description: 'amplitude_<n> (deg), min_thrust_ratio, min_power_loading_ratio, max_abs_pitch (deg).'}
+              value: {type: number}
+              limit: {type: number}
+              kind: {type: string, enum: [min, max]}
+              satisfied: {type: boolean}
+        linear_prediction:
+          type: object
+          description: Single step only. The linear prediction z_bl + T u beside the actual re-run (`optimised`).
+          required: [z, j, v, reduction]
+          additionalProperties: false
+          properties:
+            z: {type: array, items: {type: number}}
+            j: {type: number}
+            v: {type: number}
+            reduction: {$ref: '#/components/schemas/Reductions'}
+        statistics: {$ref: '#/components/schemas/HhcStatistics'}
+    SweepRequest:
+      type: object
+      additionalProperties: false
+      description: A PerformanceRequest plus `sweep`. At most 100000 grid points.
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc: {$ref: '#/components/schemas/PerformanceRequest/properties/hhc'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+        sweep:
+          type: object
+          additionalProperties: false
+          properties:
+            harmonics:
+              allOf: [{$ref: '#/components/schemas/HarmonicList'}]
+              maxItems: 32
+              default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16]
+            amplitudes_deg:
+              type: object
+              additionalProperties: false
+              description: count values from min to max inclusive.
+              properties:
+                min: {type: number, minimum: 0, maximum: 30, default: 0}
+                max: {type: number, minimum: 0, maximum: 30, default: 10}
+                count: {type: integer, minimum: 1, maximum: 1000, default: 11}
+            phase_count: {type: integer, minimum: 1, maximum: 3600, default: 24, description: 'Phases over one period [0, 360/n) deg.'}
+    SweepGrid:
+      type: array
+      description: 'Rows: amplitudes_deg; columns: phases_deg. null where a cancelled sweep did not reach.'
+      items: {type: array, items: {type: [number, 'null']}}
+    SweepResult:
+      type: object
+      description: The result of a sweep (the document `cyclo sweep` prints; a finished sweep job's result).
+      required: [status, definitions, baseline, harmonics, statistics]
+      additionalProperties: false
+      properties:
+        status: {type: string, enum: [completed, cancelled]}
+        definitions:
+          type: object
+          required: [j, v, reduction_j, reduction_v, grid]
+          additionalProperties: false
+          properties:
+            j: {type: string}
+            v: {type: string}
+            reduction_j: {type: string}
+            reduction_v: {type: string}
+            grid: {type: string}
+        baseline: {$ref: '#/components/schemas/PerformanceState'}
+        harmonics:
+          type: array
+          items:
+            type: object
+            required: [harmonic, amplitudes_deg, phases_deg, j, v, reduction_j, reduction_v, best]
+            additionalProperties: false
+            properties:
+              harmonic: {type: integer, minimum: 1}
+              amplitudes_deg: {type: array, items: {type: number}}
+              phases_deg: {type: array, items: {type: number}}
+              j: {$ref: '#/components/schemas/SweepGrid'}
+              v: {$ref: '#/components/schemas/SweepGrid'}
+              reduction_j: {$ref: '#/components/schemas/SweepGrid'}
+              reduction_v: {$ref: '#/components/schemas/SweepGrid'}
+              best:
+                description: The lowest-J grid point (null if none finished).
+                oneOf:
+                  - type: 'null'
+                  - type: object
+                    required: [amplitude_deg, phase_deg, sine_deg, cosine_deg, j, v, reduction_j, reduction_v]
+                    additionalProperties: false
+                    properties:
+                      amplitude_deg: {type: number}
+                      phase_deg: {type: number}
+                      sine_deg: {type: number}
+                      cosine_deg: {type: number}
+                      j: {type: number}
+                      v: {type: number}
+                      reduction_j: {type: number}
+                      reduction_v: {type: number}
+        statistics: {$ref: '#/components/schemas/HhcStatistics'}
 # --- schemas added by later operations go above this line ---
