@@ -688,7 +688,7 @@ components:
             max_evaluations: {type: integer, minimum: 1, maximum: 20000, default: 2000, description: NLopt objective evaluations.}
             start: {type: string, enum: [zero, single_step], default: zero}
             gradient: {type: string, enum: [exact, finite_difference], default: exact}
-            finite_difference_step_deg: {type: number, minimum: 1.0e-6, maximum: 1, default: 0.01}
+            finite_difference_step_deg: {type: number, minimum: 1.0e-6, maximum: 1, default: 0.05, description: 'Step of the central differences used with gradient finite_difference.'}
             sensitivity_scheme: {type: string, enum: [forward, central, exact], default: exact, description: 'Single step: how T is obtained.'}
             perturbation_deg: {type: number, exclusiveMinimum: 0, maximum: 10, default: 1.0, description: 'Single step: difference step for T.'}
             rank_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 1.0e-10, description: 'Singular values below this fraction of the largest are dropped from the pseudo-inverse.'}

@@ -97,7 +97,7 @@ constraint margins, solver status and statistics; a single step also prints its 
   nlopt_algorithm      "LD_SLSQP"     "LN_COBYLA" | "LD_SLSQP" | "LD_MMA" | "GN_ISRES" (method nlopt)
   start                "zero"         "zero" | "single_step"
   gradient             "exact"        "exact" | "finite_difference"
-  finite_difference_step_deg 0.01
+  finite_difference_step_deg 0.05 (central differences)
   tolerance 1e-8, constraint_tolerance 1e-6, max_iterations 100 (Ipopt),
   max_evaluations 2000 (NLopt), sensitivity_scheme "exact" and perturbation_deg 1.0 (single step),
   rank_tolerance 1e-10 (pseudo-inverse), seed (GN_ISRES)

@@ -196,7 +196,7 @@ const Problem::Point& Problem::at(const double* xp, bool derivatives) {
     p.e = model_.Evaluate(u, &p.jac);
   } else {
     p.e = model_.Evaluate(u, nullptr);
-    sensitivity_at(model_, u, p.e, Scheme::kForward, options_.finite_difference_step_rad, &p.jac);
+    sensitivity_at(model_, u, p.e, Scheme::kCentral, options_.finite_difference_step_rad, &p.jac);
   }
   p.has_derivatives = derivatives;
   p.f = objective(p.e, u) / scale_;

@@ -73,7 +73,9 @@ struct OptimisationOptions {
   int max_evaluations = 2000;          ///< NLopt objective evaluations
   StartPoint start = StartPoint::kZero;
   Gradient gradient = Gradient::kExact;
-  double finite_difference_step_rad = 0.01 * rotor::kRadPerDeg;  ///< for Gradient::kFiniteDifference
+  /// Gradient::kFiniteDifference: central differences of the converged model with this step. Much
+  /// smaller steps drown in the inflow fixed point's tolerance (1e-4) on shallow problems.
+  double finite_difference_step_rad = 0.05 * rotor::kRadPerDeg;
   /// Single step: the sensitivity matrix scheme and perturbation.
   Scheme single_step_scheme = Scheme::kExact;
   double single_step_perturbation_rad = 1.0 * rotor::kRadPerDeg;
