@@ -6,6 +6,9 @@ add_library(cyclo_optimiser
   src/hhc/sensitivity.cc
   src/hhc/sweep.cc
   src/indicial.cc
+  src/rig/calibration.cc
+  src/rig/identification.cc
+  src/rig/reduction.cc
   src/kinematics.cc
   src/model.cc
 )

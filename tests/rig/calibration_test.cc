@@ -1,0 +1,97 @@
+#include "cyclo/rig/calibration.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace cyclo::rig {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A single-degree-of-freedom rig: H(f) = 1 / (1 - r^2 + 2 i zeta r), r = f / fn.
+std::complex<double> sdof(double f, double fn = 180.0, double zeta = 0.05) {
+  const double r = f / fn;
+  return 1.0 / std::complex<double>(1 - r * r, 2 * zeta * r);
+}
+
+TransferFunction table(double fn = 180.0) {
+  std::vector<TransferPoint> pts;
+  for (double f = 0; f <= 400; f += 2.5) pts.push_back({f, std::abs(sdof(f, fn)), std::arg(sdof(f, fn))});
+  return TransferFunction(pts);
+}
+
+TEST(Calibration, InterpolatesTheTable) {
+  const auto h = table();
+  for (double f : {10.0, 41.3, 90.0, 150.0}) {
+    EXPECT_NEAR(std::abs(h(f)) / std::abs(sdof(f)), 1.0, 2e-3) << f;
+    EXPECT_NEAR(std::arg(h(f)), std::arg(sdof(f)), 2e-3) << f;
+  }
+}
+
+TEST(Calibration, RefusesFrequenciesOutsideTheTable) {
+  EXPECT_THROW(table()(401.0), std::domain_error);
+  EXPECT_THROW(table()(-1.0), std::domain_error);
+}
+
+TEST(Calibration, FlagsFrequenciesNearResonance) {
+  const auto h = table();
+  EXPECT_TRUE(h.near_resonance(180.0));
+  EXPECT_FALSE(h.near_resonance(40.0));
+  EXPECT_FALSE(h.near_resonance(380.0));
+}
+
+TEST(Calibration, ShakerRecordsGiveTheSingleFrequencyRatio) {
+  std::vector<ShakerRecord> recs;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (double f : {20.0, 40.0, 80.0, 120.0, 160.0}) {
+    ShakerRecord r;
+    r.frequency_hz = f;
+    const auto H = sdof(f);
+    for (int i = 0; i < 4000; ++i) {
+      const double t = i / 10000.0;
+      const std::complex<double> in(1.0, -0.3);  // phasor a - i b
+      const auto out = H * in;
+      r.time_s.push_back(t);
+      r.input_n.push_back(std::real(in * std::polar(1.0, 2 * kPi * f * t)) + noise(rng));
+      r.output_n.push_back(std::real(out * std::polar(1.0, 2 * kPi * f * t)) + 0.2 + noise(rng));
+    }
+    recs.push_back(r);
+  }
+  const auto h = TransferFunction::from_shaker(recs);
+  for (const auto& p : h.points()) {
+    EXPECT_NEAR(p.magnitude / std::abs(sdof(p.frequency_hz)), 1.0, 5e-3) << p.frequency_hz;
+    EXPECT_NEAR(p.phase_rad, std::arg(sdof(p.frequency_hz)), 5e-3) << p.frequency_hz;
+  }
+}
+
+TEST(Calibration, CorrectionRecoversTheForceAtTheHub) {
+  // Measured = H x true at each harmonic of a 10 Hz rotor.
+  std::vector<HarmonicEstimate> measured;
+  const std::complex<double> truth(-0.052, 0.002);  // cosine - i sine
+  for (int n = 1; n <= 16; ++n) {
+    const auto m = sdof(10.0 * n) * truth;
+    HarmonicEstimate e;
+    e.n = n, e.cosine = m.real(), e.sine = -m.imag(), e.amplitude = std::abs(m), e.amplitude_ci95 = 1e-3;
+    measured.push_back(e);
+  }
+  const auto c = correct(measured, 10.0, table());
+  for (const auto& h : c) {
+    EXPECT_NEAR(h.cosine, truth.real(), 3e-3 * std::abs(truth)) << h.n;
+    EXPECT_NEAR(h.sine, -truth.imag(), 3e-3 * std::abs(truth)) << h.n;
+  }
+  EXPECT_TRUE(c[15].near_resonance);   // 16/Rev = 160 Hz, 0.89 of the 180 Hz mode
+  EXPECT_FALSE(c[3].near_resonance);  // 4/Rev = 40 Hz
+}
+
+TEST(Calibration, BadTablesAreRejected) {
+  EXPECT_THROW(TransferFunction({{10, 1, 0}}), RecordError);
+  EXPECT_THROW(TransferFunction({{10, 1, 0}, {10, 1, 0}}), RecordError);
+  EXPECT_THROW(TransferFunction({{10, 1, 0}, {20, -1, 0}}), RecordError);
+}
+
+}  // namespace
+}  // namespace cyclo::rig
