@@ -274,6 +274,16 @@ json run_optimisation(const json& body, const Limits& limits) {
   const rotor::RotorModel model(c);
   const hhc::RotorResponse response(model, op.harmonics,
                                     {.warm_start = true, .pitch_extrema = op.constraints.max_abs_pitch_rad.has_value()});
+  if (op.constraints.min_thrust_ratio || op.constraints.min_power_loading_ratio) {
+    // Ratios to the baseline need a baseline with thrust: a zero eccentricity gives round-off only.
+    const rotor::PerformanceResult b = model.evaluate();
+    if (!(b.mean.thrust_n > 1e-9 * model.force_reference_n())) {
+      const char* which = op.constraints.min_thrust_ratio ? "min_thrust_ratio" : "min_power_loading_ratio";
+      throw FieldError(code::kInfeasible, std::string("/optimisation/constraints/") + which,
+                       "a baseline with thrust (a ratio to zero thrust is undefined)",
+                       "baseline thrust " + num(b.mean.thrust_n) + " N");
+    }
+  }
   const hhc::OptimisationSummary s = hhc::optimise(response, op);
 
   // Baseline and optimised as the performance operation reports them (cold re-runs).

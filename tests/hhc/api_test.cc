@@ -113,6 +113,18 @@ TEST(Documents, SensitivityMatrixPerDegree) {
   EXPECT_NEAR(d, e, 0.05 * std::abs(e));
 }
 
+TEST(Documents, ThrustRatioToAZeroThrustBaselineIsRejected) {
+  const json body = json::parse(
+      R"({"operating_point": {"pitch": {"amplitude_deg": 0}}, "optimisation": {"method": "ipopt", "constraints": {"min_thrust_ratio": 1}}})");
+  try {
+    run_optimisation(body);
+    FAIL() << "accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/optimisation/constraints/min_thrust_ratio");
+    EXPECT_EQ(e.code, code::kInfeasible);
+  }
+}
+
 TEST(Documents, SweepResultAndCancellation) {
   const json body = json::parse(R"({"sweep": {"harmonics": [3, 5], "amplitudes_deg": {"max": 4, "count": 3}, "phase_count": 4}})");
   std::vector<double> fractions;

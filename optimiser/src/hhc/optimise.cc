@@ -280,6 +280,10 @@ OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptio
                                                               : Scheme::kForward;
   Jacobian jac0;
   s.baseline = model.Evaluate(zero, nullptr);
+  if (o.constraints.min_thrust_ratio && !(s.baseline.thrust_n > 0))
+    throw std::invalid_argument("a minimum thrust ratio needs a baseline with thrust (this one has none)");
+  if (o.constraints.min_power_loading_ratio && !(s.baseline.power_loading_n_per_w > 0))
+    throw std::invalid_argument("a minimum power-loading ratio needs a baseline with positive power loading");
   internal::Problem problem(model, o, s.baseline);
   const Eigen::VectorXd wz = expand(o.output_weights, model.output_count(), 1.0);
   const Eigen::VectorXd wu = expand(o.input_weights, k, 0.0);
