@@ -92,9 +92,9 @@ bool OptimisationOptions::IsValid(int outputs, std::string* why) const {
     return fail("give one maximum amplitude, or one per harmonic");
   for (double a : max_amplitude_rad)
     if (!(a > 0.0) || !std::isfinite(a)) return fail("maximum amplitudes must be > 0");
-  if (reference_z.size() != 0 && reference_z.size() != outputs)
+  if (outputs >= 0 && reference_z.size() != 0 && reference_z.size() != outputs)
     return fail(fmt("the reference z needs %g entries", outputs));
-  if (output_weights.size() != 0 && output_weights.size() != outputs)
+  if (outputs >= 0 && output_weights.size() != 0 && output_weights.size() != outputs)
     return fail(fmt("the output weights need %g entries", outputs));
   if (output_weights.size() && !(output_weights.array() >= 0).all()) return fail("output weights must be >= 0");
   const auto k = static_cast<Eigen::Index>(2 * nh);

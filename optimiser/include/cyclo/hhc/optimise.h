@@ -84,6 +84,8 @@ struct OptimisationOptions {
 
   /// Checks the options against a model with `outputs` z entries.
   bool IsValid(int outputs, std::string* why) const;
+  /// Checks everything that does not depend on the model's size.
+  bool IsValid(std::string* why) const { return IsValid(-1, why); }
 };
 
 struct ConstraintReport {
