@@ -16,8 +16,8 @@ build: deps
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
 run: build
-	@echo '--- cyclo performance: default Bath rig, 600 RPM, 40 deg nominal pitch ---'
-	echo '{"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}}' | $(BUILD_DIR)/bin/cyclo performance -
+	@echo '--- cyclo-service on http://127.0.0.1:8080 (web form at /, contract at /openapi.yaml); Ctrl-C stops it ---'
+	$(BUILD_DIR)/bin/cyclo-service --data-dir ./data
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

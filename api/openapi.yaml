@@ -18,8 +18,19 @@ info:
     Every request member is optional; what is absent takes the default of the University of Bath rig.
     Unknown members, wrong types, out-of-range values and invalid JSON are rejected with an Error naming the
     field by JSON pointer, what was expected and what was given.
+
+    Work limits (cyclo-service flags, defaults in brackets; a request above one gets 422 out_of_range naming
+    the field): model.steps_per_revolution (--max-steps-per-revolution, 3600), any harmonic number or
+    model.harmonics (--max-harmonic, 64), HHC inputs per request (--max-hhc-inputs, 16), sensitivity harmonics
+    (32), optimisation harmonics (8), Ipopt iterations (1000), NLopt evaluations (20000), sweep harmonics (32),
+    sweep grid points, harmonics x amplitudes x phases (--max-sweep-points, 100000), request body
+    (--max-body-bytes, 1 MiB: 413). Concurrency: --threads requests compute at once, --max-queue more may
+    wait (then 503 overloaded with Retry-After); --max-queue sweeps may wait (then 429 too_many_jobs).
 servers:
   - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
 paths:
   /v1/performance:
     post:
@@ -39,7 +50,11 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/PerformanceResponse'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/sensitivity:
     post:
       operationId: sensitivity
@@ -63,7 +78,11 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/SensitivityResponse'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/optimisations:
     post:
       operationId: optimisation
@@ -86,7 +105,11 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/OptimisationResponse'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/sweeps:
     post:
       operationId: sweep
@@ -107,16 +130,261 @@ paths:
           description: Accepted; the job resource (its `result`, once finished, is a SweepResult).
           content:
             application/json:
-              schema:
-                type: object
-                description: The job resource created for the sweep.
-                required: [id]
-                properties:
-                  id: {type: string}
-                  status: {type: string}
-                  result: {$ref: '#/components/schemas/SweepResult'}
+              schema: {$ref: '#/components/schemas/Job'}
+          headers:
+            Location: {description: 'The job: /v1/jobs/ID.', schema: {type: string}}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
+        '429': {$ref: '#/components/responses/TooManyJobs'}
+  /v1/jobs/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/JobId'}
+    get:
+      operationId: getJob
+      summary: State, progress and (once finished) the result of a job
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The job.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      operationId: cancelJob
+      summary: Cancel a job (the same as POST .../cancel)
+      security: [{}, {bearer: []}]
+      responses:
+        '202': {$ref: '#/components/responses/JobCancelling'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/JobFinished'}
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - {$ref: '#/components/parameters/JobId'}
+    post:
+      operationId: cancelJobPost
+      summary: Cancel a job
+      description: A queued job ends as cancelled at once; a running one stops at its next point and ends as cancelled with the points it finished.
+      security: [{}, {bearer: []}]
+      responses:
+        '202': {$ref: '#/components/responses/JobCancelling'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/JobFinished'}
+  /v1/cams:
+    post:
+      operationId: createCam
+      summary: Generate, check and store a cam
+      description: |
+        The same document as `cyclo cam`. The cam is generated, checked and stored in one transaction; the
+        201 comes only after the commit. A cam that fails a manufacturability check gives 422 with code
+        infeasible, pointer /cam and the check report (unless "cam": {"draft": true}).
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CamRequest'}
+            example: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}, hhc: [{harmonic: 3, amplitude_deg: 2, phase_deg: 10}], cam: {bearing_od_mm: 10}}
+      responses:
+        '201':
+          description: Stored; Location names the cam.
+          headers:
+            Location: {description: 'The cam: /v1/cams/ID.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Cam'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+    get:
+      operationId: listCams
+      summary: Stored cams, newest first, a page at a time
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: limit, in: query, description: Items per page., schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: cursor, in: query, description: The next_cursor of the previous page., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+      responses:
+        '200':
+          description: One page.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CamList'}
+        '400': {$ref: '#/components/responses/InvalidParameter'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /v1/cam-previews:
+    post:
+      operationId: previewCam
+      summary: Generate a cam as a draft without storing it (the web form's groove preview)
+      description: The cam request with "cam.draft" forced to true; checks are reported in the manifest, not enforced, and nothing is stored.
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CamRequest'}
+      responses:
+        '200':
+          description: The manifest and the two SVG drawings.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CamPreview'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/cams/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCam
+      summary: A stored cam's manifest (checks and predicted performance) and links to its files
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The cam.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Cam'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/cams/{id}/cam.stl:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamStl
+      summary: The cam solid, binary STL in millimetres (attachment)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: 84 + 50 x triangles bytes.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: attachment; filename="cam-ID-cam.stl"}
+          content:
+            model/stl:
+              schema: {type: string, format: binary}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/cams/{id}/cam.dxf:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamDxf
+      summary: The cam drawing, DXF R2000 in millimetres (attachment)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The drawing.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: attachment; filename="cam-ID-cam.dxf"}
+          content:
+            image/vnd.dxf:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/cams/{id}/preview.svg:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamPreview
+      summary: The cam's plan view, SVG (inline)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The drawing.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="cam-ID-preview.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/cams/{id}/departure.svg:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamDeparture
+      summary: Radial departure of the groove from the baseline circle against azimuth, SVG (inline)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The plot.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="cam-ID-departure.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /healthz:
+    get:
+      operationId: health
+      summary: Liveness and store check (always open)
+      security: []
+      responses:
+        '200':
+          description: Serving.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus text exposition (a read operation for access control)
+      description: |
+        cyclo_http_requests_total{route,method,status}, cyclo_http_request_duration_seconds{route} (histogram),
+        cyclo_model_evaluations_total{operation}, cyclo_jobs{state}, cyclo_compute_slots_busy,
+        cyclo_compute_slots, cyclo_compute_queue_depth, cyclo_cams_stored.
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: Metrics, text format 0.0.4.
+          content:
+            text/plain:
+              schema: {type: string}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /openapi.yaml:
+    get:
+      operationId: contract
+      summary: This document (compiled into the binary; always open)
+      security: []
+      responses:
+        '200':
+          description: OpenAPI 3.1.
+          content:
+            application/yaml:
+              schema: {type: string}
+  /:
+    get:
+      operationId: webForm
+      summary: The web form for ordering a cam (HTML, always open; its script and style are /app.js and /style.css)
+      security: []
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -130,6 +398,81 @@ components:
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
+    Unauthorized:
+      description: A token is required (--tokens-file is set) and none, or an unknown one, was given. Code unauthorized.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Forbidden:
+      description: The token has the read scope; the operation needs write. Code forbidden.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    NotFound:
+      description: No such resource. Code not_found.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    InvalidId:
+      description: The id in the path is not a ULID. Code invalid_id.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    InvalidParameter:
+      description: A query parameter is unknown or malformed. Code invalid_parameter.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    PayloadTooLarge:
+      description: The body exceeds --max-body-bytes (default 1 MiB). Code payload_too_large.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Overloaded:
+      description: Every compute slot is busy and the wait queue is full (code overloaded), or the service is stopping (shutting_down). Retry after the Retry-After seconds.
+      headers:
+        Retry-After: {description: Seconds., schema: {type: integer}}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    TooManyJobs:
+      description: The job queue is full (--max-queue). Code too_many_jobs; retry after the Retry-After seconds.
+      headers:
+        Retry-After: {description: Seconds., schema: {type: integer}}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    JobFinished:
+      description: The job has already ended. Code job_finished.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    JobCancelling:
+      description: Cancellation requested; the job as it stands (a queued job is already cancelled).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/Job'}
+  parameters:
+    JobId:
+      name: id
+      in: path
+      required: true
+      description: A job id (ULID).
+      schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+    CamId:
+      name: id
+      in: path
+      required: true
+      description: A cam id (ULID).
+      schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: |
+        Only when the service runs with --tokens-file: write operations (POST, DELETE) need a token of scope
+        write; reads need one of scope read or write unless --open-reads. /, /healthz and /openapi.yaml are
+        always open.
   schemas:
     Error:
       type: object
@@ -151,7 +494,14 @@ components:
         got: {type: string, description: 'The value given, as compact JSON, or "absent".'}
     Problem:
       type: object
-      description: RFC 9457 problem document.
+      description: |
+        RFC 9457 problem document (application/problem+json); every error the service returns is one.
+        `code` is an Error code (400 invalid_json, 422 for the others; `pointer` and `errors` name the field)
+        or one of the service's: invalid_id and invalid_parameter (400), unauthorized (401), forbidden (403),
+        not_found (404), method_not_allowed (405, with Allow), job_finished (409), payload_too_large (413),
+        uri_too_long (414), too_many_jobs (429, Retry-After), overloaded and shutting_down (503,
+        Retry-After), internal (500: the detail names only the request id, the log has the rest).
+        A cam failing its checks (422 infeasible, pointer /cam) carries `report`.
       required: [type, title, status, detail]
       properties:
         type: {type: string}
@@ -163,6 +513,7 @@ components:
         errors:
           type: array
           items: {$ref: '#/components/schemas/Error'}
+        report: {$ref: '#/components/schemas/CamCheckReport'}
     HarmonicInput:
       description: |
         One higher-harmonic pitch input theta_n(psi) = sine sin(n psi) + cosine cos(n psi)
@@ -465,7 +816,7 @@ components:
         passed: {type: boolean}
         severity: {type: string, enum: [ok, info, warning, error]}
         where: {type: string}
-        azimuth_deg: {type: [number, 'null'], description: Rotor azimuth psi of the governing value, when it belongs to the groove.}
+        azimuth_deg: {type: [number, 'null'], description: 'Rotor azimuth psi of the governing value, when it belongs to the groove.'}
         advice: {type: string, description: What to change; empty when nothing needs changing.}
     CamCheckReport:
       type: object
@@ -525,7 +876,7 @@ components:
             plate_thickness_mm: {type: number}
             bolts: {type: object, properties: {count: {type: integer}, diameter_mm: {type: number}, pitch_circle_mm: {type: number}}}
             notch: {type: object, properties: {width_mm: {type: number}, depth_mm: {type: number}, azimuth_deg: {type: number}}}
-            baseline_circle: {type: object, description: The four-bar circle, radius L about the eccentric point E.,
+            baseline_circle: {type: object, description: 'The four-bar circle, radius L about the eccentric point E.',
                               properties: {centre_x_mm: {type: number}, centre_y_mm: {type: number}, radius_mm: {type: number}}}
             centreline_length_mm: {type: number}
             centreline_points: {type: integer}
@@ -851,4 +1202,79 @@ components:
                       reduction_j: {type: number}
                       reduction_v: {type: number}
         statistics: {$ref: '#/components/schemas/HhcStatistics'}
+    Job:
+      type: object
+      description: |
+        An asynchronous job (a sweep). state: queued -> running -> succeeded | failed | cancelled. progress is
+        0..1. A succeeded job has `result`; a cancelled one has the partial result its work returned; a failed
+        one has `error`. Jobs that were queued or running when the service stopped (or was killed) are failed
+        with error code `interrupted` when it starts again.
+      required: [id, kind, state, progress, created_at, updated_at, links]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        kind: {type: string, enum: [sweep]}
+        state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+        progress: {type: number, minimum: 0, maximum: 1}
+        created_at: {type: string, format: date-time}
+        updated_at: {type: string, format: date-time}
+        links:
+          type: object
+          required: [self, cancel]
+          additionalProperties: false
+          properties:
+            self: {type: string}
+            cancel: {type: string}
+        result: {$ref: '#/components/schemas/SweepResult'}
+        error:
+          type: object
+          required: [code, message]
+          properties:
+            code: {type: string, description: 'A request code (see Error), interrupted, or internal.'}
+            message: {type: string}
+            pointer: {type: string}
+            errors: {type: array, items: {$ref: '#/components/schemas/Error'}}
+    Cam:
+      type: object
+      description: A stored cam.
+      required: [id, created_at, links, manifest]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        links:
+          type: object
+          required: [self, stl, dxf, preview, departure]
+          additionalProperties: false
+          properties:
+            self: {type: string}
+            stl: {type: string}
+            dxf: {type: string}
+            preview: {type: string}
+            departure: {type: string}
+        manifest: {$ref: '#/components/schemas/CamManifest'}
+    CamList:
+      type: object
+      required: [items, next_cursor, next]
+      additionalProperties: false
+      properties:
+        items: {type: array, items: {$ref: '#/components/schemas/Cam'}}
+        next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
+        next: {type: [string, 'null'], description: The next page's URL.}
+    CamPreview:
+      type: object
+      required: [manifest, preview_svg, departure_svg]
+      additionalProperties: false
+      properties:
+        manifest: {$ref: '#/components/schemas/CamManifest'}
+        preview_svg: {type: string, description: The plan view (image/svg+xml text).}
+        departure_svg: {type: string}
+    Health:
+      type: object
+      required: [status, schema_version, uptime_s]
+      additionalProperties: false
+      properties:
+        status: {type: string, const: ok}
+        schema_version: {type: integer, description: The store's schema version.}
+        uptime_s: {type: number}
 # --- schemas added by later operations go above this line ---

@@ -18,9 +18,12 @@ build_pkgs=(
   libgtest-dev libgmock-dev googletest  # unit tests
   libbenchmark-dev         # benchmarks
   admesh python3-ezdxf     # independent STL and DXF readers used by the tests
+  chromium                 # the web form's browser test (driven by playwright-core)
+  wrk                      # HTTP load benchmark (tests/bench/load.sh)
 )
 runtime_pkgs=(
   coinor-libipopt1v5 libnlopt-cxx0 libgmp10 libmpfr6 libsqlite3-0 libdxflib3 libcpp-httplib0.11 ca-certificates
+  curl                     # the container's health check
 )
 
 if [ "${1:-}" = runtime ]; then pkgs=("${runtime_pkgs[@]}"); else pkgs=("${build_pkgs[@]}"); fi
@@ -29,6 +32,8 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
+# Node.js and npm run the service tests; a Node.js from elsewhere that brings its own npm is fine too.
+if [ "${1:-}" != runtime ] && ! command -v npm >/dev/null 2>&1; then missing+=(nodejs npm); fi
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#pkgs[@]} packages present"
   exit 0

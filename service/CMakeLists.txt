@@ -4,3 +4,50 @@ add_executable(cyclo
   cli/main.cc
 )
 target_link_libraries(cyclo PRIVATE cyclo::api)
+
+# HTTP service: library cyclo_service (routing, store, jobs, auth, metrics) and the cyclo-service binary.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(SQLite3 REQUIRED)
+
+# The contract and the web form are compiled in, so the binary needs no files beside it.
+set(CYCLO_SERVICE_ASSETS
+  openapi_yaml=${PROJECT_SOURCE_DIR}/api/openapi.yaml
+  index_html=${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
+  app_js=${CMAKE_CURRENT_SOURCE_DIR}/web/app.js
+  style_css=${CMAKE_CURRENT_SOURCE_DIR}/web/style.css
+)
+set(asset_files)
+foreach(pair IN LISTS CYCLO_SERVICE_ASSETS)
+  string(REGEX REPLACE "^[^=]*=" "" f "${pair}")
+  list(APPEND asset_files "${f}")
+endforeach()
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/assets.cc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/assets.cc -DNAMESPACE=cyclo::service::assets
+          "-DINPUTS=${CYCLO_SERVICE_ASSETS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${asset_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the OpenAPI contract and the web form"
+  VERBATIM
+)
+
+add_library(cyclo_service
+  ${CMAKE_CURRENT_BINARY_DIR}/assets.cc
+  src/auth.cc
+  src/config.cc
+  src/ids.cc
+  src/jobs.cc
+  src/metrics.cc
+  src/problem.cc
+  src/server.cc
+  src/store.cc
+)
+add_library(cyclo::service ALIAS cyclo_service)
+target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cyclo_service
+  PUBLIC cyclo::api
+  PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
+)
+
+add_executable(cyclo-service main.cc)
+target_link_libraries(cyclo-service PRIVATE cyclo::service)

@@ -1,0 +1,13 @@
+// Files compiled into the binary at build time (service/cmake/embed.cmake), so it needs nothing beside it.
+#pragma once
+
+#include <string_view>
+
+namespace cyclo::service::assets {
+
+extern const std::string_view openapi_yaml;  ///< api/openapi.yaml
+extern const std::string_view index_html;    ///< service/web/index.html
+extern const std::string_view app_js;        ///< service/web/app.js
+extern const std::string_view style_css;     ///< service/web/style.css
+
+}  // namespace cyclo::service::assets

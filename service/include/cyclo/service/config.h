@@ -1,0 +1,44 @@
+// cyclo-service configuration: command-line flags, each with an environment variable as its fallback.
+//
+//   Config c;
+//   std::string why;
+//   if (!parse_config(argc, argv, environ_lookup, c, &why)) { print why; exit 2; }
+//
+// Precedence: flag > environment variable > built-in default.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cyclo/api/performance.h"
+
+namespace cyclo::service {
+
+struct Config {
+  std::string bind = "127.0.0.1";
+  int port = 8080;                         ///< 0 picks a free port (printed on stderr at start)
+  int threads = 0;                         ///< compute slots; 0 means the number of cores
+  std::string data_dir = "./data";
+  std::size_t max_body_bytes = 1 << 20;    ///< larger request bodies get 413
+  int max_queue = 16;                      ///< requests waiting for a compute slot before 503; queued jobs before 429
+  std::string tokens_file;                 ///< empty: no access control
+  bool open_reads = false;                 ///< with tokens: GET operations need no token
+  api::Limits limits;                      ///< work one request may ask for
+  bool help = false;
+
+  /// Checks ranges; false with a reason a person can act on.
+  bool IsValid(std::string* why) const;
+};
+
+using EnvLookup = std::function<std::optional<std::string>(const std::string& name)>;
+
+/// Reads flags (argv[1..]) over the environment; false with a message on a bad flag or value.
+bool parse_config(const std::vector<std::string>& args, const EnvLookup& env, Config& out, std::string* why);
+
+/// The --help text: every flag, its environment variable and default.
+std::string usage_text();
+
+}  // namespace cyclo::service

@@ -1,0 +1,99 @@
+// The embedded store: one SQLite database, <data-dir>/cyclo.db, in WAL mode.
+//
+// Durability: synchronous=FULL. In WAL mode NORMAL already survives a killed process, but may lose the
+// last commits on power loss; the service acknowledges a cam (201) only after its commit, so FULL makes
+// "acknowledged" mean "on disk". A cam is a handful of fsyncs next to seconds of geometry, so the cost
+// does not show.
+//
+// Atomicity: a cam (request, manifest, STL, DXF, SVGs) is one row written in one transaction, so a
+// process killed at any moment leaves the cam either whole or absent.
+//
+// Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
+// its own transaction. Jobs that were queued or running when the previous process died are marked
+// failed with error code "interrupted" on open.
+//
+// All methods are thread-safe (one connection behind a mutex; SQLite serialises writers anyway).
+#pragma once
+
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cyclo/api/reader.h"
+
+struct sqlite3;
+
+namespace cyclo::service {
+
+using api::json;
+
+struct CamRecord {
+  std::string id;
+  std::string created_at;
+  json request;
+  json manifest;
+  std::string stl, dxf, svg, departure_svg;
+};
+
+struct CamSummary {
+  std::string id;
+  std::string created_at;
+  json manifest;
+};
+
+enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg };
+
+struct JobRecord {
+  std::string id;
+  std::string kind;     ///< "sweep"
+  std::string state;    ///< queued, running, succeeded, failed, cancelled
+  double progress = 0;  ///< 0..1
+  std::string created_at, updated_at;
+  json request;
+  json result;  ///< null unless succeeded
+  json error;   ///< null unless failed: {code, message}
+};
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Store {
+ public:
+  static constexpr int kSchemaVersion = 1;
+
+  /// Creates the directory if needed, opens (or creates) the database and migrates it.
+  explicit Store(const std::filesystem::path& data_dir);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  /// How many jobs open() found interrupted (queued or running when the last process stopped).
+  int interrupted_jobs() const { return interrupted_; }
+  int schema_version();
+
+  void put_cam(const CamRecord& cam);
+  std::optional<CamSummary> cam(const std::string& id);
+  std::optional<std::string> cam_file(const std::string& id, CamFile which);
+  /// Newest first; `before` (an id) continues a listing after its last item.
+  std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
+  long long cam_count();
+
+  void put_job(const JobRecord& job);
+  void update_job(const std::string& id, const std::string& state, double progress, const json& result,
+                  const json& error);
+  std::optional<JobRecord> job(const std::string& id);
+  std::vector<std::pair<std::string, long long>> job_counts();
+
+ private:
+  void exec(const char* sql);
+  void migrate();
+  sqlite3* db_ = nullptr;
+  std::mutex mu_;
+  int interrupted_ = 0;
+};
+
+}  // namespace cyclo::service

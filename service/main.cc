@@ -1,0 +1,49 @@
+// cyclo-service: see `cyclo-service --help` and service/include/cyclo/service/server.h.
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <pthread.h>
+#include <thread>
+
+#include "cyclo/service/config.h"
+#include "cyclo/service/server.h"
+
+int main(int argc, char** argv) {
+  using namespace cyclo::service;
+  Config config;
+  std::string why;
+  const auto env = [](const std::string& name) -> std::optional<std::string> {
+    const char* v = std::getenv(name.c_str());
+    return v && *v ? std::optional<std::string>(v) : std::nullopt;
+  };
+  if (!parse_config({argv + 1, argv + argc}, env, config, &why)) {
+    std::cerr << "cyclo-service: " << why << "\n";
+    return 2;
+  }
+  if (config.help) {
+    std::cout << usage_text();
+    return 0;
+  }
+  // SIGTERM/SIGINT are taken by one thread with sigwait; every other thread (created after this) has
+  // them blocked, so no handler runs in the middle of a request.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+  try {
+    Service service(config);
+    service.bind();
+    std::thread([&service, stop_signals] {
+      int sig = 0;
+      sigwait(&stop_signals, &sig);
+      service.stop();
+    }).detach();
+    service.serve();
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cyclo-service: " << e.what() << "\n";
+    return 1;
+  }
+}

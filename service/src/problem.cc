@@ -1,0 +1,86 @@
+#include "cyclo/service/problem.h"
+
+#include "cyclo/rotor/kinematics.h"
+
+#if __has_include("cyclo/api/cam.h")
+#include "cyclo/api/cam.h"
+#define CYCLO_SERVICE_CAM 1
+#endif
+
+namespace cyclo::service {
+
+std::string status_title(int status) {
+  switch (status) {
+    case 400: return "Bad Request";
+    case 401: return "Unauthorized";
+    case 403: return "Forbidden";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 409: return "Conflict";
+    case 413: return "Content Too Large";
+    case 422: return "Unprocessable Content";
+    case 429: return "Too Many Requests";
+    case 503: return "Service Unavailable";
+    default: return status >= 500 ? "Internal Server Error" : "Error";
+  }
+}
+
+Problem make_problem(int status, const std::string& code, const std::string& detail, const std::string& pointer) {
+  Problem p;
+  p.status = status;
+  p.body = {{"type", "urn:cyclo:problem:" + code},
+            {"title", status_title(status)},
+            {"status", status},
+            {"detail", detail},
+            {"code", code}};
+  if (!pointer.empty()) p.body["pointer"] = pointer;
+  p.body["errors"] = json::array();
+  return p;
+}
+
+namespace {
+
+Problem from_field_error(const api::FieldError& e) {
+  const int status = e.code == api::code::kInvalidJson ? 400 : 422;
+  Problem p = make_problem(status, e.code, e.what(), e.pointer);
+  p.body["pointer"] = e.pointer;  // present even when it is the whole document ("")
+  p.body["errors"].push_back(api::error_to_json(e));
+  return p;
+}
+
+}  // namespace
+
+Problem map_exception(std::exception_ptr ep, const std::string& request_id) {
+  try {
+    std::rethrow_exception(ep);
+  } catch (const HttpError& e) {
+    Problem p = make_problem(e.status, e.code, e.what(), e.pointer);
+    p.retry_after_s = e.retry_after_s;
+    p.allow = e.allow;
+    return p;
+#ifdef CYCLO_SERVICE_CAM
+  } catch (const api::CamCheckFailed& e) {
+    Problem p = from_field_error(e);  // 422 infeasible, pointer /cam
+    p.body["report"] = e.report;
+    return p;
+#endif
+  } catch (const api::FieldError& e) {
+    return from_field_error(e);
+  } catch (const rotor::GeometryError& e) {
+    return from_field_error(api::FieldError(api::code::kInfeasible, "", "a realisable geometry", "", e.what()));
+  } catch (const std::invalid_argument& e) {
+    return from_field_error(api::FieldError(api::code::kInvalidValue, "", "a valid request", "", e.what()));
+  } catch (const std::exception& e) {
+    Problem p = make_problem(500, "internal", "internal error (request " + request_id + ")");
+    p.log_as_error = true;
+    p.internal_message = e.what();
+    return p;
+  } catch (...) {
+    Problem p = make_problem(500, "internal", "internal error (request " + request_id + ")");
+    p.log_as_error = true;
+    p.internal_message = "non-standard exception";
+    return p;
+  }
+}
+
+}  // namespace cyclo::service

@@ -1,0 +1,623 @@
+#include "cyclo/service/server.h"
+
+#include <httplib.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <regex>
+#include <sstream>
+
+#include "cyclo/api/performance.h"
+#include "cyclo/service/assets.h"
+#include "cyclo/service/auth.h"
+#include "cyclo/service/ids.h"
+#include "cyclo/service/jobs.h"
+#include "cyclo/service/metrics.h"
+#include "cyclo/service/problem.h"
+#include "cyclo/service/store.h"
+
+#if __has_include("cyclo/api/hhc.h")
+#include "cyclo/api/hhc.h"
+#define CYCLO_SERVICE_HHC 1
+#endif
+#if __has_include("cyclo/api/cam.h")
+#include "cyclo/api/cam.h"
+#define CYCLO_SERVICE_CAM 1
+#endif
+
+namespace cyclo::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using api::Limits;
+
+// ---- per-request context: a request is handled on one thread from pre-routing to the logger ----
+struct RequestContext {
+  bool active = false;
+  Clock::time_point start;
+  std::string id;
+  std::string route = "unmatched";
+};
+thread_local RequestContext t_ctx;
+
+std::string safe_request_id(const std::string& given) {
+  if (given.empty() || given.size() > 64) return new_ulid();
+  for (unsigned char c : given)
+    if (!(std::isalnum(c) || c == '-' || c == '_' || c == '.')) return new_ulid();
+  return given;
+}
+
+// ---- admission gate for model work ----
+class Admission {
+ public:
+  Admission(int slots, int queue) : slots_(slots), queue_(queue) {}
+
+  class Ticket {
+   public:
+    explicit Ticket(Admission* a) : a_(a) {}
+    Ticket(Ticket&& o) noexcept : a_(std::exchange(o.a_, nullptr)) {}
+    ~Ticket() {
+      if (a_) a_->leave();
+    }
+
+   private:
+    Admission* a_;
+  };
+
+  Ticket enter() {
+    std::unique_lock lock(mu_);
+    if (busy_ >= slots_) {
+      if (waiting_ >= queue_) {
+        HttpError e(503, "overloaded",
+                    "all " + std::to_string(slots_) + " compute slots are busy and " + std::to_string(queue_) +
+                        " requests are waiting; retry later");
+        e.retry_after_s = 1;
+        throw e;
+      }
+      ++waiting_;
+      cv_.wait(lock, [&] { return busy_ < slots_; });
+      --waiting_;
+    }
+    ++busy_;
+    return Ticket(this);
+  }
+  int busy() {
+    std::lock_guard lock(mu_);
+    return busy_;
+  }
+  int waiting() {
+    std::lock_guard lock(mu_);
+    return waiting_;
+  }
+
+ private:
+  void leave() {
+    {
+      std::lock_guard lock(mu_);
+      --busy_;
+    }
+    cv_.notify_one();
+  }
+  std::mutex mu_;
+  std::condition_variable cv_;
+  int slots_, queue_;
+  int busy_ = 0, waiting_ = 0;
+};
+
+enum class Access { kOpen, kRead, kWrite };
+
+using Handler = std::function<void(const httplib::Request&, httplib::Response&, const std::smatch&)>;
+
+struct Route {
+  std::string method;
+  std::regex pattern;
+  std::string name;  ///< metrics label: the path template
+  Access access;
+  Handler handler;
+};
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+}  // namespace
+
+struct Service::Impl {
+  Config config;
+  Store store;
+  TokenTable tokens;
+  Metrics metrics;
+  Admission admission;
+  JobRunner jobs;
+  httplib::Server http;
+  std::vector<Route> routes;
+  std::mutex log_mu;
+  Clock::time_point started = Clock::now();
+
+  explicit Impl(Config c)
+      : config(std::move(c)),
+        store(config.data_dir),
+        admission(config.threads, config.max_queue),
+        jobs(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
+             {}) {
+    if (!config.tokens_file.empty()) {
+      std::string why;
+      if (!tokens.load(config.tokens_file, &why)) throw std::runtime_error(why);
+    }
+    add_routes();
+    configure_http();
+  }
+
+  static json job_error(std::exception_ptr ep) {
+    const Problem p = map_exception(ep, "job");
+    json e = {{"code", p.body.value("code", "internal")}, {"message", p.body.value("detail", "")}};
+    if (p.body.contains("pointer")) e["pointer"] = p.body["pointer"];
+    if (p.body.contains("errors")) e["errors"] = p.body["errors"];
+    return e;
+  }
+
+  // ---- logging ----
+  void log_line(const json& line) {
+    const std::string text = line.dump() + "\n";
+    std::lock_guard lock(log_mu);
+    std::cerr << text << std::flush;
+  }
+
+  // ---- problems: the only way an error reaches a client ----
+  void send_problem(httplib::Response& res, const Problem& p) {
+    if (p.log_as_error) {
+      log_line({{"time", now_rfc3339()}, {"level", "error"}, {"request_id", t_ctx.id}, {"route", t_ctx.route},
+                {"message", p.internal_message}});
+    }
+    res.status = p.status;
+    if (p.retry_after_s) res.set_header("Retry-After", std::to_string(*p.retry_after_s));
+    if (!p.allow.empty()) res.set_header("Allow", p.allow);
+    res.set_content(p.body.dump(), "application/problem+json");
+  }
+
+  // ---- routing ----
+  void add(const std::string& method, const std::string& path_template, Access access, Handler h) {
+    // "{id}" in a template matches one path segment; the handler validates it.
+    const std::string re = std::regex_replace(path_template, std::regex(R"(\{[a-z_]+\})"), "([^/]+)");
+    routes.push_back({method, std::regex(re), path_template, access, std::move(h)});
+  }
+
+  /// The route for this method and path; throws 404 / 405.
+  const Route& match(const httplib::Request& req, std::smatch& m) const {
+    std::string allow;
+    const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    for (const auto& r : routes) {
+      std::smatch mm;
+      if (!std::regex_match(req.path, mm, r.pattern)) continue;
+      if (r.method == method) {
+        m = mm;
+        return r;
+      }
+      if (allow.find(r.method) == std::string::npos) allow += (allow.empty() ? "" : ", ") + r.method;
+    }
+    if (allow.empty()) throw HttpError(404, "not_found", "no resource at " + req.path);
+    HttpError e(405, "method_not_allowed", req.method + " is not allowed on " + req.path + " (allowed: " + allow + ")");
+    e.allow = allow;
+    throw e;
+  }
+
+  void authorize(const httplib::Request& req, Access access) const {
+    if (!tokens.enabled() || access == Access::kOpen) return;
+    if (access == Access::kRead && config.open_reads) return;
+    const std::string header = req.get_header_value("Authorization");
+    const std::string_view token = bearer_token(header);
+    const Scope* scope = tokens.find(token);
+    if (!scope) {
+      throw HttpError(401, "unauthorized",
+                      token.empty() ? "this operation needs an Authorization: Bearer token" : "unknown token");
+    }
+    if (access == Access::kWrite && *scope != Scope::kWrite) {
+      throw HttpError(403, "forbidden", "this token has the read scope; the operation needs write");
+    }
+  }
+
+  httplib::Server::HandlerResponse pre_route(const httplib::Request& req, httplib::Response& res) {
+    t_ctx.active = true;
+    t_ctx.start = Clock::now();
+    t_ctx.id = safe_request_id(req.get_header_value("X-Request-Id"));
+    t_ctx.route = "unmatched";
+    res.set_header("X-Request-Id", t_ctx.id);
+    try {
+      std::smatch m;
+      const Route& r = match(req, m);
+      t_ctx.route = r.name;
+      authorize(req, r.access);  // before the body is read
+      return httplib::Server::HandlerResponse::Unhandled;
+    } catch (...) {
+      send_problem(res, map_exception(std::current_exception(), t_ctx.id));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+  }
+
+  void dispatch(const httplib::Request& req, httplib::Response& res) {
+    try {
+      std::smatch m;
+      const Route& r = match(req, m);
+      r.handler(req, res, m);
+    } catch (...) {
+      send_problem(res, map_exception(std::current_exception(), t_ctx.id));
+    }
+  }
+
+  /// Errors cpp-httplib produces itself (413 body too large, 400 malformed HTTP, 414 URI too long).
+  httplib::Server::HandlerResponse on_error(const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    Problem p;
+    switch (res.status) {
+      case 413:
+        p = make_problem(413, "payload_too_large",
+                         "the request body exceeds " + std::to_string(config.max_body_bytes) + " bytes");
+        break;
+      case 414:
+        p = make_problem(414, "uri_too_long", "the request URI is too long");
+        break;
+      case 404:
+        p = make_problem(404, "not_found", "no such resource");
+        break;
+      default:
+        p = make_problem(res.status, res.status < 500 ? "bad_request" : "internal",
+                         res.status < 500 ? "malformed HTTP request" : "internal error");
+    }
+    send_problem(res, p);
+    return httplib::Server::HandlerResponse::Handled;
+  }
+
+  void on_logged(const httplib::Request& req, const httplib::Response& res) {
+    const auto end = Clock::now();
+    const auto start = t_ctx.active ? t_ctx.start : end;
+    const double seconds = std::chrono::duration<double>(end - start).count();
+    const std::string route = t_ctx.active ? t_ctx.route : "unmatched";
+    metrics.observe_request(route, req.method, res.status, seconds);
+    log_line({{"time", now_rfc3339()},
+              {"level", "info"},
+              {"request_id", t_ctx.active ? t_ctx.id : ""},
+              {"remote", req.remote_addr},
+              {"method", req.method},
+              {"path", req.path},
+              {"route", route},
+              {"status", res.status},
+              {"bytes", res.body.size()},
+              {"duration_ms", std::round(seconds * 1e6) / 1e3}});
+    t_ctx = RequestContext{};
+  }
+
+  void configure_http() {
+    const std::size_t pool = static_cast<std::size_t>(config.threads + config.max_queue + 4);
+    http.new_task_queue = [pool] { return new httplib::ThreadPool(pool); };
+    http.set_payload_max_length(config.max_body_bytes);
+    http.set_keep_alive_timeout(5);
+    http.set_read_timeout(30);
+    http.set_write_timeout(30);
+    http.set_pre_routing_handler(
+        [this](const httplib::Request& req, httplib::Response& res) { return pre_route(req, res); });
+    http.set_error_handler(httplib::Server::HandlerWithResponse(
+        [this](const httplib::Request& req, httplib::Response& res) { return on_error(req, res); }));
+    http.set_exception_handler([this](const auto&, auto& res, std::exception_ptr ep) {
+      send_problem(res, map_exception(ep, t_ctx.id));
+    });
+    http.set_logger([this](const auto& req, const auto& res) { on_logged(req, res); });
+    const auto d = [this](const httplib::Request& req, httplib::Response& res) { dispatch(req, res); };
+    http.Get(".*", d);
+    http.Post(".*", d);
+    http.Put(".*", d);
+    http.Patch(".*", d);
+    http.Delete(".*", d);
+    http.Options(".*", d);
+  }
+
+  // ---- helpers for handlers ----
+  static json body_of(const httplib::Request& req) { return api::parse_json(req.body); }
+
+  static std::string id_param(const std::smatch& m, const char* what) {
+    const std::string id = m[1].str();
+    if (!is_ulid(id)) {
+      throw HttpError(400, "invalid_id", "'" + id.substr(0, 64) + "' is not a " + what +
+                                             " id (26 characters of Crockford base32, a ULID)");
+    }
+    return id;
+  }
+
+  static void only_params(const httplib::Request& req, std::initializer_list<const char*> known) {
+    for (const auto& [k, v] : req.params) {
+      bool ok = false;
+      for (const char* n : known) ok = ok || k == n;
+      if (!ok) throw HttpError(400, "invalid_parameter", "unknown query parameter '" + k.substr(0, 64) + "'");
+    }
+  }
+
+  json job_doc(const JobRecord& j) const {
+    json d = {{"id", j.id},
+              {"kind", j.kind},
+              {"state", j.state},
+              {"progress", j.progress},
+              {"created_at", j.created_at},
+              {"updated_at", j.updated_at},
+              {"links", {{"self", "/v1/jobs/" + j.id}, {"cancel", "/v1/jobs/" + j.id + "/cancel"}}}};
+    if (!j.result.is_null()) d["result"] = j.result;
+    if (!j.error.is_null()) d["error"] = j.error;
+    return d;
+  }
+
+  static json cam_doc(const CamSummary& c) {
+    const std::string base = "/v1/cams/" + c.id;
+    return {{"id", c.id},
+            {"created_at", c.created_at},
+            {"links",
+             {{"self", base}, {"stl", base + "/cam.stl"}, {"dxf", base + "/cam.dxf"}, {"preview", base + "/preview.svg"},
+              {"departure", base + "/departure.svg"}}},
+            {"manifest", c.manifest}};
+  }
+
+  void send_file(const std::smatch& m, httplib::Response& res, CamFile which, const char* type, const char* name,
+                 bool attachment) {
+    const std::string id = id_param(m, "cam");
+    auto bytes = store.cam_file(id, which);
+    if (!bytes) throw HttpError(404, "not_found", "no cam " + id);
+    res.status = 200;
+    res.set_header("Content-Disposition",
+                   std::string(attachment ? "attachment" : "inline") + "; filename=\"cam-" + id + "-" + name + "\"");
+    res.set_content(std::move(*bytes), type);
+  }
+
+  std::string gauges() {
+    std::ostringstream o;
+    o << "# HELP cyclo_jobs Jobs in the store, by state.\n# TYPE cyclo_jobs gauge\n";
+    for (const auto& [state, n] : store.job_counts()) o << "cyclo_jobs{state=\"" << state << "\"} " << n << "\n";
+    o << "# HELP cyclo_compute_slots_busy Requests running model work now.\n# TYPE cyclo_compute_slots_busy gauge\n"
+      << "cyclo_compute_slots_busy " << admission.busy() << "\n"
+      << "# HELP cyclo_compute_slots Compute slots (--threads).\n# TYPE cyclo_compute_slots gauge\n"
+      << "cyclo_compute_slots " << config.threads << "\n"
+      << "# HELP cyclo_compute_queue_depth Requests waiting for a compute slot.\n"
+         "# TYPE cyclo_compute_queue_depth gauge\n"
+      << "cyclo_compute_queue_depth " << admission.waiting() << "\n"
+      << "# HELP cyclo_cams_stored Cams in the store.\n# TYPE cyclo_cams_stored gauge\n"
+      << "cyclo_cams_stored " << store.cam_count() << "\n";
+    return o.str();
+  }
+
+  void add_routes() {
+    const Limits& limits = config.limits;
+    // -- static --
+    add("GET", "/", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::index_html), "text/html; charset=utf-8");
+    });
+    add("GET", "/app.js", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::app_js), "text/javascript; charset=utf-8");
+    });
+    add("GET", "/style.css", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::style_css), "text/css; charset=utf-8");
+    });
+    add("GET", "/openapi.yaml", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::openapi_yaml), "application/yaml");
+    });
+    add("GET", "/healthz", Access::kOpen, [this](const auto&, auto& res, const auto&) {
+      const double up = std::chrono::duration<double>(Clock::now() - started).count();
+      send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"uptime_s", up}});
+    });
+    add("GET", "/metrics", Access::kRead, [this](const auto&, auto& res, const auto&) {
+      res.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
+    });
+
+    // -- synchronous model operations --
+    add("POST", "/v1/performance", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+      const json body = body_of(req);
+      auto ticket = admission.enter();
+      json out = api::run_performance(body, limits);
+      metrics.count_evaluations("performance");
+      send_json(res, 200, out);
+    });
+#ifdef CYCLO_SERVICE_HHC
+    add_hhc_routes();
+#endif
+#ifdef CYCLO_SERVICE_CAM
+    add_cam_routes();
+#endif
+
+    // -- stored cams (reads) --
+    add("GET", "/v1/cams", Access::kRead, [this](const auto& req, auto& res, const auto&) {
+      only_params(req, {"limit", "cursor"});
+      int limit = 20;
+      if (req.has_param("limit")) {
+        const std::string v = req.get_param_value("limit");
+        const bool digits = !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
+        limit = digits ? std::stoi(v) : 0;
+        if (limit < 1 || limit > 100) throw HttpError(400, "invalid_parameter", "limit must be an integer in [1, 100]");
+      }
+      std::optional<std::string> cursor;
+      if (req.has_param("cursor")) {
+        cursor = req.get_param_value("cursor");
+        if (!is_ulid(*cursor)) throw HttpError(400, "invalid_parameter", "cursor must be a cam id from next_cursor");
+      }
+      auto cams = store.list_cams(limit + 1, cursor);
+      const bool more = static_cast<int>(cams.size()) > limit;
+      if (more) cams.pop_back();
+      json items = json::array();
+      for (const auto& c : cams) items.push_back(cam_doc(c));
+      json out = {{"items", items}, {"next_cursor", nullptr}, {"next", nullptr}};
+      if (more) {
+        out["next_cursor"] = cams.back().id;
+        out["next"] = "/v1/cams?limit=" + std::to_string(limit) + "&cursor=" + cams.back().id;
+      }
+      send_json(res, 200, out);
+    });
+    add("GET", "/v1/cams/{id}", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      const std::string id = id_param(m, "cam");
+      auto cam = store.cam(id);
+      if (!cam) throw HttpError(404, "not_found", "no cam " + id);
+      send_json(res, 200, cam_doc(*cam));
+    });
+    add("GET", "/v1/cams/{id}/cam.stl", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      send_file(m, res, CamFile::kStl, "model/stl", "cam.stl", true);
+    });
+    add("GET", "/v1/cams/{id}/cam.dxf", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      send_file(m, res, CamFile::kDxf, "image/vnd.dxf", "cam.dxf", true);
+    });
+    add("GET", "/v1/cams/{id}/preview.svg", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      send_file(m, res, CamFile::kSvg, "image/svg+xml", "preview.svg", false);
+    });
+    add("GET", "/v1/cams/{id}/departure.svg", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      send_file(m, res, CamFile::kDepartureSvg, "image/svg+xml", "departure.svg", false);
+    });
+
+    // -- jobs --
+    add("GET", "/v1/jobs/{id}", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+      const std::string id = id_param(m, "job");
+      auto job = jobs.get(id);
+      if (!job) throw HttpError(404, "not_found", "no job " + id);
+      send_json(res, 200, job_doc(*job));
+    });
+    const auto cancel = [this](const httplib::Request&, httplib::Response& res, const std::smatch& m) {
+      const std::string id = id_param(m, "job");
+      send_json(res, 202, job_doc(jobs.cancel(id)));
+    };
+    add("DELETE", "/v1/jobs/{id}", Access::kWrite, cancel);
+    add("POST", "/v1/jobs/{id}/cancel", Access::kWrite, cancel);
+  }
+
+#ifdef CYCLO_SERVICE_HHC
+  void add_hhc_routes();
+#endif
+#ifdef CYCLO_SERVICE_CAM
+  void add_cam_routes();
+#endif
+};
+
+Service::Service(Config config) : impl_(std::make_unique<Impl>(std::move(config))) {
+  if (impl_->store.interrupted_jobs() > 0) {
+    impl_->log_line({{"time", now_rfc3339()},
+                     {"level", "warning"},
+                     {"message", "jobs left unfinished by the previous process were marked failed (interrupted)"},
+                     {"jobs", impl_->store.interrupted_jobs()}});
+  }
+}
+
+Service::~Service() = default;
+
+int Service::bind() {
+  Impl& s = *impl_;
+  int port = s.config.port;
+  if (port == 0) {
+    port = s.http.bind_to_any_port(s.config.bind);
+  } else if (!s.http.bind_to_port(s.config.bind, port)) {
+    port = -1;
+  }
+  if (port < 0) {
+    throw std::runtime_error("cannot listen on " + s.config.bind + ":" + std::to_string(s.config.port));
+  }
+  s.log_line({{"time", now_rfc3339()},
+              {"level", "info"},
+              {"message", "listening"},
+              {"bind", s.config.bind},
+              {"port", port},
+              {"threads", s.config.threads},
+              {"data_dir", s.config.data_dir},
+              {"auth", s.tokens.enabled() ? (s.config.open_reads ? "writes" : "all") : "off"}});
+  return port;
+}
+
+void Service::serve() {
+  impl_->http.listen_after_bind();  // returns after stop(), once the connection threads have finished
+  impl_->jobs.stop();
+  impl_->log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "stopped"}});
+}
+
+void Service::stop() { impl_->http.stop(); }
+
+}  // namespace cyclo::service
+
+namespace cyclo::service {
+
+#ifdef CYCLO_SERVICE_CAM
+void Service::Impl::add_cam_routes() {
+  const api::Limits& limits = config.limits;
+  // Order a cam: generated, checked, stored in one transaction, then acknowledged.
+  add("POST", "/v1/cams", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    api::CamArtifacts art = [&] {
+      auto ticket = admission.enter();
+      return api::run_cam(body, limits);
+    }();
+    metrics.count_evaluations("cam");
+    CamRecord rec{new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
+                  std::move(art.svg), std::move(art.departure_svg)};
+    store.put_cam(rec);
+    res.set_header("Location", "/v1/cams/" + rec.id);
+    send_json(res, 201, cam_doc({rec.id, rec.created_at, rec.manifest}));
+  });
+  // Preview before ordering: the same document, generated as a draft (checks reported, not enforced),
+  // nothing stored. The web form shows its groove preview and check list.
+  add("POST", "/v1/cam-previews", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    json body = body_of(req);
+    if (body.is_object()) {
+      json& cam = body["cam"];
+      if (cam.is_null()) cam = json::object();
+      if (cam.is_object()) cam["draft"] = true;
+    }
+    api::CamArtifacts art = [&] {
+      auto ticket = admission.enter();
+      return api::run_cam(body, limits);
+    }();
+    metrics.count_evaluations("cam");
+    send_json(res, 200, {{"manifest", art.manifest}, {"preview_svg", art.svg}, {"departure_svg", art.departure_svg}});
+  });
+}
+#endif
+
+}  // namespace cyclo::service
+
+namespace cyclo::service {
+
+#ifdef CYCLO_SERVICE_HHC
+namespace {
+
+long long model_evaluations(const json& result) {
+  if (result.contains("statistics") && result["statistics"].contains("model_evaluations") &&
+      result["statistics"]["model_evaluations"].is_number())
+    return result["statistics"]["model_evaluations"].get<long long>();
+  return 1;
+}
+
+}  // namespace
+
+void Service::Impl::add_hhc_routes() {
+  const api::Limits& limits = config.limits;
+  add("POST", "/v1/sensitivity", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    auto ticket = admission.enter();
+    json out = api::run_sensitivity(body, limits);
+    metrics.count_evaluations("sensitivity", model_evaluations(out));
+    send_json(res, 200, out);
+  });
+  add("POST", "/v1/optimisations", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    auto ticket = admission.enter();
+    json out = api::run_optimisation(body, limits);
+    metrics.count_evaluations("optimisation", model_evaluations(out));
+    send_json(res, 200, out);
+  });
+  // A sweep is validated now (422 at once for a bad request), then run as a job.
+  add("POST", "/v1/sweeps", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    (void)api::decode_sweep_request(body, limits);
+    const JobRecord job = jobs.submit("sweep", body, [this, &limits](const json& request, const auto& progress,
+                                                                     const std::atomic<bool>* cancel) {
+      json out = api::run_sweep(request, limits, progress, cancel);
+      metrics.count_evaluations("sweep", model_evaluations(out));
+      return out;
+    });
+    res.set_header("Location", "/v1/jobs/" + job.id);
+    send_json(res, 202, job_doc(job));
+  });
+}
+#endif
+
+}  // namespace cyclo::service

@@ -1,0 +1,281 @@
+#include "cyclo/service/store.h"
+
+#include <sqlite3.h>
+
+#include "cyclo/service/ids.h"
+
+namespace cyclo::service {
+namespace {
+
+// Migration i takes the schema from version i to i + 1. Append only; never edit a released step.
+const char* const kMigrations[] = {
+    R"sql(
+CREATE TABLE cams (
+  id            TEXT PRIMARY KEY,
+  created_at    TEXT NOT NULL,
+  request       TEXT NOT NULL,
+  manifest      TEXT NOT NULL,
+  stl           BLOB NOT NULL,
+  dxf           BLOB NOT NULL,
+  svg           BLOB NOT NULL,
+  departure_svg BLOB NOT NULL
+);
+CREATE TABLE jobs (
+  id         TEXT PRIMARY KEY,
+  kind       TEXT NOT NULL,
+  state      TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  progress   REAL NOT NULL DEFAULT 0,
+  created_at TEXT NOT NULL,
+  updated_at TEXT NOT NULL,
+  request    TEXT NOT NULL,
+  result     TEXT,
+  error      TEXT
+);
+CREATE INDEX jobs_by_state ON jobs (state);
+)sql",
+};
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) fail("prepare");
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt& text(int i, const std::string& v) {
+    check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Stmt& blob(int i, const std::string& v) {
+    check(sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Stmt& real(int i, double v) {
+    check(sqlite3_bind_double(s_, i, v));
+    return *this;
+  }
+  Stmt& integer(int i, long long v) {
+    check(sqlite3_bind_int64(s_, i, v));
+    return *this;
+  }
+  Stmt& null(int i) {
+    check(sqlite3_bind_null(s_, i));
+    return *this;
+  }
+  /// True while there is a row.
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail("step");
+    return false;
+  }
+  std::string col_text(int i) const {
+    const auto* p = static_cast<const char*>(sqlite3_column_blob(s_, i));
+    return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(s_, i))) : std::string();
+  }
+  bool col_null(int i) const { return sqlite3_column_type(s_, i) == SQLITE_NULL; }
+  double col_real(int i) const { return sqlite3_column_double(s_, i); }
+  long long col_int(int i) const { return sqlite3_column_int64(s_, i); }
+
+ private:
+  void check(int rc) {
+    if (rc != SQLITE_OK) fail("bind");
+  }
+  [[noreturn]] void fail(const char* what) {
+    throw StoreError(std::string("sqlite ") + what + ": " + sqlite3_errmsg(db_));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+json parse_stored(const std::string& text) { return text.empty() ? json() : json::parse(text); }
+
+}  // namespace
+
+Store::Store(const std::filesystem::path& data_dir) {
+  std::filesystem::create_directories(data_dir);
+  const std::string path = (data_dir / "cyclo.db").string();
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw StoreError("cannot open " + path + ": " + why);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=FULL");
+  exec("PRAGMA foreign_keys=ON");
+  migrate();
+  // Whatever was queued or running belonged to a process that is gone: say so rather than pretend.
+  Stmt s(db_,
+         "UPDATE jobs SET state = 'failed', updated_at = ?1, "
+         "error = '{\"code\":\"interrupted\",\"message\":\"the service stopped before the job finished\"}' "
+         "WHERE state IN ('queued', 'running')");
+  s.text(1, now_rfc3339()).step();
+  interrupted_ = sqlite3_changes(db_);
+}
+
+Store::~Store() {
+  if (db_) sqlite3_close_v2(db_);  // the last connection closing checkpoints the WAL
+}
+
+void Store::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string why = err ? err : "unknown";
+    sqlite3_free(err);
+    throw StoreError("sqlite: " + why);
+  }
+}
+
+int Store::schema_version() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT version FROM schema_version");
+  return s.step() ? static_cast<int>(s.col_int(0)) : 0;
+}
+
+void Store::migrate() {
+  exec("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+  int version = 0;
+  {
+    Stmt s(db_, "SELECT version FROM schema_version");
+    if (s.step()) {
+      version = static_cast<int>(s.col_int(0));
+    } else {
+      Stmt(db_, "INSERT INTO schema_version (version) VALUES (0)").step();
+    }
+  }
+  constexpr int kKnown = static_cast<int>(std::size(kMigrations));
+  static_assert(kKnown == kSchemaVersion);
+  if (version > kKnown) {
+    throw StoreError("the store's schema version " + std::to_string(version) + " is newer than this binary's (" +
+                     std::to_string(kKnown) + ")");
+  }
+  for (int v = version; v < kKnown; ++v) {
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec(kMigrations[v]);
+      Stmt(db_, "UPDATE schema_version SET version = ?1").integer(1, v + 1).step();
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
+    }
+  }
+}
+
+void Store::put_cam(const CamRecord& c) {
+  std::lock_guard lock(mu_);
+  exec("BEGIN IMMEDIATE");
+  try {
+    Stmt(db_,
+         "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg) "
+         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
+        .text(1, c.id)
+        .text(2, c.created_at)
+        .text(3, c.request.dump())
+        .text(4, c.manifest.dump())
+        .blob(5, c.stl)
+        .blob(6, c.dxf)
+        .blob(7, c.svg)
+        .blob(8, c.departure_svg)
+        .step();
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+std::optional<CamSummary> Store::cam(const std::string& id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT id, created_at, manifest FROM cams WHERE id = ?1");
+  s.text(1, id);
+  if (!s.step()) return std::nullopt;
+  return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))};
+}
+
+std::optional<std::string> Store::cam_file(const std::string& id, CamFile which) {
+  static const char* const kSql[] = {
+      "SELECT stl FROM cams WHERE id = ?1", "SELECT dxf FROM cams WHERE id = ?1",
+      "SELECT svg FROM cams WHERE id = ?1", "SELECT departure_svg FROM cams WHERE id = ?1"};
+  std::lock_guard lock(mu_);
+  Stmt s(db_, kSql[static_cast<int>(which)]);
+  s.text(1, id);
+  if (!s.step()) return std::nullopt;
+  return s.col_text(0);
+}
+
+std::vector<CamSummary> Store::list_cams(int limit, const std::optional<std::string>& before) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, before ? "SELECT id, created_at, manifest FROM cams WHERE id < ?2 ORDER BY id DESC LIMIT ?1"
+                     : "SELECT id, created_at, manifest FROM cams ORDER BY id DESC LIMIT ?1");
+  s.integer(1, limit);
+  if (before) s.text(2, *before);
+  std::vector<CamSummary> out;
+  while (s.step()) out.push_back({s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))});
+  return out;
+}
+
+long long Store::cam_count() {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT count(*) FROM cams");
+  return s.step() ? s.col_int(0) : 0;
+}
+
+void Store::put_job(const JobRecord& j) {
+  std::lock_guard lock(mu_);
+  Stmt(db_,
+       "INSERT INTO jobs (id, kind, state, progress, created_at, updated_at, request) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+      .text(1, j.id)
+      .text(2, j.kind)
+      .text(3, j.state)
+      .real(4, j.progress)
+      .text(5, j.created_at)
+      .text(6, j.updated_at)
+      .text(7, j.request.dump())
+      .step();
+}
+
+void Store::update_job(const std::string& id, const std::string& state, double progress, const json& result,
+                       const json& error) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "UPDATE jobs SET state = ?2, progress = ?3, updated_at = ?4, result = ?5, error = ?6 WHERE id = ?1");
+  s.text(1, id).text(2, state).real(3, progress).text(4, now_rfc3339());
+  if (result.is_null()) s.null(5); else s.text(5, result.dump());
+  if (error.is_null()) s.null(6); else s.text(6, error.dump());
+  s.step();
+}
+
+std::optional<JobRecord> Store::job(const std::string& id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_,
+         "SELECT id, kind, state, progress, created_at, updated_at, request, result, error FROM jobs WHERE id = ?1");
+  s.text(1, id);
+  if (!s.step()) return std::nullopt;
+  JobRecord j;
+  j.id = s.col_text(0);
+  j.kind = s.col_text(1);
+  j.state = s.col_text(2);
+  j.progress = s.col_real(3);
+  j.created_at = s.col_text(4);
+  j.updated_at = s.col_text(5);
+  j.request = parse_stored(s.col_text(6));
+  if (!s.col_null(7)) j.result = parse_stored(s.col_text(7));
+  if (!s.col_null(8)) j.error = parse_stored(s.col_text(8));
+  return j;
+}
+
+std::vector<std::pair<std::string, long long>> Store::job_counts() {
+  std::lock_guard lock(mu_);
+  std::vector<std::pair<std::string, long long>> out;
+  for (const char* st : {"queued", "running", "succeeded", "failed", "cancelled"}) {
+    Stmt s(db_, "SELECT count(*) FROM jobs WHERE state = ?1");
+    s.text(1, st);
+    out.emplace_back(st, s.step() ? s.col_int(0) : 0);
+  }
+  return out;
+}
+
+}  // namespace cyclo::service

@@ -1,0 +1,27 @@
+# HTTP service tests: Node's test runner against the built cyclo-service (see tests/service/*.test.mjs).
+# The npm packages (ajv, ajv-formats, @redocly/cli, playwright-core, yaml) come from package-lock.json,
+# installed by setup.sh as a CTest fixture; the browser is Debian's chromium (docker/install-deps.sh).
+find_program(NODE node REQUIRED)
+find_program(NPM npm REQUIRED)
+
+set(svc_env "CYCLO_BIN=${CMAKE_BINARY_DIR}/bin;CYCLO_SOURCE=${CMAKE_SOURCE_DIR}")
+
+add_test(NAME service.npm_setup COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/setup.sh)
+set_tests_properties(service.npm_setup PROPERTIES FIXTURES_SETUP service_npm TIMEOUT 600)
+
+add_test(NAME service.lint_openapi
+  COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/@redocly/cli/bin/cli.js lint
+          ${CMAKE_SOURCE_DIR}/api/openapi.yaml --config ${CMAKE_CURRENT_SOURCE_DIR}/redocly.yaml)
+set_tests_properties(service.lint_openapi PROPERTIES FIXTURES_REQUIRED service_npm TIMEOUT 300
+                     ENVIRONMENT "REDOCLY_TELEMETRY=off;REDOCLY_SUPPRESS_UPDATE_NOTICE=true")
+
+# One ctest entry per file; each starts its own servers on free loopback ports.
+foreach(name contract errors persistence auth concurrency browser docker)
+  add_test(NAME service.${name}
+    COMMAND ${NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(service.${name} PROPERTIES FIXTURES_REQUIRED service_npm TIMEOUT 600
+                       ENVIRONMENT "${svc_env}")
+endforeach()
+# Timing-sensitive ones do not share the two cores with other tests.
+set_tests_properties(service.concurrency service.persistence service.browser PROPERTIES RUN_SERIAL TRUE)

@@ -1,0 +1,149 @@
+// Every operation of api/openapi.yaml against the running service; every body validated with ajv.
+import {test, before, after} from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import {startService, request, assertContract, waitJob, smallCam, SOURCE} from './lib/harness.mjs';
+
+let svc;
+before(async () => { svc = await startService(); });
+after(async () => { await svc.stop(); });
+
+const call = (m, u, o) => request(svc.base, m, u, o);
+
+test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
+  const h = await call('GET', '/healthz');
+  assert.equal(h.status, 200);
+  assertContract('GET', '/healthz', h);
+  assert.equal(h.json.schema_version, 1);
+  assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
+
+  const o = await call('GET', '/openapi.yaml');
+  assert.equal(o.status, 200);
+  assertContract('GET', '/openapi.yaml', o);
+  assert.equal(o.text, fs.readFileSync(path.join(SOURCE, 'api/openapi.yaml'), 'utf8'), 'the embedded contract is the source file');
+
+  const page = await call('GET', '/');
+  assert.equal(page.status, 200);
+  assertContract('GET', '/', page);
+  assert.match(page.text, /<form id="form"/);
+  assert.doesNotMatch(page.text, /https?:\/\/(?!127\.0\.0\.1)/, 'no external resources');
+  for (const [u, ct] of [['/app.js', 'text/javascript'], ['/style.css', 'text/css']]) {
+    const r = await call('GET', u);
+    assert.equal(r.status, 200);
+    assert.ok(r.headers.get('content-type').startsWith(ct));
+  }
+});
+
+test('POST /v1/performance', async () => {
+  const r = await call('POST', '/v1/performance', {body: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}}});
+  assert.equal(r.status, 200);
+  assertContract('POST', '/v1/performance', r);
+  assert.ok(r.json.mean.thrust_n > 0);
+});
+
+test('POST /v1/sensitivity', async () => {
+  const r = await call('POST', '/v1/sensitivity', {body: {sensitivity: {harmonics: [3], scheme: 'exact'}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/sensitivity', r);
+});
+
+test('POST /v1/optimisations', async () => {
+  const r = await call('POST', '/v1/optimisations', {body: {optimisation: {method: 'single_step', harmonics: [3]}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/optimisations', r);
+  assert.ok(r.json.inputs.length === 1);
+});
+
+test('POST /v1/sweeps: 202 job, progress, result; cancel', async () => {
+  const small = {sweep: {harmonics: [3], amplitudes_deg: {min: 0, max: 2, count: 3}, phase_count: 4}};
+  const r = await call('POST', '/v1/sweeps', {body: small});
+  assert.equal(r.status, 202, r.text);
+  assertContract('POST', '/v1/sweeps', r);
+  assert.equal(r.headers.get('location'), '/v1/jobs/' + r.json.id);
+  const done = await waitJob(svc.base, r.json.id);
+  assert.equal(done.json.state, 'succeeded', done.text);
+  assert.equal(done.json.progress, 1);
+  assert.equal(done.json.result.status, 'completed');
+
+  // A big sweep, cancelled while it runs (DELETE), and a finished one cannot be cancelled again.
+  const big = {sweep: {harmonics: [3, 4, 5, 6], amplitudes_deg: {min: 0, max: 6, count: 30}, phase_count: 72}};
+  const b = await call('POST', '/v1/sweeps', {body: big});
+  assert.equal(b.status, 202);
+  const c = await call('DELETE', '/v1/jobs/' + b.json.id);
+  assert.equal(c.status, 202);
+  assertContract('DELETE', '/v1/jobs/{id}', c);
+  const ended = await waitJob(svc.base, b.json.id);
+  assert.equal(ended.json.state, 'cancelled');
+  const again = await call('POST', `/v1/jobs/${b.json.id}/cancel`);
+  assert.equal(again.status, 409);
+  assertContract('POST', '/v1/jobs/{id}/cancel', again);
+  assert.equal(again.json.code, 'job_finished');
+});
+
+test('cams: preview, create (201 + Location), get, files, list newest first with paging', async () => {
+  const p = await call('POST', '/v1/cam-previews', {body: smallCam});
+  assert.equal(p.status, 200, p.text);
+  assertContract('POST', '/v1/cam-previews', p);
+  assert.match(p.json.preview_svg, /<svg/);
+
+  const ids = [];
+  for (let i = 0; i < 2; ++i) {
+    const r = await call('POST', '/v1/cams', {body: smallCam});
+    assert.equal(r.status, 201, r.text);
+    assertContract('POST', '/v1/cams', r);
+    assert.equal(r.headers.get('location'), '/v1/cams/' + r.json.id);
+    ids.push(r.json.id);
+  }
+  const g = await call('GET', '/v1/cams/' + ids[0]);
+  assert.equal(g.status, 200);
+  assertContract('GET', '/v1/cams/{id}', g);
+  assert.ok(Array.isArray(g.json.manifest.checks));
+
+  const stl = await call('GET', `/v1/cams/${ids[0]}/cam.stl`);
+  assert.equal(stl.status, 200);
+  assertContract('GET', '/v1/cams/{id}/cam.stl', stl);
+  assert.match(stl.headers.get('content-disposition'), /^attachment; filename="cam-.*\.stl"$/);
+  const triangles = stl.bytes.readUInt32LE(80);
+  assert.equal(stl.bytes.length, 84 + 50 * triangles);
+  for (const [f, ct, disp] of [['cam.dxf', 'image/vnd.dxf', 'attachment'], ['preview.svg', 'image/svg+xml', 'inline'],
+                               ['departure.svg', 'image/svg+xml', 'inline']]) {
+    const r = await call('GET', `/v1/cams/${ids[0]}/${f}`);
+    assert.equal(r.status, 200);
+    assertContract('GET', `/v1/cams/{id}/${f}`, r);
+    assert.equal(r.headers.get('content-type'), ct);
+    assert.ok(r.headers.get('content-disposition').startsWith(disp));
+    assert.ok(r.bytes.length > 100);
+  }
+
+  const l1 = await call('GET', '/v1/cams?limit=1');
+  assert.equal(l1.status, 200);
+  assertContract('GET', '/v1/cams', l1);
+  assert.equal(l1.json.items[0].id, ids[1], 'newest first');
+  assert.ok(l1.json.next_cursor);
+  const l2 = await call('GET', '/v1/cams?limit=1&cursor=' + l1.json.next_cursor);
+  assertContract('GET', '/v1/cams', l2);
+  assert.equal(l2.json.items[0].id, ids[0]);
+});
+
+test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
+  const r = await call('GET', '/metrics');
+  assert.equal(r.status, 200);
+  assertContract('GET', '/metrics', r);
+  for (const re of [/^cyclo_http_requests_total\{route="\/v1\/performance",method="POST",status="200"\} \d+$/m,
+                    /^cyclo_http_request_duration_seconds_bucket\{route="\/v1\/performance",le="\+Inf"\} \d+$/m,
+                    /^cyclo_model_evaluations_total\{operation="performance"\} [1-9]\d*$/m,
+                    /^cyclo_jobs\{state="succeeded"\} [1-9]\d*$/m,
+                    /^cyclo_jobs\{state="cancelled"\} [1-9]\d*$/m,
+                    /^cyclo_cams_stored [1-9]\d*$/m]) {
+    assert.match(r.text, re);
+  }
+});
+
+test('the access log is one JSON object per request', () => {
+  const entries = svc.lines.map((l) => JSON.parse(l)).filter((j) => j.method);
+  assert.ok(entries.length > 10);
+  for (const e of entries) {
+    for (const k of ['time', 'method', 'path', 'status', 'bytes', 'duration_ms', 'request_id']) assert.ok(k in e, k);
+  }
+});

@@ -1,0 +1,87 @@
+// A table of bad requests per operation: status, problem code and JSON pointer, each body checked
+// against the contract's Problem schema.
+import {test, before, after} from 'node:test';
+import assert from 'node:assert/strict';
+import {startService, request, assertContract} from './lib/harness.mjs';
+
+let svc;
+before(async () => { svc = await startService({args: ['--max-body-bytes', '4096']}); });
+after(async () => { await svc.stop(); });
+
+const ID = '01ARZ3NDEKTSV4RRFFQ69G5FAV';  // a well-formed id nobody has
+const cases = [
+  // [method, url, pathTemplate, request options, status, code, pointer]
+  ['POST', '/v1/performance', '/v1/performance', {raw: '{"operating_point": '}, 400, 'invalid_json', ''],
+  ['POST', '/v1/performance', '/v1/performance', {raw: ''}, 400, 'invalid_json', ''],
+  ['POST', '/v1/performance', '/v1/performance', {body: []}, 422, 'wrong_type', ''],
+  ['POST', '/v1/performance', '/v1/performance', {body: {operating_point: {rpm: -5}}}, 422, 'out_of_range', '/operating_point/rpm'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {operating_point: {rpm: '600'}}}, 422, 'wrong_type', '/operating_point/rpm'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {radius: 0.1}}}, 422, 'unknown_field', '/rotor/radius'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {hhc: [{harmonic: 3, amplitude_deg: 1, sine_deg: 1}]}}, 422, 'conflicting_fields', '/hhc/0/sine_deg'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {hhc: [{amplitude_deg: 1}]}}, 422, 'missing_field', '/hhc/0/harmonic'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {steps_per_revolution: 100000}}}, 422, 'out_of_range', '/model/steps_per_revolution'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {aerodynamics: 'magic'}}}, 422, 'invalid_value', '/model/aerodynamics'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {operating_point: {pitch: {amplitude_deg: 80}}}}, 422, 'infeasible', '/operating_point/pitch/amplitude_deg'],
+  ['POST', '/v1/performance', '/v1/performance', {raw: JSON.stringify({pad: 'x'.repeat(5000)})}, 413, 'payload_too_large', undefined],
+  ['PUT', '/v1/performance', '/v1/performance', {}, 405, 'method_not_allowed', undefined],
+  ['POST', '/v1/sensitivity', '/v1/sensitivity', {body: {sensitivity: {harmonics: [0]}}}, 422, 'out_of_range', '/sensitivity/harmonics/0'],
+  ['POST', '/v1/sensitivity', '/v1/sensitivity', {body: {sensitivity: {scheme: 'guess'}}}, 422, 'invalid_value', '/sensitivity/scheme'],
+  ['POST', '/v1/optimisations', '/v1/optimisations', {body: {optimisation: {method: 'newton'}}}, 422, 'invalid_value', '/optimisation/method'],
+  ['POST', '/v1/optimisations', '/v1/optimisations', {body: {optimisation: {harmonics: 'three'}}}, 422, 'wrong_type', '/optimisation/harmonics'],
+  ['POST', '/v1/optimisations', '/v1/optimisations', {raw: '[1,'}, 400, 'invalid_json', ''],
+  ['POST', '/v1/sweeps', '/v1/sweeps', {body: {sweep: {phase_count: -1}}}, 422, 'out_of_range', '/sweep/phase_count'],
+  ['POST', '/v1/sweeps', '/v1/sweeps', {body: {sweep: {speed: 1}}}, 422, 'unknown_field', '/sweep/speed'],
+  ['POST', '/v1/cams', '/v1/cams', {body: {cam: {bearing_od_mm: -1}}}, 422, 'out_of_range', '/cam/bearing_od_mm'],
+  ['POST', '/v1/cams', '/v1/cams', {body: {cam: {colour: 'red'}}}, 422, 'unknown_field', '/cam/colour'],
+  ['POST', '/v1/cams', '/v1/cams', {body: {cam: {pressure_angle_limit_deg: 5}}}, 422, 'infeasible', '/cam'],
+  ['POST', '/v1/cams', '/v1/cams', {raw: 'not json'}, 400, 'invalid_json', ''],
+  ['POST', '/v1/cam-previews', '/v1/cam-previews', {body: {cam: {clearance_mm: 'wide'}}}, 422, 'wrong_type', '/cam/clearance_mm'],
+  ['GET', '/v1/cams?limit=0', '/v1/cams', {}, 400, 'invalid_parameter', undefined],
+  ['GET', '/v1/cams?limit=abc', '/v1/cams', {}, 400, 'invalid_parameter', undefined],
+  ['GET', '/v1/cams?cursor=../../etc', '/v1/cams', {}, 400, 'invalid_parameter', undefined],
+  ['GET', '/v1/cams?page=2', '/v1/cams', {}, 400, 'invalid_parameter', undefined],
+  ['GET', '/v1/cams/' + ID, '/v1/cams/{id}', {}, 404, 'not_found', undefined],
+  ['GET', '/v1/cams/not-an-id', '/v1/cams/{id}', {}, 400, 'invalid_id', undefined],
+  ['GET', '/v1/cams/..%2F..%2Fcyclo.db', '/v1/cams/{id}', {}, 404, 'not_found', undefined],  // decodes to more segments: no route
+  ['GET', `/v1/cams/${ID}/cam.stl`, '/v1/cams/{id}/cam.stl', {}, 404, 'not_found', undefined],
+  ['GET', '/v1/cams/x%00y/cam.dxf', '/v1/cams/{id}/cam.dxf', {}, 400, 'invalid_id', undefined],
+  ['GET', `/v1/cams/${ID.toLowerCase()}/preview.svg`, '/v1/cams/{id}/preview.svg', {}, 400, 'invalid_id', undefined],
+  ['GET', '/v1/jobs/' + ID, '/v1/jobs/{id}', {}, 404, 'not_found', undefined],
+  ['GET', '/v1/jobs/12345', '/v1/jobs/{id}', {}, 400, 'invalid_id', undefined],
+  ['DELETE', '/v1/jobs/' + ID, '/v1/jobs/{id}', {}, 404, 'not_found', undefined],
+  ['POST', `/v1/jobs/${ID}/cancel`, '/v1/jobs/{id}/cancel', {}, 404, 'not_found', undefined],
+];
+
+for (const [method, url, tpl, opts, status, code, pointer] of cases) {
+  test(`${method} ${url.slice(0, 60)} ${opts.raw !== undefined ? 'raw ' + JSON.stringify(opts.raw.slice(0, 20)) : JSON.stringify(opts.body ?? '')} -> ${status} ${code}`, async () => {
+    const r = await request(svc.base, method, url, opts);
+    assert.equal(r.status, status, r.text);
+    assert.equal(r.headers.get('content-type'), 'application/problem+json');
+    assert.equal(r.json.status, status);
+    assert.equal(r.json.code, code);
+    if (pointer !== undefined) assert.equal(r.json.pointer, pointer, r.text);
+    if (status === 405) assert.equal(r.headers.get('allow'), 'POST');
+    if (code === 'infeasible' && url.startsWith('/v1/cams')) {
+      assert.equal(r.json.report.passed, false);
+      assert.ok(r.json.report.failed.length > 0);
+    }
+    if (!['PUT'].includes(method)) assertContract(method, tpl, r);
+  });
+}
+
+test('unknown paths are 404 problems; nothing is served from the file system', async () => {
+  for (const u of ['/nope', '/../cyclo.db', '/data/cyclo.db', '/v1', '/v1/cams/']) {
+    const r = await request(svc.base, 'GET', u);
+    assert.equal(r.status, 404, u);
+    assert.equal(r.json.code, 'not_found');
+  }
+});
+
+test('a burst of garbage bodies gets 400s and the server keeps serving', async () => {
+  for (let i = 0; i < 20; ++i) {
+    const r = await request(svc.base, 'POST', '/v1/performance', {raw: '\u0000'.repeat(i)});
+    assert.equal(r.status, 400);
+  }
+  const h = await request(svc.base, 'GET', '/healthz');
+  assert.equal(h.status, 200);
+});

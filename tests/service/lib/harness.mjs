@@ -1,0 +1,133 @@
+// Shared test harness: starts cyclo-service on a free loopback port, validates responses against
+// api/openapi.yaml with ajv (OpenAPI 3.1 schemas are JSON Schema 2020-12), and cleans up.
+import {spawn} from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import assert from 'node:assert/strict';
+import Ajv2020 from 'ajv/dist/2020.js';
+import addFormats from 'ajv-formats';
+import YAML from 'yaml';
+
+export const SOURCE = process.env.CYCLO_SOURCE || path.resolve(import.meta.dirname, '../../..');
+export const BIN = process.env.CYCLO_BIN || path.join(SOURCE, 'build/bin');
+export const SERVICE = path.join(BIN, 'cyclo-service');
+
+export function tempDir(prefix = 'cyclo-svc-') {
+  return fs.mkdtempSync(path.join(os.tmpdir(), prefix));
+}
+
+/// Starts the service with --port 0 and waits for its "listening" log line (at most 20 s).
+export async function startService({dataDir = tempDir(), args = [], env = {}} = {}) {
+  const proc = spawn(SERVICE, ['--bind', '127.0.0.1', '--port', '0', '--data-dir', dataDir, ...args], {
+    env: {...process.env, ...env},
+    stdio: ['ignore', 'ignore', 'pipe'],
+  });
+  const lines = [];
+  let buffered = '';
+  const port = await new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error('service did not start: ' + lines.join('\n'))), 20000);
+    proc.stderr.on('data', (chunk) => {
+      buffered += chunk.toString();
+      let i;
+      while ((i = buffered.indexOf('\n')) >= 0) {
+        const line = buffered.slice(0, i);
+        buffered = buffered.slice(i + 1);
+        lines.push(line);
+        try {
+          const j = JSON.parse(line);
+          if (j.message === 'listening') { clearTimeout(timer); resolve(j.port); }
+        } catch { /* not JSON: a startup error */ }
+      }
+    });
+    proc.on('exit', (code) => { clearTimeout(timer); reject(new Error('service exited ' + code + ': ' + lines.join('\n'))); });
+  });
+  proc.removeAllListeners('exit');
+  const exited = new Promise((resolve) => proc.on('exit', (code, signal) => resolve({code, signal})));
+  const base = `http://127.0.0.1:${port}`;
+  return {
+    proc, port, base, dataDir, lines, exited,
+    async stop(signal = 'SIGTERM') {
+      if (proc.exitCode !== null || proc.signalCode !== null) return exited;
+      proc.kill(signal);
+      const t = setTimeout(() => proc.kill('SIGKILL'), 15000);
+      const r = await exited;
+      clearTimeout(t);
+      return r;
+    },
+  };
+}
+
+/// fetch with a JSON body; returns {status, headers, text, json, bytes}.
+export async function request(base, method, url, {body, raw, headers = {}, token} = {}) {
+  const h = {...headers};
+  if (token) h.Authorization = 'Bearer ' + token;
+  let payload;
+  if (raw !== undefined) payload = raw;
+  else if (body !== undefined) { payload = JSON.stringify(body); h['Content-Type'] = 'application/json'; }
+  const res = await fetch(base + url, {method, headers: h, body: payload, signal: AbortSignal.timeout(120000)});
+  const bytes = Buffer.from(await res.arrayBuffer());
+  const text = bytes.toString('utf8');
+  let json;
+  const ct = res.headers.get('content-type') || '';
+  if (ct.includes('json')) json = JSON.parse(text);
+  return {status: res.status, headers: res.headers, text, json, bytes};
+}
+
+// ---------- the contract ----------
+
+export const contract = YAML.parse(fs.readFileSync(path.join(SOURCE, 'api/openapi.yaml'), 'utf8'));
+const ajv = new Ajv2020({strict: false, allErrors: true});
+addFormats(ajv);
+ajv.addFormat('binary', true);
+ajv.addSchema({...contract, $id: 'openapi'});
+const compiled = new Map();
+
+const esc = (s) => s.replace(/~/g, '~0').replace(/\//g, '~1');
+
+function resolve(node, ptr) {
+  while (node && node.$ref) {
+    ptr = node.$ref.slice(1);
+    node = ptr.split('/').slice(1).reduce((o, k) => o[k.replace(/~1/g, '/').replace(/~0/g, '~')], contract);
+  }
+  return {node, ptr};
+}
+
+/// Asserts `res` is what the contract says `method pathTemplate` answers with its status:
+/// the status is documented, the Content-Type matches, and a JSON body validates against the schema.
+export function assertContract(method, pathTemplate, res) {
+  const op = contract.paths[pathTemplate]?.[method.toLowerCase()];
+  assert.ok(op, `no operation ${method} ${pathTemplate} in the contract`);
+  const entry = op.responses[String(res.status)];
+  assert.ok(entry, `${method} ${pathTemplate}: status ${res.status} is not documented (body ${res.text.slice(0, 300)})`);
+  const {node, ptr} = resolve(entry, `/paths/${esc(pathTemplate)}/${method.toLowerCase()}/responses/${res.status}`);
+  if (!node.content) return;
+  const ct = (res.headers.get('content-type') || '').split(';')[0].trim();
+  assert.ok(node.content[ct], `${method} ${pathTemplate} ${res.status}: content type ${ct} not in ${Object.keys(node.content)}`);
+  if (!ct.includes('json')) return;
+  const key = `openapi#${ptr}/content/${esc(ct)}/schema`;
+  if (!compiled.has(key)) compiled.set(key, ajv.compile({$ref: key}));
+  const validate = compiled.get(key);
+  if (!validate(res.json)) {
+    assert.fail(`${method} ${pathTemplate} ${res.status} body does not match the contract: ` +
+      JSON.stringify(validate.errors.slice(0, 5), null, 1) + '\nbody: ' + res.text.slice(0, 500));
+  }
+}
+
+/// Polls a job until it leaves queued/running (bounded).
+export async function waitJob(base, id, {timeoutMs = 120000, token} = {}) {
+  const end = Date.now() + timeoutMs;
+  for (;;) {
+    const r = await request(base, 'GET', '/v1/jobs/' + id, {token});
+    assertContract('GET', '/v1/jobs/{id}', r);
+    if (!['queued', 'running'].includes(r.json.state)) return r;
+    if (Date.now() > end) throw new Error('job ' + id + ' still ' + r.json.state);
+    await new Promise((ok) => setTimeout(ok, 100));
+  }
+}
+
+export const smallCam = {
+  operating_point: {rpm: 600, pitch: {amplitude_deg: 40}},
+  hhc: [{harmonic: 3, amplitude_deg: 2, phase_deg: 10}],
+  cam: {bearing_od_mm: 10},
+};

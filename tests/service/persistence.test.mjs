@@ -1,0 +1,108 @@
+// Persistence: cams and jobs survive a restart; SIGKILL in the middle of cam requests leaves the store
+// consistent (every listed cam whole); jobs a killed process left running come back failed/interrupted.
+import {test} from 'node:test';
+import assert from 'node:assert/strict';
+import {startService, request, assertContract, tempDir, smallCam, waitJob} from './lib/harness.mjs';
+
+test('a cam survives a graceful restart (SIGTERM)', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir});
+  const c = await request(svc.base, 'POST', '/v1/cams', {body: smallCam});
+  assert.equal(c.status, 201, c.text);
+  const stl = await request(svc.base, 'GET', `/v1/cams/${c.json.id}/cam.stl`);
+  const r = await svc.stop('SIGTERM');
+  assert.equal(r.code, 0, 'clean exit on SIGTERM');
+  assert.ok(svc.lines.some((l) => l.includes('"stopped"')));
+
+  svc = await startService({dataDir});
+  try {
+    const g = await request(svc.base, 'GET', '/v1/cams/' + c.json.id);
+    assert.equal(g.status, 200);
+    assertContract('GET', '/v1/cams/{id}', g);
+    const stl2 = await request(svc.base, 'GET', `/v1/cams/${c.json.id}/cam.stl`);
+    assert.ok(stl2.bytes.equals(stl.bytes), 'the same STL bytes after the restart');
+  } finally {
+    await svc.stop();
+  }
+});
+
+test('SIGTERM lets an in-flight cam request finish and be stored', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir});
+  const pending = request(svc.base, 'POST', '/v1/cams', {body: smallCam});
+  await new Promise((ok) => setTimeout(ok, 150));
+  svc.proc.kill('SIGTERM');
+  const res = await pending;
+  await svc.exited;
+  assert.equal(res.status, 201, 'the in-flight request was answered');
+  svc = await startService({dataDir});
+  try {
+    const g = await request(svc.base, 'GET', '/v1/cams/' + res.json.id);
+    assert.equal(g.status, 200, 'what was acknowledged is stored');
+  } finally {
+    await svc.stop();
+  }
+});
+
+test('SIGKILL during cam requests: after restart every acknowledged cam is whole, no half cam exists', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir, args: ['--threads', '2']});
+  const acknowledged = [];
+  const inflight = [];
+  for (let i = 0; i < 6; ++i) {
+    inflight.push(request(svc.base, 'POST', '/v1/cams', {body: smallCam})
+      .then((r) => { if (r.status === 201) acknowledged.push(r.json.id); })
+      .catch(() => {}));
+    await new Promise((ok) => setTimeout(ok, 120));
+  }
+  await new Promise((ok) => setTimeout(ok, 300));
+  svc.proc.kill('SIGKILL');
+  await Promise.all(inflight);
+  await svc.exited;
+
+  svc = await startService({dataDir});
+  try {
+    const list = await request(svc.base, 'GET', '/v1/cams?limit=100');
+    assertContract('GET', '/v1/cams', list);
+    const stored = list.json.items.map((c) => c.id);
+    for (const id of acknowledged) assert.ok(stored.includes(id), 'acknowledged cam ' + id + ' survived SIGKILL');
+    for (const id of stored) {
+      for (const f of ['cam.stl', 'cam.dxf', 'preview.svg', 'departure.svg']) {
+        const r = await request(svc.base, 'GET', `/v1/cams/${id}/${f}`);
+        assert.equal(r.status, 200);
+        assert.ok(r.bytes.length > 0, `${id}/${f} is not empty`);
+      }
+      const stl = await request(svc.base, 'GET', `/v1/cams/${id}/cam.stl`);
+      assert.equal(stl.bytes.length, 84 + 50 * stl.bytes.readUInt32LE(80));
+    }
+    const h = await request(svc.base, 'GET', '/healthz');
+    assert.equal(h.status, 200);
+  } finally {
+    await svc.stop();
+  }
+});
+
+test('a sweep running when the process is killed comes back failed with code interrupted', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir});
+  const big = {sweep: {harmonics: [3, 4, 5, 6], amplitudes_deg: {min: 0, max: 6, count: 30}, phase_count: 72}};
+  const j = await request(svc.base, 'POST', '/v1/sweeps', {body: big});
+  assert.equal(j.status, 202);
+  const small = {sweep: {harmonics: [3], amplitudes_deg: {min: 0, max: 2, count: 3}, phase_count: 4}};
+  const done = await request(svc.base, 'POST', '/v1/sweeps', {body: small});  // queued behind it
+  await new Promise((ok) => setTimeout(ok, 300));
+  svc.proc.kill('SIGKILL');
+  await svc.exited;
+
+  svc = await startService({dataDir});
+  try {
+    for (const id of [j.json.id, done.json.id]) {
+      const r = await waitJob(svc.base, id);
+      assert.equal(r.json.state, 'failed');
+      assert.equal(r.json.error.code, 'interrupted');
+    }
+    assert.ok(svc.lines.some((l) => l.includes('interrupted')), 'the restart says so in the log');
+  } finally {
+    await svc.stop();
+  }
+});
