@@ -1,6 +1,7 @@
 // The cyclo binary as a user runs it: exit status, stdout, stderr.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -20,7 +21,10 @@ struct CliRun {
 CliRun run(const std::string& args, const std::string& input) {
   const char* bin = std::getenv("CYCLO_BIN");
   const std::string dir = bin ? bin : "build/bin";
-  const std::string in = testing::TempDir() + "cli_in.json", err = testing::TempDir() + "cli_err.txt";
+  // ctest runs tests as parallel processes: file names unique to this process and call.
+  static int call = 0;
+  const std::string stem = testing::TempDir() + "cyclo_cli_" + std::to_string(getpid()) + "_" + std::to_string(call++);
+  const std::string in = stem + ".json", err = stem + ".err";
   std::ofstream(in) << input;
   const std::string cmd = dir + "/cyclo " + args + " < " + in + " 2> " + err;
   CliRun r;
@@ -32,6 +36,8 @@ CliRun run(const std::string& args, const std::string& input) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   std::ifstream e(err);
   r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+  std::remove(in.c_str());
+  std::remove(err.c_str());
   return r;
 }
 
