@@ -35,11 +35,15 @@ using Clock = std::chrono::steady_clock;
 using api::Limits;
 
 // ---- per-request context: a request is handled on one thread from pre-routing to the logger ----
+struct Route;
+
 struct RequestContext {
   bool active = false;
   Clock::time_point start;
   std::string id;
   std::string route = "unmatched";
+  const Route* matched = nullptr;  ///< set by pre-routing for the handler
+  std::smatch match;
 };
 thread_local RequestContext t_ctx;
 
@@ -113,6 +117,7 @@ using Handler = std::function<void(const httplib::Request&, httplib::Response&, 
 
 struct Route {
   std::string method;
+  std::string literal;  ///< the whole path when the template has no {parameter}
   std::regex pattern;
   std::string name;  ///< metrics label: the path template
   Access access;
@@ -183,7 +188,8 @@ struct Service::Impl {
   void add(const std::string& method, const std::string& path_template, Access access, Handler h) {
     // "{id}" in a template matches one path segment; the handler validates it.
     const std::string re = std::regex_replace(path_template, std::regex(R"(\{[a-z_]+\})"), "([^/]+)");
-    routes.push_back({method, std::regex(re), path_template, access, std::move(h)});
+    const std::string literal = path_template.find('{') == std::string::npos ? path_template : std::string();
+    routes.push_back({method, literal, std::regex(re), path_template, access, std::move(h)});
   }
 
   /// The route for this method and path; throws 404 / 405.
@@ -192,7 +198,7 @@ struct Service::Impl {
     const std::string method = req.method == "HEAD" ? "GET" : req.method;
     for (const auto& r : routes) {
       std::smatch mm;
-      if (!std::regex_match(req.path, mm, r.pattern)) continue;
+      if (!r.literal.empty() ? r.literal != req.path : !std::regex_match(req.path, mm, r.pattern)) continue;
       if (r.method == method) {
         m = mm;
         return r;
@@ -227,8 +233,8 @@ struct Service::Impl {
     t_ctx.route = "unmatched";
     res.set_header("X-Request-Id", t_ctx.id);
     try {
-      std::smatch m;
-      const Route& r = match(req, m);
+      const Route& r = match(req, t_ctx.match);
+      t_ctx.matched = &r;
       t_ctx.route = r.name;
       authorize(req, r.access);  // before the body is read
       return httplib::Server::HandlerResponse::Unhandled;
@@ -240,9 +246,13 @@ struct Service::Impl {
 
   void dispatch(const httplib::Request& req, httplib::Response& res) {
     try {
-      std::smatch m;
-      const Route& r = match(req, m);
-      r.handler(req, res, m);
+      if (t_ctx.active && t_ctx.matched) {
+        t_ctx.matched->handler(req, res, t_ctx.match);
+      } else {
+        std::smatch m;
+        const Route& r = match(req, m);
+        r.handler(req, res, m);
+      }
     } catch (...) {
       send_problem(res, map_exception(std::current_exception(), t_ctx.id));
     }
@@ -294,6 +304,9 @@ struct Service::Impl {
     const std::size_t pool = static_cast<std::size_t>(config.threads + config.max_queue + 4);
     http.new_task_queue = [pool] { return new httplib::ThreadPool(pool); };
     http.set_payload_max_length(config.max_body_bytes);
+    // Headers and body go out in separate writes; without TCP_NODELAY, Nagle plus the client's delayed
+    // ACK adds 40 ms to every keep-alive response.
+    http.set_tcp_nodelay(true);
     http.set_keep_alive_timeout(5);
     http.set_read_timeout(30);
     http.set_write_timeout(30);
