@@ -1,6 +1,9 @@
-# HTTP service tests: Node's test runner against the built cyclo-service (see tests/service/*.test.mjs).
+# HTTP service tests: unit tests (gtest), and Node's test runner against the built cyclo-service (see tests/service/*.test.mjs).
 # The npm packages (ajv, ajv-formats, @redocly/cli, playwright-core, yaml) come from package-lock.json,
 # installed by setup.sh as a CTest fixture; the browser is Debian's chromium (docker/install-deps.sh).
+find_package(SQLite3 REQUIRED)
+cyclo_test(service_tests SOURCES service_test.cc LIBS cyclo::service SQLite::SQLite3)
+
 find_program(NODE node REQUIRED)
 find_program(NPM npm REQUIRED)
 

@@ -1,0 +1,170 @@
+// Unit tests of the service's pieces that need no socket: flags and environment, ids, tokens, store.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "cyclo/service/auth.h"
+#include "cyclo/service/config.h"
+#include "cyclo/service/ids.h"
+#include "cyclo/service/problem.h"
+#include "cyclo/service/store.h"
+
+namespace cyclo::service {
+namespace {
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("cyclo-service-test-" + name + "-" + new_ulid());
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+EnvLookup env_of(std::map<std::string, std::string> m) {
+  return [m](const std::string& k) -> std::optional<std::string> {
+    auto it = m.find(k);
+    return it == m.end() ? std::nullopt : std::optional<std::string>(it->second);
+  };
+}
+
+TEST(Config, DefaultsThenEnvironmentThenFlags) {
+  Config c;
+  std::string why;
+  ASSERT_TRUE(parse_config({}, env_of({}), c, &why)) << why;
+  EXPECT_EQ(c.bind, "127.0.0.1");
+  EXPECT_EQ(c.port, 8080);
+  EXPECT_EQ(c.data_dir, "./data");
+  EXPECT_EQ(c.max_body_bytes, 1u << 20);
+  EXPECT_GE(c.threads, 1);
+  EXPECT_FALSE(c.open_reads);
+
+  ASSERT_TRUE(parse_config({"--port=9000", "--threads", "3"}, env_of({{"CYCLO_PORT", "7000"}, {"CYCLO_DATA_DIR", "/d"},
+                                                                      {"CYCLO_OPEN_READS", "yes"}}),
+                           c, &why))
+      << why;
+  EXPECT_EQ(c.port, 9000);  // flag over environment
+  EXPECT_EQ(c.threads, 3);
+  EXPECT_EQ(c.data_dir, "/d");
+  EXPECT_TRUE(c.open_reads);
+}
+
+TEST(Config, RejectsWhatItCannotUse) {
+  Config c;
+  std::string why;
+  EXPECT_FALSE(parse_config({"--colour", "red"}, env_of({}), c, &why));
+  EXPECT_NE(why.find("unknown flag '--colour'"), std::string::npos);
+  EXPECT_FALSE(parse_config({"--port", "http"}, env_of({}), c, &why));
+  EXPECT_FALSE(parse_config({"--port", "70000"}, env_of({}), c, &why));
+  EXPECT_FALSE(parse_config({"--threads"}, env_of({}), c, &why));
+  EXPECT_FALSE(parse_config({}, env_of({{"CYCLO_MAX_BODY_BYTES", "-1"}}), c, &why));
+  EXPECT_NE(why.find("CYCLO_MAX_BODY_BYTES"), std::string::npos);
+  EXPECT_FALSE(parse_config({"--open-reads=maybe"}, env_of({}), c, &why));
+}
+
+TEST(Config, HelpNamesEveryFlagAndVariable) {
+  const std::string help = usage_text();
+  for (const char* f : {"--bind", "--port", "--threads", "--data-dir", "--max-body-bytes", "--max-queue",
+                        "--tokens-file", "--open-reads", "CYCLO_BIND", "CYCLO_TOKENS_FILE", "CYCLO_OPEN_READS"})
+    EXPECT_NE(help.find(f), std::string::npos) << f;
+}
+
+TEST(Ids, UlidsAreValidUniqueAndSortByTime) {
+  std::set<std::string> seen;
+  std::string last;
+  for (int i = 0; i < 2000; ++i) {
+    const std::string id = new_ulid();
+    ASSERT_TRUE(is_ulid(id)) << id;
+    ASSERT_TRUE(seen.insert(id).second);
+    ASSERT_LT(last, id) << "monotonic within the process";
+    last = id;
+  }
+  for (const char* bad : {"", "01ARZ3NDEKTSV4RRFFQ69G5FA", "01ARZ3NDEKTSV4RRFFQ69G5FAVX", "01arz3ndektsv4rrffq69g5fav",
+                          "01ARZ3NDEKTSV4RRFFQ69G5FAI", "../../../../etc/passwd0000", "81ARZ3NDEKTSV4RRFFQ69G5FAV"})
+    EXPECT_FALSE(is_ulid(bad)) << bad;
+}
+
+TEST(Tokens, FileFormatAndBearerHeader) {
+  const auto dir = temp_dir("tokens");
+  const auto file = (dir / "tokens").string();
+  std::ofstream(file) << "# comment\n\n0123456789abcdef-write write\r\n0123456789abcdef-read  read\n";
+  TokenTable t;
+  std::string why;
+  ASSERT_TRUE(t.load(file, &why)) << why;
+  EXPECT_EQ(t.size(), 2u);
+  ASSERT_NE(t.find("0123456789abcdef-write"), nullptr);
+  EXPECT_EQ(*t.find("0123456789abcdef-write"), Scope::kWrite);
+  EXPECT_EQ(*t.find("0123456789abcdef-read"), Scope::kRead);
+  EXPECT_EQ(t.find("nope"), nullptr);
+  EXPECT_EQ(bearer_token("Bearer abc"), "abc");
+  EXPECT_EQ(bearer_token("bearer  abc "), "abc");
+  EXPECT_EQ(bearer_token("Basic abc"), "");
+
+  std::ofstream(file) << "short write\n";
+  EXPECT_FALSE(t.load(file, &why));
+  EXPECT_NE(why.find(":1:"), std::string::npos) << why;
+  std::ofstream(file) << "0123456789abcdef admin\n";
+  EXPECT_FALSE(t.load(file, &why));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Problems, OneMappingNoInternalsInA500) {
+  const auto p = map_exception(std::make_exception_ptr(std::runtime_error("secret /path/to/file")), "REQ1");
+  EXPECT_EQ(p.status, 500);
+  EXPECT_EQ(p.body["code"], "internal");
+  EXPECT_EQ(p.body.dump().find("secret"), std::string::npos);
+  EXPECT_NE(p.body["detail"].get<std::string>().find("REQ1"), std::string::npos);
+
+  const auto f = map_exception(std::make_exception_ptr(api::FieldError("out_of_range", "/a/b", "x", "y")), "R");
+  EXPECT_EQ(f.status, 422);
+  EXPECT_EQ(f.body["pointer"], "/a/b");
+  EXPECT_EQ(f.body["errors"][0]["code"], "out_of_range");
+  EXPECT_EQ(map_exception(std::make_exception_ptr(api::FieldError("invalid_json", "", "x", "y")), "R").status, 400);
+
+  HttpError busy(503, "overloaded", "busy");
+  busy.retry_after_s = 1;
+  const auto b = map_exception(std::make_exception_ptr(busy), "R");
+  EXPECT_EQ(b.status, 503);
+  EXPECT_EQ(b.retry_after_s, 1);
+}
+
+TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
+  const auto dir = temp_dir("store");
+  std::string cam_id;
+  {
+    Store s(dir);
+    EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+    CamRecord c{new_ulid(), now_rfc3339(), json{{"cam", json::object()}}, json{{"passed", true}}, std::string(84, '\0'),
+                "0\nSECTION", "<svg/>", "<svg/>"};
+    s.put_cam(c);
+    cam_id = c.id;
+    EXPECT_THROW(s.put_cam(c), StoreError);  // same id: the whole insert is rolled back
+    JobRecord j{new_ulid(), "sweep", "running", 0.5, now_rfc3339(), now_rfc3339(), json::object(), nullptr, nullptr};
+    s.put_job(j);
+    EXPECT_EQ(s.job(j.id)->state, "running");
+  }
+  Store again(dir);  // a restart
+  EXPECT_EQ(again.interrupted_jobs(), 1);
+  EXPECT_EQ(again.cam_count(), 1);
+  EXPECT_EQ(again.cam_file(cam_id, CamFile::kStl)->size(), 84u);
+  EXPECT_EQ(*again.cam_file(cam_id, CamFile::kDxf), "0\nSECTION");
+  auto list = again.list_cams(10, std::nullopt);
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_TRUE(again.list_cams(10, list[0].id).empty());
+  const auto counts = again.job_counts();
+  for (const auto& [state, n] : counts) EXPECT_EQ(n, state == "failed" ? 1 : 0) << state;
+
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cyclo::service
