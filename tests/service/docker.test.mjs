@@ -69,6 +69,11 @@ test('the entrypoint and compose command use flags cyclo-service accepts', () =>
   assert.equal(compose.services.cyclo.build.dockerfile, 'docker/Dockerfile');
 });
 
+test('.dockerignore keeps host build trees and node_modules out of the context', () => {
+  const ignore = fs.readFileSync(path.join(SOURCE, '.dockerignore'), 'utf8').split('\n').map((l) => l.trim());
+  for (const p of ['build', 'build-*', '**/node_modules', 'data']) assert.ok(ignore.includes(p), p);
+});
+
 test('the Makefile runs the service', () => {
   const run = recipe('run');
   assert.ok(run.some((l) => l.includes('$(BUILD_DIR)/bin/cyclo-service') && l.includes('--data-dir ./data')));
