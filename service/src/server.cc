@@ -543,7 +543,12 @@ void Service::serve() {
   impl_->log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "stopped"}});
 }
 
-void Service::stop() { impl_->http.stop(); }
+void Service::stop() {
+  // Jobs first: the running sweep stops at its next point and is recorded as interrupted, and new
+  // sweeps get 503 shutting_down while the connection threads finish their requests.
+  impl_->jobs.stop();
+  impl_->http.stop();
+}
 
 }  // namespace cyclo::service
 

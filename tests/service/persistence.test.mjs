@@ -106,3 +106,25 @@ test('a sweep running when the process is killed comes back failed with code int
     await svc.stop();
   }
 });
+
+test('SIGTERM with a sweep running: the process stops promptly and records the job as interrupted', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir});
+  const big = {sweep: {harmonics: [3, 4, 5, 6], amplitudes_deg: {min: 0, max: 6, count: 30}, phase_count: 72}};
+  const j = await request(svc.base, 'POST', '/v1/sweeps', {body: big});
+  assert.equal(j.status, 202);
+  await new Promise((ok) => setTimeout(ok, 300));
+  const t0 = Date.now();
+  const r = await svc.stop('SIGTERM');
+  assert.equal(r.code, 0);
+  assert.ok(Date.now() - t0 < 10000, 'the running sweep was cancelled, not awaited');
+  svc = await startService({dataDir});
+  try {
+    const g = await request(svc.base, 'GET', '/v1/jobs/' + j.json.id);
+    assertContract('GET', '/v1/jobs/{id}', g);
+    assert.equal(g.json.state, 'failed');
+    assert.equal(g.json.error.code, 'interrupted');
+  } finally {
+    await svc.stop();
+  }
+});

@@ -27,7 +27,8 @@ class Service {
 
   int bind();
   void serve();
-  /// Stops accepting; serve() returns once in-flight requests are answered. Thread-safe.
+  /// Cancels the running sweep (recorded as interrupted), stops accepting; serve() returns once the
+  /// in-flight requests are answered. Thread-safe.
   void stop();
 
  private:
