@@ -3,6 +3,7 @@ add_library(cyclo_api
   src/hhc.cc
   src/performance.cc
   src/reader.cc
+  src/rig.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)
 target_include_directories(cyclo_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

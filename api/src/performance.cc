@@ -17,6 +17,8 @@ std::string num(double x) {
 }
 
 
+}  // namespace
+
 void decode_rotor(Reader r, rotor::RotorGeometry& g) {
   g.radius_m = r.number("radius_m", g.radius_m, {.min = 0.005, .max = 5.0});
   g.span_m = r.number("span_m", g.span_m, {.min = 0.005, .max = 20.0});
@@ -54,6 +56,8 @@ void decode_air(Reader r, rotor::AirProperties& a) {
   a.viscosity_pa_s = r.number("viscosity_pa_s", a.viscosity_pa_s, {.min = 1e-7, .max = 1e-2});
   r.finish();
 }
+
+namespace {
 
 void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   m.steps_per_revolution = r.integer("steps_per_revolution", m.steps_per_revolution,

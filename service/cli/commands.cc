@@ -8,6 +8,7 @@
 #include "cyclo/api/cam.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/performance.h"
+#include "cyclo/api/rig.h"
 
 namespace cyclo::cli {
 
@@ -177,6 +178,53 @@ DIR/checks.json, and the exit status is 2, unless "cam": {"draft": true}. Exampl
 The contract is api/openapi.yaml (schemas CamRequest, CamManifest, CamCheck). Exit status: 0 on
 success, 2 on bad input or a failed check (error document on standard error), 1 on an internal error.)",
        true, run_cam_command},
+      {"reduce", "reduce a measured force-torque record: phase average, harmonics with 95 % intervals",
+       R"(usage: cyclo reduce [FILE|-] [--compact]
+
+Reduces a rig record (thesis 4.3-4.6): finds each revolution from the once-per-revolution pulse (or
+an encoder angle), resamples it onto the azimuth grid, phase-averages, and extracts harmonics 1..16
+of Fx, Fy and Mz with 95 % confidence half-widths (1.96 sigma / sqrt(N) over revolutions). Tare
+records before and after are subtracted (interpolated in time) and their drift reported. With the
+measured air, the mean loads and the vibration vector z come out in the model's coefficients, so a
+run's z can be fed to `cyclo identify`. With a calibration (transfer functions per axis, as tables
+or shaker records) the harmonics are corrected, G_n = F_n / H(n f_rev), refusing frequencies the
+table does not cover and flagging those near a resonance.
+
+  {"record": {"units": {"time": "s", "force": "N", "torque": "N m"},
+              "csv": "time,fx,fy,mz,pulse\n0.0000,-0.09,0.55,0.046,5\n..."},
+   "tare_before": {"units": {...}, "time": [...], "fx": [...], "fy": [...], "mz": [...]},
+   "air": {"pressure_pa": 100800, "temperature_k": 291.2},
+   "rotor": {"blade_count": 4},
+   "calibration": {"fx": {"points": [{"frequency_hz": 0, "magnitude": 1, "phase_deg": 0}, ...]},
+                   "fy": {"shaker": [{"frequency_hz": 40, "units": {"time": "s", "force": "N"},
+                                      "time": [...], "input": [...], "output": [...]}]}}}
+
+Units must be stated: time s|ms, force N|kN|lbf|kgf, torque "N m"|"N mm"|"lbf in", encoder angle
+rad|deg. Arrays "time", "fx", "fy", "mz" and "pulse" or "angle", or the same as "csv" text with a
+header line. Malformed records (unsorted time, NaN, missing pulses, unknown units) are rejected
+with the field's JSON pointer. Exit status: 0 ok, 2 bad input, 1 internal error.)",
+       false, [](const api::json& req, const Options&) { return api::run_reduction(req); }},
+      {"identify", "identify the sensitivity matrix from perturbation runs and solve the single step",
+       R"(usage: cyclo identify [FILE|-] [--compact]
+
+Identifies T = dz/du from measured runs by least squares (thesis 8.4.4): a baseline run and
+perturbation runs, each with the HHC inputs its cam applied and its measured z (from
+`cyclo reduce`). Reports the matrix (per degree), the fit residuals and the input matrix's
+condition number; too few or collinear perturbations are an error. Beside it, the model's exact
+matrix for the same rotor and operating point, and the single-step inputs u = T^+ (z_ref - z_0)
+with the identified prediction and the model's prediction at those inputs.
+
+  {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
+   "identification": {
+     "harmonics": [3],
+     "baseline": {"z": [...16 values...]},
+     "runs": [{"hhc": [{"harmonic": 3, "sine_deg": 3}], "z": [...]},
+              {"hhc": [{"harmonic": 3, "cosine_deg": 3}], "z": [...]}],
+     "reference_z": [...], "compare_model": true}}
+
+The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
+input, 1 internal error.)",
+       false, [](const api::json& req, const Options&) { return api::run_identification(req); }},
   };
   return list;
 }

@@ -37,6 +37,10 @@ struct PerformanceRequest {
 /// Reads operating_point, hhc, rotor, air and model from `root` (marks them read; does not finish).
 PerformanceRequest decode_case(Reader& root, const Limits& limits = {});
 
+/// The rotor and air objects alone (for documents about measured data).
+void decode_rotor(Reader r, rotor::RotorGeometry& g);
+void decode_air(Reader r, rotor::AirProperties& a);
+
 /// A whole performance request document.
 PerformanceRequest decode_performance_request(const json& body, const Limits& limits = {});
 

@@ -1,0 +1,161 @@
+// The experimental loop's documents: records in, reduced harmonics out; runs in, identified matrix and
+// single step out.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "cyclo/api/performance.h"
+#include "cyclo/api/rig.h"
+
+namespace cyclo::api {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A record in the given units: 600 RPM, Fx = -0.1 - 0.05 cos(4 psi), Fy = 0.56 - 0.06 sin(4 psi).
+json record(double time_scale = 1.0, double force_scale = 1.0, bool csv = false) {
+  json t = json::array(), fx = json::array(), fy = json::array(), mz = json::array(), pulse = json::array();
+  std::ostringstream text;
+  text << "time,fx,fy,mz,pulse\n";
+  const double rate = 4000, omega = 2 * kPi * 10.0;
+  for (int i = 0; i < 8000; ++i) {
+    const double ts = i / rate, psi = omega * ts;
+    const double x = (-0.1 - 0.05 * std::cos(4 * psi)) / force_scale, y = (0.56 - 0.06 * std::sin(4 * psi)) / force_scale;
+    const double p = std::fmod(psi, 2 * kPi) < 0.1 ? 1.0 : 0.0;
+    t.push_back(ts / time_scale), fx.push_back(x), fy.push_back(y), mz.push_back(0.047), pulse.push_back(p);
+    text << ts / time_scale << "," << x << "," << y << ",0.047," << p << "\n";
+  }
+  json units = {{"time", time_scale == 1.0 ? "s" : "ms"}, {"force", force_scale == 1.0 ? "N" : "lbf"}, {"torque", "N m"}};
+  if (csv) return {{"units", units}, {"csv", text.str()}};
+  return {{"units", units}, {"time", t}, {"fx", fx}, {"fy", fy}, {"mz", mz}, {"pulse", pulse}};
+}
+
+TEST(RigCodec, ReductionRecoversTheSignalInAnyStatedUnits) {
+  for (const auto& [ts, fs, csv] : {std::tuple{1.0, 1.0, false}, std::tuple{1e-3, 4.4482216152605, false},
+                                   std::tuple{1.0, 1.0, true}}) {
+    const json r = run_reduction({{"record", record(ts, fs, csv)}});
+    // 20 revolutions of samples; the pulse at t = 0 has no rising edge and the last lies past the end.
+    EXPECT_EQ(r["revolutions"].get<int>(), 18);
+    // A step pulse sampled at 4 kHz times each edge to 0.25 ms, 0.25 % of a revolution.
+    EXPECT_NEAR(r["speed"]["rpm_mean"].get<double>(), 600.0, 600.0 * 0.0025);
+    EXPECT_NEAR(r["mean"]["fy_n"].get<double>(), 0.56, 1e-6);
+    const json h4x = r["channels"]["fx"]["harmonics"][3], h4y = r["channels"]["fy"]["harmonics"][3];
+    EXPECT_NEAR(h4x["cosine"].get<double>(), -0.05, 2e-4);
+    EXPECT_NEAR(h4y["sine"].get<double>(), -0.06, 2e-4);
+    EXPECT_EQ(r["vibration"]["labels"][0], "ctx_s_4");
+    EXPECT_EQ(r["vibration"]["z"].size(), 16u);
+  }
+}
+
+TEST(RigCodec, CalibrationCorrectsAndRefusesUncoveredFrequencies) {
+  json cal = {{"points", {{{"frequency_hz", 0}, {"magnitude", 2.0}, {"phase_deg", 0}},
+                          {{"frequency_hz", 500}, {"magnitude", 2.0}, {"phase_deg", 0}}}}};
+  const json r = run_reduction({{"record", record()}, {"calibration", {{"fx", cal}, {"fy", cal}}}});
+  EXPECT_NEAR(r["corrected"]["fx"][3]["cosine"].get<double>(), -0.025, 1e-4);  // measured / |H| = 2
+  EXPECT_EQ(r["vibration"]["source"], "corrected");
+  cal["points"][1]["frequency_hz"] = 100;  // 16/Rev = 160 Hz not covered
+  try {
+    run_reduction({{"record", record()}, {"calibration", {{"fx", cal}}}});
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/calibration/fx");
+    EXPECT_EQ(e.code, code::kInfeasible);
+  }
+}
+
+TEST(RigCodec, MalformedRecordsAreRejectedNamingTheField) {
+  struct Case {
+    std::function<void(json&)> spoil;
+    const char* pointer;
+  };
+  const std::vector<Case> cases = {
+      {[](json& r) { std::swap(r["time"][10], r["time"][11]); }, "/record/time/11"},
+      {[](json& r) { r["fy"][42] = nullptr; }, "/record/fy/42"},
+      {[](json& r) { r["fx"][7] = "1.0"; }, "/record/fx/7"},
+      {[](json& r) { r["units"].erase("force"); }, "/record/units/force"},
+      {[](json& r) { r["units"]["force"] = "newton"; }, "/record/units/force"},
+      {[](json& r) { r["units"]["volts"] = "V"; }, "/record/units/volts"},
+      {[](json& r) { for (auto& p : r["pulse"]) p = 0; }, "/record/pulse"},
+      {[](json& r) { r["mz"].erase(r["mz"].size() - 1); }, "/record/mz"},
+      {[](json& r) { r.erase("fx"); }, "/record/fx"},
+      {[](json& r) { r["csv"] = "time,fx\n0,1\n"; }, "/record/time"},
+  };
+  for (const auto& c : cases) {
+    json r = record();
+    c.spoil(r);
+    try {
+      run_reduction({{"record", r}});
+      ADD_FAILURE() << "accepted; expected " << c.pointer;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, c.pointer) << e.what();
+    }
+  }
+  json bad_csv = record(1.0, 1.0, true);
+  bad_csv["csv"] = "time,fx,fy,mz,pulse\n0,1,2,3,0\n0.1,nan,2,3,1\n";
+  try {
+    run_reduction({{"record", bad_csv}});
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/record/csv");
+    EXPECT_NE(e.got.find("line 3"), std::string::npos) << e.got;
+  }
+}
+
+// A campaign whose "measurements" are the model's own answers: identification then recovers the model's
+// matrix up to the nonlinearity of a 2 deg perturbation, and the single step reduces the vibration.
+TEST(RigCodec, IdentificationFromModelRunsMatchesTheModel) {
+  const json base = {{"operating_point", {{"rpm", 600}, {"pitch", {{"amplitude_deg", 40}}}}}};
+  auto measure = [&](json hhc) {
+    json req = base;
+    req["hhc"] = hhc;
+    return run_performance(req)["vibration"];
+  };
+  json runs = json::array();
+  for (double a : {2.0, -2.0}) {
+    runs.push_back({{"hhc", {{{"harmonic", 3}, {"sine_deg", a}}}}, {"z", measure({{{"harmonic", 3}, {"sine_deg", a}}})["z"]}});
+    runs.push_back({{"hhc", {{{"harmonic", 3}, {"cosine_deg", a}}}}, {"z", measure({{{"harmonic", 3}, {"cosine_deg", a}}})["z"]}});
+  }
+  json req = base;
+  req["identification"] = {{"harmonics", {3}}, {"baseline", measure(json::array())}, {"runs", runs}};
+  const json r = run_identification(req);
+  EXPECT_EQ(r["columns"], json({"3s", "3c"}));
+  EXPECT_EQ(r["matrix"].size(), 16u);
+  EXPECT_LT(r["model"]["relative_difference"].get<double>(), 0.05);  // central-difference-like fit at 2 deg
+  EXPECT_NEAR(r["fit"]["condition_number"].get<double>(), 1.0, 1e-9);
+  EXPECT_GT(r["single_step"]["reduction"]["j"].get<double>(), 0.5);
+  // The model run at the single-step inputs also reduces the vibration.
+  const double j0 = measure(json::array())["j"].get<double>();
+  EXPECT_LT(r["model"]["at_single_step"]["j"].get<double>(), 0.5 * j0);
+}
+
+TEST(RigCodec, IdentificationRejectsTooFewOrCollinearRuns) {
+  const json z = run_performance(json::object())["vibration"];
+  json req = {{"identification", {{"harmonics", {3}}, {"baseline", z},
+                                  {"runs", {{{"hhc", {{{"harmonic", 3}, {"sine_deg", 2}}}}, {"z", z["z"]}}}}}}};
+  try {
+    run_identification(req);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/identification/runs");
+    EXPECT_NE(std::string(e.what()).find("too few"), std::string::npos);
+  }
+  req["identification"]["runs"].push_back({{"hhc", {{{"harmonic", 3}, {"sine_deg", 4}}}}, {"z", z["z"]}});
+  try {
+    run_identification(req);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos);
+  }
+  req["identification"]["runs"][1]["hhc"][0]["harmonic"] = 5;
+  try {
+    run_identification(req);
+    FAIL();
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/identification/runs/1/hhc/0/harmonic");
+  }
+}
+
+}  // namespace
+}  // namespace cyclo::api
