@@ -11,7 +11,6 @@ endif()
 
 option(CYCLO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CYCLO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(CYCLO_WITH_CAMGEN "Build the cam generator (needs CGAL)" ON)
 option(CYCLO_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -29,9 +28,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(optimiser)
-if(CYCLO_WITH_CAMGEN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camgen/CMakeLists.txt)
-  add_subdirectory(camgen)
-endif()
+add_subdirectory(camgen)
 add_subdirectory(api)
 add_subdirectory(service)
 

@@ -5,14 +5,10 @@
 
 #include "cyclo/camgen/export.h"
 
-// The optimisation operation is built alongside; when it is part of the build, a cam request may carry
-// an "optimisation" member, and the optimum it finds is what gets cut.
-#if __has_include("cyclo/api/hhc.h")
+#include <map>
+
+// A cam request may carry an "optimisation" member; the optimum it finds is what gets cut.
 #include "cyclo/api/hhc.h"
-#define CYCLO_CAM_CUTS_OPTIMISATIONS 1
-#else
-#define CYCLO_CAM_CUTS_OPTIMISATIONS 0
-#endif
 
 namespace cyclo::api {
 namespace {
@@ -191,19 +187,27 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   json cut = body;
   json optimisation;
   if (body.is_object() && body.contains("optimisation")) {
-#if CYCLO_CAM_CUTS_OPTIMISATIONS
     json opt_request = body;
     opt_request.erase("cam");
     optimisation = run_optimisation(opt_request, limits);
-    json hhc = json::array();
-    for (const auto& in : optimisation.at("inputs")) {
-      hhc.push_back({{"harmonic", in.at("harmonic")}, {"sine_deg", in.at("sine_deg")}, {"cosine_deg", in.at("cosine_deg")}});
+    // The optimiser adds its inputs on top of the request's own "hhc" (which stays in its baseline), so
+    // the schedule to cut is their sum, harmonic by harmonic.
+    json base = opt_request;
+    base.erase("optimisation");
+    std::map<int, std::pair<double, double>> sum_deg;
+    for (const auto& h : decode_performance_request(base, limits).rotor_case.harmonics) {
+      sum_deg[h.harmonic].first += h.sine_rad * kDegPerRad;
+      sum_deg[h.harmonic].second += h.cosine_rad * kDegPerRad;
     }
+    for (const auto& in : optimisation.at("inputs")) {
+      auto& acc = sum_deg[in.at("harmonic").get<int>()];
+      acc.first += in.at("sine_deg").get<double>();
+      acc.second += in.at("cosine_deg").get<double>();
+    }
+    json hhc = json::array();
+    for (const auto& [n, sc] : sum_deg) hhc.push_back({{"harmonic", n}, {"sine_deg", sc.first}, {"cosine_deg", sc.second}});
     cut.erase("optimisation");
     cut["hhc"] = hhc;
-#else
-    throw FieldError(code::kUnknownField, "/optimisation", "no \"optimisation\" member (not in this build)", "present");
-#endif
   }
   const CamRequest req = decode_cam_request(cut, limits);
   const auto& c = req.performance.rotor_case;

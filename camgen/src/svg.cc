@@ -166,7 +166,8 @@ std::string departure_svg(const CamGeometry& g, std::string_view caption) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "max |departure| %.4f mm (vertical scale magnified; groove half-width %.2f mm)", dmax,
                 g.groove_half_width_mm);
-  s += "<text x=\"" + f(left + pw / 2) + "\" y=\"" + f(top - 22) + "\" font-size=\"14\" text-anchor=\"middle\">" +
+  // Centred on the figure, not the plot area, so a long caption uses the left margin too.
+  s += "<text x=\"" + f(W / 2) + "\" y=\"" + f(top - 22) + "\" font-size=\"13\" text-anchor=\"middle\">" +
        escape(caption) + "</text>\n";
   s += "<text x=\"" + f(left + pw / 2) + "\" y=\"" + f(top - 7) + "\" font-size=\"12\" text-anchor=\"middle\" fill=\"#555\">" +
        buf + "</text>\n";

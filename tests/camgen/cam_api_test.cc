@@ -155,7 +155,6 @@ TEST(CamApi, CliWritesEveryFile) {
 namespace cyclo::api {
 namespace {
 
-#if __has_include("cyclo/api/hhc.h")
 TEST(CamApi, OptimisationRequestCutsItsOptimum) {
   const auto a = run_cam(parse_json(R"({"optimisation": {"harmonics": [3]}, "cam": {"bolts": {"count": 4}}})"));
   const json& m = a.manifest;
@@ -168,7 +167,21 @@ TEST(CamApi, OptimisationRequestCutsItsOptimum) {
   EXPECT_DOUBLE_EQ(m["pitch"]["hhc"][0]["cosine_deg"].get<double>(), in[0]["cosine_deg"].get<double>());
   EXPECT_TRUE(m["passed"].get<bool>());
 }
-#endif
+
+TEST(CamApi, OptimisationOnTopOfTheRequestsOwnHhcCutsTheSum) {
+  // The optimiser keeps the request's own hhc in its baseline and adds its inputs on top; the cam must
+  // carry both.
+  const auto a = run_cam(parse_json(R"({"hhc": [{"harmonic": 3, "sine_deg": 0.5}, {"harmonic": 5, "cosine_deg": 0.2}],
+                                        "optimisation": {"harmonics": [3]}})"));
+  const json& m = a.manifest;
+  const json& in = m["optimisation"]["inputs"];
+  ASSERT_EQ(m["pitch"]["hhc"].size(), 2u);
+  EXPECT_EQ(m["pitch"]["hhc"][0]["harmonic"], 3);
+  EXPECT_NEAR(m["pitch"]["hhc"][0]["sine_deg"].get<double>(), 0.5 + in[0]["sine_deg"].get<double>(), 1e-12);
+  EXPECT_NEAR(m["pitch"]["hhc"][0]["cosine_deg"].get<double>(), in[0]["cosine_deg"].get<double>(), 1e-12);
+  EXPECT_EQ(m["pitch"]["hhc"][1]["harmonic"], 5);
+  EXPECT_NEAR(m["pitch"]["hhc"][1]["cosine_deg"].get<double>(), 0.2, 1e-12);
+}
 
 }  // namespace
 }  // namespace cyclo::api
