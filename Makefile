@@ -24,6 +24,8 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/bin/cyclo-bench
+	$(BUILD_DIR)/bin/cyclo-bench-hhc
+	$(BUILD_DIR)/bin/cyclo-bench-cam
 
 clean:
 	rm -rf $(BUILD_DIR)
