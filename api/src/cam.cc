@@ -15,11 +15,6 @@ namespace {
 
 using rotor::kDegPerRad;
 
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 std::string fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
   char buf[256];
@@ -55,13 +50,13 @@ void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft) {
   cam.finish();
   if (!(o.groove_depth_mm < o.plate_thickness_mm)) {
     throw FieldError(code::kOutOfRange, cam.pointer_of("groove_depth_mm"),
-                     "a groove shallower than the plate thickness " + num(o.plate_thickness_mm) + " mm",
-                     num(o.groove_depth_mm));
+                     "a groove shallower than the plate thickness " + format_number(o.plate_thickness_mm) + " mm",
+                     format_number(o.groove_depth_mm));
   }
   if (o.outer_diameter_mm && o.bore_diameter_mm && !(*o.bore_diameter_mm < *o.outer_diameter_mm)) {
     throw FieldError(code::kConflict, cam.pointer_of("bore_diameter_mm"),
-                     "a bore smaller than the outer diameter " + num(*o.outer_diameter_mm) + " mm",
-                     num(*o.bore_diameter_mm));
+                     "a bore smaller than the outer diameter " + format_number(*o.outer_diameter_mm) + " mm",
+                     format_number(*o.bore_diameter_mm));
   }
   std::string why;
   if (!o.IsValid(&why)) throw FieldError(code::kInvalidValue, cam.pointer(), "valid cam options", "", why);
@@ -224,8 +219,8 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   const json checks = encode_cam_checks(cam.checks);
   if (!cam.passed() && !req.draft) {
     std::string detail = "the cam fails " + failed_text + ":";
-    for (const camgen::Check* f : cam.failures()) detail += " " + f->name + " " + num(f->value) + " " + f->unit +
-                                                             " (limit " + num(f->limit.value_or(0)) + "): " + f->advice + ";";
+    for (const camgen::Check* f : cam.failures()) detail += " " + f->name + " " + format_number(f->value) + " " + f->unit +
+                                                             " (limit " + format_number(f->limit.value_or(0)) + "): " + f->advice + ";";
     detail += " set \"cam\": {\"draft\": true} to cut it anyway";
     throw CamCheckFailed("failed checks: " + failed_text, detail,
                          {{"passed", false}, {"failed", failed}, {"checks", checks}});

@@ -12,11 +12,6 @@ namespace {
 using rotor::kDegPerRad;
 using rotor::kRadPerDeg;
 
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 // A list of distinct harmonics, each an integer in [1, top], at `ptr` (absent: `fallback`).
 std::vector<int> decode_harmonics(Reader& r, const char* member, const std::vector<int>& fallback, int max_items,
@@ -223,7 +218,7 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits) {
   const double hi = a.number("max", 10.0, {.min = 0, .max = amax});
   s.amplitude_count = a.integer("count", 11, {.min = 1, .max = 1000});
   a.finish();
-  if (hi < lo) throw FieldError(code::kOutOfRange, a.pointer_of("max"), "max >= min (" + num(lo) + ")", num(hi));
+  if (hi < lo) throw FieldError(code::kOutOfRange, a.pointer_of("max"), "max >= min (" + format_number(lo) + ")", format_number(hi));
   if (s.amplitude_count > 1 && !(hi > lo))
     throw FieldError(code::kOutOfRange, a.pointer_of("count"), "1 when max equals min", std::to_string(s.amplitude_count));
   s.min_amplitude_rad = lo * kRadPerDeg;
@@ -281,7 +276,7 @@ json run_optimisation(const json& body, const Limits& limits) {
       const char* which = op.constraints.min_thrust_ratio ? "min_thrust_ratio" : "min_power_loading_ratio";
       throw FieldError(code::kInfeasible, std::string("/optimisation/constraints/") + which,
                        "a baseline with thrust (a ratio to zero thrust is undefined)",
-                       "baseline thrust " + num(b.mean.thrust_n) + " N");
+                       "baseline thrust " + format_number(b.mean.thrust_n) + " N");
     }
   }
   const hhc::OptimisationSummary s = hhc::optimise(response, op);

@@ -10,11 +10,6 @@ namespace {
 using rotor::kDegPerRad;
 using rotor::kRadPerDeg;
 
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
 
 
 }  // namespace
@@ -38,13 +33,13 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g) {
   r.finish();
   if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
     throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
-                     "a pin position behind the pitch axis (> " + num(g.pitch_axis_chord_fraction) + ")",
-                     num(g.pitch_pin_chord_fraction));
+                     "a pin position behind the pitch axis (> " + format_number(g.pitch_axis_chord_fraction) + ")",
+                     format_number(g.pitch_pin_chord_fraction));
   }
   if (!(g.pin_offset_m() < g.radius_m)) {
     throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
-                     "a pin offset (x_pin - x_p) c smaller than the radius " + num(g.radius_m) + " m",
-                     num(g.pin_offset_m()) + " m");
+                     "a pin offset (x_pin - x_p) c smaller than the radius " + format_number(g.radius_m) + " m",
+                     format_number(g.pin_offset_m()) + " m");
   }
 }
 
@@ -106,8 +101,8 @@ std::vector<rotor::HarmonicInput> decode_hhc(const json& arr, const std::string&
       const double s = h.number("sine_deg", 0.0, {.min = -amax, .max = amax});
       const double c = h.number("cosine_deg", 0.0, {.min = -amax, .max = amax});
       if (std::hypot(s, c) > amax) {
-        throw FieldError(code::kOutOfRange, p, "an amplitude hypot(sine_deg, cosine_deg) <= " + num(amax),
-                         num(std::hypot(s, c)));
+        throw FieldError(code::kOutOfRange, p, "an amplitude hypot(sine_deg, cosine_deg) <= " + format_number(amax),
+                         format_number(std::hypot(s, c)));
       }
       out.push_back({n, s * kRadPerDeg, c * kRadPerDeg});
     }
@@ -154,8 +149,8 @@ PerformanceRequest decode_case(Reader& root, const Limits& limits) {
     const double emax_mm = linkage.max_eccentricity_m() * 1e3;
     if (!(*ecc < emax_mm)) {
       throw FieldError(code::kInfeasible, pitch.pointer_of("eccentricity_mm"),
-                       "an eccentricity in [0, " + num(emax_mm) + ") mm (the linkage toggles at e_max = t + R - L)",
-                       num(*ecc));
+                       "an eccentricity in [0, " + format_number(emax_mm) + ") mm (the linkage toggles at e_max = t + R - L)",
+                       format_number(*ecc));
     }
     c.eccentricity_m = *ecc * 1e-3;
   } else {
@@ -165,8 +160,8 @@ PerformanceRequest decode_case(Reader& root, const Limits& limits) {
       c.eccentricity_m = 0.0;
     } else if (!(a <= top_deg)) {
       throw FieldError(code::kInfeasible, pitch.pointer_of("amplitude_deg"),
-                       "a nominal amplitude in (0, " + num(top_deg) + "] deg, the peaks this linkage reaches",
-                       num(a));
+                       "a nominal amplitude in (0, " + format_number(top_deg) + "] deg, the peaks this linkage reaches",
+                       format_number(a));
     } else {
       c.eccentricity_m = linkage.eccentricity_for_peak(a * kRadPerDeg);
     }

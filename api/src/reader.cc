@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace cyclo::api {
@@ -43,6 +44,12 @@ FieldError::FieldError(std::string c, std::string p, std::string e, std::string 
       pointer(std::move(p)),
       expected(std::move(e)),
       got(std::move(g)) {}
+
+std::string format_number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
 
 json parse_json(std::string_view text) {
   try {

@@ -81,12 +81,7 @@ const char* to_string(Status s) {
 
 bool OptimisationOptions::IsValid(int outputs, std::string* why) const {
   auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (harmonics.empty()) return fail("at least one harmonic is needed");
-  std::set<int> seen;
-  for (int n : harmonics) {
-    if (n < 1) return fail("harmonics must be >= 1");
-    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
-  }
+  if (!valid_harmonics(harmonics, why)) return false;
   const auto nh = harmonics.size();
   if (max_amplitude_rad.size() != 1 && max_amplitude_rad.size() != nh)
     return fail("give one maximum amplitude, or one per harmonic");

@@ -8,6 +8,17 @@
 #include "cyclo/rotor/kinematics.h"
 
 namespace cyclo::hhc {
+
+bool valid_harmonics(const std::vector<int>& harmonics, std::string* why) {
+  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
+  if (harmonics.empty()) return fail("at least one harmonic is needed");
+  std::set<int> seen;
+  for (int n : harmonics) {
+    if (n < 1) return fail("harmonics must be >= 1");
+    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
+  }
+  return true;
+}
 namespace {
 
 // Outputs carried through the derivative pass besides z: mean F_x, mean F_y, mean Q_z.

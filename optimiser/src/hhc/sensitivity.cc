@@ -34,12 +34,7 @@ const char* to_string(Scheme s) {
 
 bool SensitivityOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (harmonics.empty()) return fail("at least one harmonic is needed");
-  std::set<int> seen;
-  for (int n : harmonics) {
-    if (n < 1) return fail("harmonics must be >= 1");
-    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
-  }
+  if (!valid_harmonics(harmonics, why)) return false;
   if (scheme != Scheme::kExact && !(perturbation_rad > 0.0 && std::isfinite(perturbation_rad)))
     return fail("the perturbation must be > 0");
   return true;

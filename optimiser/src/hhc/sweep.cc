@@ -12,12 +12,7 @@ namespace cyclo::hhc {
 
 bool SweepOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (harmonics.empty()) return fail("at least one harmonic is needed");
-  std::set<int> seen;
-  for (int n : harmonics) {
-    if (n < 1) return fail("harmonics must be >= 1");
-    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
-  }
+  if (!valid_harmonics(harmonics, why)) return false;
   if (!(min_amplitude_rad >= 0)) return fail("the minimum amplitude must be >= 0");
   if (!(max_amplitude_rad >= min_amplitude_rad)) return fail("the maximum amplitude must be >= the minimum");
   if (amplitude_count < 1) return fail("the amplitude count must be >= 1");

@@ -45,6 +45,9 @@ class FieldError : public std::runtime_error {
   const std::string got;       ///< the given value, as compact JSON (or "absent")
 };
 
+/// A number as it reads in an error message (6 significant digits).
+std::string format_number(double x);
+
 /// Parses request text; invalid JSON throws FieldError(kInvalidJson) with the byte position.
 json parse_json(std::string_view text);
 

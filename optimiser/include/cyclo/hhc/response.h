@@ -32,6 +32,9 @@
 
 namespace cyclo::hhc {
 
+/// A list of input harmonics: non-empty, each >= 1, none twice. False with the reason otherwise.
+bool valid_harmonics(const std::vector<int>& harmonics, std::string* why);
+
 /// Value of the response at one input vector.
 struct Evaluation {
   Eigen::VectorXd z;                  ///< vibration vector (MODEL 7), C_T units
