@@ -385,6 +385,60 @@ paths:
           content:
             text/html:
               schema: {type: string}
+  /v1/reductions:
+    post:
+      operationId: reduction
+      summary: Reduce a measured force-torque record to phase-averaged harmonics
+      description: |
+        The same document as `cyclo reduce` (thesis 4.3-4.6). Revolutions from the once-per-revolution pulse
+        or an encoder angle; each resampled onto the azimuth grid, phase-averaged; harmonics of Fx, Fy and Mz
+        with 95 % half-widths (1.96 sigma / sqrt(N) over revolutions); tare records before and after
+        subtracted, interpolated in time, their drift reported; coefficients with the measured air; with
+        transfer functions per axis, corrected harmonics G_n = F_n / H(n f_rev). Units must be stated. Records
+        larger than the body limit (default 1 MiB) need `--max-body-bytes`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/ReductionRequest'}
+      responses:
+        '200':
+          description: The reduced record.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ReductionResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/identifications:
+    post:
+      operationId: identification
+      summary: Identify the sensitivity matrix from measured perturbation runs; solve the single step
+      description: |
+        The same document as `cyclo identify` (thesis 8.4.4): least squares on z_r - z_0 = T u_r over the runs,
+        with residuals and the input matrix's condition number (too few or collinear perturbations are an
+        `infeasible` error at /identification/runs); the model's exact matrix beside it; the single-step inputs
+        u = T^+ (z_ref - z_0) on the identified matrix, its prediction, and the model's answer at those inputs.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/IdentificationRequest'}
+      responses:
+        '200':
+          description: The identified matrix and the single step.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/IdentificationResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -1277,4 +1331,295 @@ components:
         status: {type: string, const: ok}
         schema_version: {type: integer, description: The store's schema version.}
         uptime_s: {type: number}
+    RecordUnits:
+      type: object
+      additionalProperties: false
+      required: [time, force, torque]
+      description: Units of the channels; stated, never assumed.
+      properties:
+        time: {type: string, enum: [s, ms]}
+        force: {type: string, enum: [N, kN, lbf, kgf]}
+        torque: {type: string, enum: ['N m', 'N mm', 'lbf in']}
+        angle: {type: string, enum: [rad, deg], description: 'Encoder angle unit (records with "angle").'}
+    Record:
+      type: object
+      additionalProperties: false
+      required: [units]
+      description: |
+        Samples as arrays (time, fx, fy, mz and pulse or angle) or as `csv` text whose header line names the
+        columns (time, fx, fy, mz, pulse, angle). Mz is the shaft torque about +Z, positive when driving.
+      properties:
+        units: {$ref: '#/components/schemas/RecordUnits'}
+        time: {type: array, items: {type: number}}
+        fx: {type: array, items: {type: number}}
+        fy: {type: array, items: {type: number}}
+        mz: {type: array, items: {type: number}}
+        pulse: {type: array, items: {type: number}, description: 'Once-per-revolution signal; rising edges through its mid level mark pulse_azimuth_deg.'}
+        angle: {type: array, items: {type: number}, description: 'Encoder angle, wrapped or cumulative.'}
+        csv: {type: string}
+        pulse_azimuth_deg: {type: number, minimum: -360, maximum: 360, default: 0}
+    TransferFunctionInput:
+      type: object
+      additionalProperties: false
+      description: 'A table or shaker records (single-frequency output/input ratio at each test frequency).'
+      properties:
+        points:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [frequency_hz, magnitude, phase_deg]
+            properties:
+              frequency_hz: {type: number, minimum: 0}
+              magnitude: {type: number, exclusiveMinimum: 0}
+              phase_deg: {type: number}
+        shaker:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [frequency_hz, units, time, input, output]
+            properties:
+              frequency_hz: {type: number, exclusiveMinimum: 0}
+              units:
+                type: object
+                additionalProperties: false
+                required: [time, force]
+                properties:
+                  time: {type: string, enum: [s, ms]}
+                  force: {type: string, enum: [N, kN, lbf, kgf]}
+              time: {type: array, items: {type: number}}
+              input: {type: array, items: {type: number}}
+              output: {type: array, items: {type: number}}
+    ReductionRequest:
+      type: object
+      additionalProperties: false
+      required: [record]
+      properties:
+        record: {$ref: '#/components/schemas/Record'}
+        tare_before: {$ref: '#/components/schemas/Record'}
+        tare_after: {$ref: '#/components/schemas/Record'}
+        air: {$ref: '#/components/schemas/Air'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        reduction:
+          type: object
+          additionalProperties: false
+          properties:
+            bins: {type: integer, minimum: 36, maximum: 7200, default: 360}
+            harmonics: {type: integer, minimum: 1, maximum: 64, default: 16}
+            min_revolutions: {type: integer, minimum: 1, default: 2}
+            max_period_deviation: {type: number, minimum: 0.01, maximum: 1, default: 0.25,
+                                   description: 'A revolution longer or shorter than the median by more is a missing or spurious pulse.'}
+            vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4}
+        calibration:
+          type: object
+          additionalProperties: false
+          properties:
+            fx: {$ref: '#/components/schemas/TransferFunctionInput'}
+            fy: {$ref: '#/components/schemas/TransferFunctionInput'}
+            mz: {$ref: '#/components/schemas/TransferFunctionInput'}
+    MeasuredHarmonic:
+      type: object
+      additionalProperties: false
+      required: [n, sine, cosine, amplitude, phase_deg, sine_ci95, cosine_ci95, amplitude_ci95]
+      properties:
+        n: {type: integer}
+        sine: {type: number}
+        cosine: {type: number}
+        amplitude: {type: number}
+        phase_deg: {type: number}
+        sine_ci95: {type: number, description: '95 % half-width, 1.96 sigma / sqrt(N)'}
+        cosine_ci95: {type: number}
+        amplitude_ci95: {type: number}
+    CorrectedHarmonic:
+      type: object
+      additionalProperties: false
+      required: [n, frequency_hz, sine, cosine, amplitude, phase_deg, amplitude_ci95, h_magnitude, h_phase_deg, near_resonance]
+      properties:
+        n: {type: integer}
+        frequency_hz: {type: number}
+        sine: {type: number}
+        cosine: {type: number}
+        amplitude: {type: number}
+        phase_deg: {type: number}
+        amplitude_ci95: {type: number}
+        h_magnitude: {type: number}
+        h_phase_deg: {type: number}
+        near_resonance: {type: boolean}
+    ReducedChannel:
+      type: object
+      additionalProperties: false
+      required: [unit, harmonics, phase_average]
+      properties:
+        unit: {type: string}
+        harmonics: {type: array, items: {$ref: '#/components/schemas/MeasuredHarmonic'}}
+        phase_average:
+          type: object
+          additionalProperties: false
+          required: [azimuth_deg, mean, scatter]
+          properties:
+            azimuth_deg: {type: array, items: {type: number}}
+            mean: {type: array, items: {type: number}}
+            scatter: {type: array, items: {type: number}, description: 'Standard deviation over revolutions, per bin.'}
+    ReductionResponse:
+      type: object
+      additionalProperties: false
+      required: [revolutions, speed, air, tare, mean, channels, vibration]
+      properties:
+        revolutions: {type: integer}
+        speed:
+          type: object
+          additionalProperties: false
+          required: [rpm_mean, rpm_std, rpm_min, rpm_max]
+          properties:
+            rpm_mean: {type: number}
+            rpm_std: {type: number}
+            rpm_min: {type: number}
+            rpm_max: {type: number}
+        air:
+          type: object
+          additionalProperties: false
+          required: [density_kg_m3, source]
+          properties:
+            density_kg_m3: {type: number}
+            source: {type: string, enum: [measured, default]}
+        tare:
+          type: object
+          additionalProperties: false
+          required: [applied, fx_n, fy_n, mz_n_m, drift_fx_n, drift_fy_n, drift_mz_n_m]
+          properties:
+            applied: {type: boolean}
+            fx_n: {type: number}
+            fy_n: {type: number}
+            mz_n_m: {type: number}
+            drift_fx_n: {type: number, description: 'tare after - tare before'}
+            drift_fy_n: {type: number}
+            drift_mz_n_m: {type: number}
+        mean:
+          type: object
+          additionalProperties: false
+          required: [fx_n, fy_n, mz_n_m, thrust_n, thrust_direction_deg, power_w, ct, cp, power_loading_n_per_w]
+          properties:
+            fx_n: {type: number}
+            fy_n: {type: number}
+            mz_n_m: {type: number}
+            thrust_n: {type: number}
+            thrust_direction_deg: {type: number}
+            power_w: {type: number}
+            ct: {type: number}
+            cp: {type: number}
+            power_loading_n_per_w: {type: number}
+        channels:
+          type: object
+          additionalProperties: false
+          required: [fx, fy, mz]
+          properties:
+            fx: {$ref: '#/components/schemas/ReducedChannel'}
+            fy: {$ref: '#/components/schemas/ReducedChannel'}
+            mz: {$ref: '#/components/schemas/ReducedChannel'}
+        corrected:
+          type: object
+          additionalProperties: false
+          properties:
+            fx: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
+            fy: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
+            mz: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
+        vibration:
+          type: object
+          additionalProperties: false
+          required: [labels, z, j, v, source]
+          properties:
+            labels: {type: array, items: {type: string}}
+            z: {type: array, items: {type: number}}
+            j: {type: number}
+            v: {type: number}
+            source: {type: string, enum: [measured, corrected]}
+    MeasuredZ:
+      type: object
+      additionalProperties: false
+      required: [z]
+      description: A measured vibration vector; a reduction response's `vibration` object may be passed as it is.
+      properties:
+        z: {type: array, items: {type: number}}
+        labels: {type: array, items: {type: string}}
+        j: {type: number}
+        v: {type: number}
+        source: {type: string}
+    IdentificationRequest:
+      type: object
+      additionalProperties: false
+      description: A performance request (the rotor and operating point the runs were made at) plus `identification`.
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc:
+          type: array
+          items: {$ref: '#/components/schemas/HarmonicInput'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+        identification:
+          type: object
+          additionalProperties: false
+          required: [baseline, runs]
+          properties:
+            harmonics: {type: array, items: {type: integer, minimum: 1}, default: [3]}
+            baseline: {$ref: '#/components/schemas/MeasuredZ'}
+            runs:
+              type: array
+              items:
+                type: object
+                additionalProperties: false
+                required: [hhc, z]
+                properties:
+                  hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInput'}}
+                  z: {type: array, items: {type: number}}
+                  labels: {type: array, items: {type: string}}
+                  j: {type: number}
+                  v: {type: number}
+                  source: {type: string}
+            reference_z: {type: array, items: {type: number}}
+            compare_model: {type: boolean, default: true}
+    IdentificationResponse:
+      type: object
+      additionalProperties: false
+      required: [rows, columns, matrix, fit, single_step]
+      properties:
+        rows: {type: array, items: {type: string}}
+        columns: {type: array, items: {type: string}}
+        matrix: {type: array, items: {type: array, items: {type: number}}, description: 'Identified dz/du, per degree.'}
+        fit:
+          type: object
+          additionalProperties: false
+          required: [runs, residual_rms, residual_norm, condition_number]
+          properties:
+            runs: {type: integer}
+            residual_rms: {type: number}
+            residual_norm: {type: array, items: {type: number}}
+            condition_number: {type: number}
+        single_step:
+          type: object
+          additionalProperties: false
+          required: [inputs, predicted_z, baseline_j, predicted_j, reduction, rank]
+          properties:
+            inputs: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+            predicted_z: {type: array, items: {type: number}}
+            baseline_j: {type: number}
+            predicted_j: {type: number}
+            reduction:
+              type: object
+              additionalProperties: false
+              required: [j, v]
+              properties:
+                j: {type: number, description: '1 - J_predicted / J_baseline'}
+                v: {type: number, description: '1 - V_predicted / V_baseline'}
+            rank: {type: integer}
+        model:
+          type: object
+          additionalProperties: false
+          required: [matrix, relative_difference, baseline_z, at_single_step]
+          properties:
+            matrix: {type: array, items: {type: array, items: {type: number}}, description: "The model's exact dz/du, per degree."}
+            relative_difference: {type: number, description: '|T_identified - T_model| / |T_model| (Frobenius)'}
+            baseline_z: {type: array, items: {type: number}}
+            at_single_step: {$ref: '#/components/schemas/Vibration'}
 # --- schemas added by later operations go above this line ---

@@ -42,7 +42,7 @@ std::string Metrics::render(const std::string& gauges) const {
   }
   o << "# HELP cyclo_model_evaluations_total Operations evaluated with the rotor model, by operation.\n"
        "# TYPE cyclo_model_evaluations_total counter\n";
-  for (const char* op : {"performance", "sensitivity", "optimisation", "sweep", "cam"}) {
+  for (const char* op : {"performance", "sensitivity", "optimisation", "sweep", "cam", "identification"}) {
     auto it = evaluations_.find(op);
     o << "cyclo_model_evaluations_total{operation=\"" << op << "\"} " << (it == evaluations_.end() ? 0 : it->second)
       << "\n";

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cyclo/api/performance.h"
+#include "cyclo/api/rig.h"
 #include "cyclo/service/assets.h"
 #include "cyclo/service/auth.h"
 #include "cyclo/service/ids.h"
@@ -426,6 +427,19 @@ struct Service::Impl {
       auto ticket = admission.enter();
       json out = api::run_performance(body, limits);
       metrics.count_evaluations("performance");
+      send_json(res, 200, out);
+    });
+    // -- measured data (the experimental loop's stateless steps) --
+    add("POST", "/v1/reductions", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+      const json body = body_of(req);
+      auto ticket = admission.enter();
+      send_json(res, 200, api::run_reduction(body, limits));
+    });
+    add("POST", "/v1/identifications", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+      const json body = body_of(req);
+      auto ticket = admission.enter();
+      json out = api::run_identification(body, limits);
+      metrics.count_evaluations("identification");
       send_json(res, 200, out);
     });
 #ifdef CYCLO_SERVICE_HHC

@@ -42,6 +42,45 @@ test('POST /v1/performance', async () => {
   assert.ok(r.json.mean.thrust_n > 0);
 });
 
+// A small synthetic record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
+function syntheticRecord() {
+  const time = [], fx = [], fy = [], mz = [], pulse = [];
+  for (let i = 0; i < 2000; ++i) {
+    const t = i / 2000, psi = 2 * Math.PI * 10 * t;
+    time.push(t);
+    fx.push(-0.1 - 0.05 * Math.cos(4 * psi));
+    fy.push(0.56 - 0.06 * Math.sin(4 * psi));
+    mz.push(0.047);
+    pulse.push((psi % (2 * Math.PI)) < 0.2 ? 1 : 0);
+  }
+  return {units: {time: 's', force: 'N', torque: 'N m'}, time, fx, fy, mz, pulse};
+}
+
+test('POST /v1/reductions', async () => {
+  const flat = {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 400, magnitude: 1, phase_deg: 0}]};
+  const r = await call('POST', '/v1/reductions', {body: {record: syntheticRecord(), air: {pressure_pa: 100800, temperature_k: 291.2},
+                                                         calibration: {fx: flat, fy: flat}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/reductions', r);
+  assert.equal(r.json.revolutions, 8);  // 10 turns of samples: no edge at t = 0, none past the end
+  assert.ok(Math.abs(r.json.channels.fx.harmonics[3].cosine + 0.05) < 1e-3);
+  assert.equal(r.json.vibration.source, 'corrected');
+});
+
+test('POST /v1/identifications', async () => {
+  const z = async (hhc) => (await call('POST', '/v1/performance', {body: {hhc}})).json.vibration;
+  const runs = [];
+  for (const h of [{harmonic: 3, sine_deg: 2}, {harmonic: 3, cosine_deg: 2}, {harmonic: 3, sine_deg: -2}, {harmonic: 3, cosine_deg: -2}]) {
+    runs.push({hhc: [h], z: (await z([h])).z});
+  }
+  const r = await call('POST', '/v1/identifications', {body: {identification: {harmonics: [3], baseline: await z([]), runs}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/identifications', r);
+  assert.deepEqual(r.json.columns, ['3s', '3c']);
+  assert.ok(r.json.model.relative_difference < 0.05);
+  assert.ok(r.json.single_step.reduction.j > 0.5);
+});
+
 test('POST /v1/sensitivity', async () => {
   const r = await call('POST', '/v1/sensitivity', {body: {sensitivity: {harmonics: [3], scheme: 'exact'}}});
   assert.equal(r.status, 200, r.text);

@@ -11,6 +11,10 @@ after(async () => { await svc.stop(); });
 const ID = '01ARZ3NDEKTSV4RRFFQ69G5FAV';  // a well-formed id nobody has
 const cases = [
   // [method, url, pathTemplate, request options, status, code, pointer]
+  ['POST', '/v1/reductions', '/v1/reductions', {body: {}}, 422, 'missing_field', '/record'],
+  ['POST', '/v1/reductions', '/v1/reductions', {body: {record: {units: {time: 's', force: 'newton', torque: 'N m'}, time: [0, 1], fx: [0, 0], fy: [0, 0], mz: [0, 0], pulse: [0, 1]}}}, 422, 'invalid_value', '/record/units/force'],
+  ['POST', '/v1/reductions', '/v1/reductions', {body: {record: {units: {time: 's', force: 'N', torque: 'N m'}, time: [0, 2, 1, 3], fx: [0, 0, 0, 0], fy: [0, 0, 0, 0], mz: [0, 0, 0, 0], pulse: [0, 1, 0, 1]}}}, 422, 'invalid_value', '/record/time/2'],
+  ['POST', '/v1/identifications', '/v1/identifications', {body: {identification: {runs: []}}}, 422, 'missing_field', '/identification/baseline'],
   ['POST', '/v1/performance', '/v1/performance', {raw: '{"operating_point": '}, 400, 'invalid_json', ''],
   ['POST', '/v1/performance', '/v1/performance', {raw: ''}, 400, 'invalid_json', ''],
   ['POST', '/v1/performance', '/v1/performance', {body: []}, 422, 'wrong_type', ''],
