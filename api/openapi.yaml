@@ -385,6 +385,17 @@ paths:
           content:
             text/html:
               schema: {type: string}
+  /campaigns:
+    get:
+      operationId: campaignPage
+      summary: The campaign page (HTML, always open; its script is /campaigns.js)
+      security: []
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
   /v1/reductions:
     post:
       operationId: reduction
@@ -436,6 +447,161 @@ paths:
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns:
+    post:
+      operationId: createCampaign
+      summary: Create a stored campaign (the rotor, operating point, air and model a rig campaign runs at)
+      description: |
+        The experimental loop of thesis 8.4.4 as a stored resource: a campaign holds the case (a performance
+        request without hhc; errors point under /case) and the harmonics it identifies (default [3]). Runs
+        are added to it, the sensitivity matrix is identified from them, and the next cam ordered.
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CampaignRequest'}
+            example: {name: 'rig, 600 RPM', case: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}}, harmonics: [3]}
+      responses:
+        '201':
+          description: Stored; Location names the campaign.
+          headers:
+            Location: {description: 'The campaign: /v1/campaigns/ID.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Campaign'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+    get:
+      operationId: listCampaigns
+      summary: Stored campaigns, newest first, a page at a time
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: limit, in: query, description: Items per page., schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: cursor, in: query, description: The next_cursor of the previous page., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+      responses:
+        '200':
+          description: One page.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CampaignList'}
+        '400': {$ref: '#/components/responses/InvalidParameter'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /v1/campaigns/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    get:
+      operationId: getCampaign
+      summary: A campaign with its runs, each run's measured vibration beside the model's at the run's inputs
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The campaign and its runs, oldest first.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CampaignDetail'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns/{id}/runs:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    post:
+      operationId: addCampaignRun
+      summary: Add a measured run (its inputs and either its vibration vector or a record to reduce)
+      description: |
+        A run states its kind (baseline, perturbation, optimum, other), the HHC inputs it ran with (pointers
+        /hhc/...), optionally the stored cam it used, and either `vibration` (the measured z, in the model's
+        labels) or `reduction` (a ReductionRequest: the service reduces it as POST /v1/reductions does, with
+        the campaign's rotor and air where the request gives none, and stores the reduction with the run;
+        errors point under /reduction, e.g. /reduction/record/time/17). The run is stored in one transaction
+        after everything has been checked; a rejected run leaves nothing behind.
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CampaignRunRequest'}
+      responses:
+        '201':
+          description: Stored; the run with the model's vibration at its inputs.
+          headers:
+            Location: {description: 'The campaign: /v1/campaigns/ID.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CampaignRun'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns/{id}/identification:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    post:
+      operationId: identifyCampaign
+      summary: Identify the sensitivity matrix from the campaign's runs, solve the single step, optionally order its cam
+      description: |
+        Builds the identification request of POST /v1/identifications from the campaign: its case, its
+        harmonics, the one baseline run (none, or more than one, is 422 with pointer /runs or /runs/i, the
+        campaign document's run index) and every perturbation run. Errors about a run point at it (/runs/i/...).
+        With "order_cam": true the single-step inputs are cut as POST /v1/cams would (options in "cam"),
+        stored, and returned as `cam`.
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CampaignIdentificationRequest'}
+      responses:
+        '200':
+          description: The identification and, when ordered, the cam.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CampaignIdentification'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns/{id}/perturbation-cams:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    post:
+      operationId: orderPerturbationCams
+      summary: Order the sine and cosine perturbation cams of one harmonic at several amplitudes
+      description: |
+        For each amplitude a, two cams: the campaign's case with hhc [{harmonic, sine_deg: a}] and with
+        [{harmonic, cosine_deg: a}]. Every cam is generated and checked first, then all are stored in one
+        transaction (a failing check stores none: 422 infeasible, pointer /cam, with the report).
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/PerturbationCamsRequest'}
+            example: {harmonic: 3, amplitudes_deg: [3, 6], cam: {bearing_od_mm: 10}}
+      responses:
+        '201':
+          description: Stored; the cams in order (sine then cosine, per amplitude).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/PerturbationCams'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
         '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
         '503': {$ref: '#/components/responses/Overloaded'}
@@ -518,6 +684,12 @@ components:
       in: path
       required: true
       description: A cam id (ULID).
+      schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+    CampaignId:
+      name: id
+      in: path
+      required: true
+      description: A campaign id (ULID).
       schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
   securitySchemes:
     bearer:
@@ -1622,4 +1794,148 @@ components:
             relative_difference: {type: number, description: '|T_identified - T_model| / |T_model| (Frobenius)'}
             baseline_z: {type: array, items: {type: number}}
             at_single_step: {$ref: '#/components/schemas/Vibration'}
+    CampaignCase:
+      type: object
+      additionalProperties: false
+      description: A performance request without hhc (each run states its own inputs).
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+    CampaignRequest:
+      type: object
+      additionalProperties: false
+      required: [name, case]
+      properties:
+        name: {type: string, minLength: 1, maxLength: 200}
+        case: {$ref: '#/components/schemas/CampaignCase'}
+        harmonics: {type: array, maxItems: 8, items: {type: integer, minimum: 1, maximum: 64}, default: [3], description: The harmonics identified.}
+    CampaignLinks:
+      type: object
+      required: [self, runs, identification, perturbation_cams]
+      additionalProperties: false
+      properties:
+        self: {type: string}
+        runs: {type: string}
+        identification: {type: string}
+        perturbation_cams: {type: string}
+    Campaign:
+      type: object
+      required: [id, created_at, name, case, harmonics, run_count, links]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        name: {type: string}
+        case: {$ref: '#/components/schemas/CampaignCase'}
+        harmonics: {type: array, items: {type: integer}}
+        run_count: {type: integer, minimum: 0}
+        links: {$ref: '#/components/schemas/CampaignLinks'}
+    CampaignList:
+      type: object
+      required: [items, next_cursor, next]
+      additionalProperties: false
+      properties:
+        items: {type: array, items: {$ref: '#/components/schemas/Campaign'}}
+        next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
+        next: {type: [string, 'null'], description: The next page's URL.}
+    CampaignRunRequest:
+      type: object
+      additionalProperties: false
+      required: [kind]
+      description: Exactly one of `vibration` and `reduction`.
+      properties:
+        kind: {type: string, enum: [baseline, perturbation, optimum, other]}
+        hhc:
+          type: array
+          maxItems: 16
+          items: {$ref: '#/components/schemas/HarmonicInput'}
+          description: The inputs the run was made with; a baseline has none at the identified harmonics.
+        cam_id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$', description: A stored cam the run used.}
+        vibration: {$ref: '#/components/schemas/MeasuredZ'}
+        reduction: {$ref: '#/components/schemas/ReductionRequest'}
+      oneOf:
+        - {required: [vibration]}
+        - {required: [reduction]}
+    MeasuredVibration:
+      type: object
+      additionalProperties: false
+      required: [labels, z, j, v, source]
+      description: A run's measured vibration; source is "posted" (or what the run gave), "measured" or "corrected" for a reduced record.
+      properties:
+        labels: {type: array, items: {type: string}}
+        z: {type: array, items: {type: number}}
+        j: {type: number, minimum: 0}
+        v: {type: number, minimum: 0}
+        source: {type: string}
+    CampaignRun:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, kind, hhc, cam_id, reduced, measured, model]
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        kind: {type: string, enum: [baseline, perturbation, optimum, other]}
+        hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+        cam_id: {type: [string, 'null']}
+        reduced: {type: boolean, description: The run was posted as a record and the reduction is stored with it.}
+        measured: {$ref: '#/components/schemas/MeasuredVibration'}
+        model: {$ref: '#/components/schemas/Vibration'}
+    CampaignDetail:
+      type: object
+      required: [id, created_at, name, case, harmonics, run_count, links, runs]
+      additionalProperties: false
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        name: {type: string}
+        case: {$ref: '#/components/schemas/CampaignCase'}
+        harmonics: {type: array, items: {type: integer}}
+        run_count: {type: integer, minimum: 0}
+        links: {$ref: '#/components/schemas/CampaignLinks'}
+        runs: {type: array, items: {$ref: '#/components/schemas/CampaignRun'}}
+    CampaignIdentificationRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        order_cam: {type: boolean, default: false, description: 'Cut, check and store the cam of the single-step inputs.'}
+        cam: {$ref: '#/components/schemas/CamOptions'}
+        reference_z: {type: array, items: {type: number}, description: The target vibration (default zero).}
+    CampaignIdentification:
+      type: object
+      additionalProperties: false
+      required: [campaign_id, baseline_run, perturbation_runs, identification]
+      properties:
+        campaign_id: {type: string}
+        baseline_run: {type: string, description: The baseline run's id.}
+        perturbation_runs: {type: array, items: {type: string}, description: 'The perturbation runs used, in order.'}
+        identification: {$ref: '#/components/schemas/IdentificationResponse'}
+        cam: {$ref: '#/components/schemas/Cam'}
+    PerturbationCamsRequest:
+      type: object
+      additionalProperties: false
+      required: [harmonic, amplitudes_deg]
+      properties:
+        harmonic: {type: integer, minimum: 1, maximum: 64, description: One of the campaign's harmonics.}
+        amplitudes_deg: {type: array, minItems: 1, maxItems: 8, items: {type: number, exclusiveMinimum: 0, maximum: 30}}
+        cam: {$ref: '#/components/schemas/CamOptions'}
+    PerturbationCams:
+      type: object
+      additionalProperties: false
+      required: [campaign_id, harmonic, items]
+      properties:
+        campaign_id: {type: string}
+        harmonic: {type: integer}
+        items:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [component, amplitude_deg, hhc, cam]
+            properties:
+              component: {type: string, enum: [sine, cosine]}
+              amplitude_deg: {type: number}
+              hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+              cam: {$ref: '#/components/schemas/Cam'}
 # --- schemas added by later operations go above this line ---

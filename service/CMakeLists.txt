@@ -16,6 +16,8 @@ set(CYCLO_SERVICE_ASSETS
   index_html=${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
   app_js=${CMAKE_CURRENT_SOURCE_DIR}/web/app.js
   style_css=${CMAKE_CURRENT_SOURCE_DIR}/web/style.css
+  campaigns_html=${CMAKE_CURRENT_SOURCE_DIR}/web/campaigns.html
+  campaigns_js=${CMAKE_CURRENT_SOURCE_DIR}/web/campaigns.js
 )
 set(asset_files)
 foreach(pair IN LISTS CYCLO_SERVICE_ASSETS)

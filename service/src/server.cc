@@ -410,6 +410,12 @@ struct Service::Impl {
     add("GET", "/style.css", Access::kOpen, [](const auto&, auto& res, const auto&) {
       res.set_content(std::string(assets::style_css), "text/css; charset=utf-8");
     });
+    add("GET", "/campaigns", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::campaigns_html), "text/html; charset=utf-8");
+    });
+    add("GET", "/campaigns.js", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::campaigns_js), "text/javascript; charset=utf-8");
+    });
     add("GET", "/openapi.yaml", Access::kOpen, [](const auto&, auto& res, const auto&) {
       res.set_content(std::string(assets::openapi_yaml), "application/yaml");
     });
@@ -448,6 +454,7 @@ struct Service::Impl {
 #ifdef CYCLO_SERVICE_CAM
     add_cam_routes();
 #endif
+    add_campaign_routes();
 
     // -- stored cams (reads) --
     add("GET", "/v1/cams", Access::kRead, [this](const auto& req, auto& res, const auto&) {
@@ -516,6 +523,7 @@ struct Service::Impl {
 #ifdef CYCLO_SERVICE_CAM
   void add_cam_routes();
 #endif
+  void add_campaign_routes();
 };
 
 Service::Service(Config config) : impl_(std::make_unique<Impl>(std::move(config))) {
@@ -651,5 +659,418 @@ void Service::Impl::add_hhc_routes() {
   });
 }
 #endif
+
+}  // namespace cyclo::service
+
+// ---- stored campaigns (the experimental loop, thesis 8.4.4) ----
+namespace cyclo::service {
+
+namespace {
+
+using api::FieldError;
+using api::Reader;
+namespace code = api::code;
+
+/// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of this
+/// route's document that f read as a whole document).
+template <class F>
+auto under(const std::string& prefix, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const FieldError& e) {
+    if (e.code == code::kInvalidJson) throw;
+    const std::string msg = e.what();
+    const std::size_t k = msg.find(": ");
+    throw FieldError(e.code, prefix + e.pointer, e.expected, e.got, k == std::string::npos ? msg : msg.substr(k + 2));
+  }
+}
+
+/// {harmonic, sine_deg, cosine_deg} of a resolved input (the request form the decoders take).
+json hhc_components(const json& resolved) {
+  json out = json::array();
+  for (const auto& h : resolved)
+    out.push_back({{"harmonic", h.at("harmonic")}, {"sine_deg", h.at("sine_deg")}, {"cosine_deg", h.at("cosine_deg")}});
+  return out;
+}
+
+json case_with(const json& case_request, const json& hhc) {
+  json body = case_request;
+  body["hhc"] = hhc;
+  return body;
+}
+
+int parse_limit(const httplib::Request& req) {
+  int limit = 20;
+  if (req.has_param("limit")) {
+    const std::string v = req.get_param_value("limit");
+    const bool digits = !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
+    limit = digits ? std::stoi(v) : 0;
+    if (limit < 1 || limit > 100) throw HttpError(400, "invalid_parameter", "limit must be an integer in [1, 100]");
+  }
+  return limit;
+}
+
+}  // namespace
+
+void Service::Impl::add_campaign_routes() {
+  const api::Limits& limits = config.limits;
+
+  const auto campaign_doc = [](const CampaignRecord& c) {
+    const std::string base = "/v1/campaigns/" + c.id;
+    return json{{"id", c.id},
+                {"created_at", c.created_at},
+                {"name", c.name},
+                {"case", c.request},
+                {"harmonics", c.harmonics},
+                {"run_count", c.run_count},
+                {"links",
+                 {{"self", base},
+                  {"runs", base + "/runs"},
+                  {"identification", base + "/identification"},
+                  {"perturbation_cams", base + "/perturbation-cams"}}}};
+  };
+  const auto run_doc = [](const RunRecord& r, const json& model) {
+    return json{{"id", r.id},
+                {"created_at", r.created_at},
+                {"kind", r.kind},
+                {"hhc", r.hhc},
+                {"cam_id", r.cam_id ? json(*r.cam_id) : json(nullptr)},
+                {"reduced", r.reduced},
+                {"measured", r.vibration},
+                {"model", model}};
+  };
+  // The model's vibration at a run's inputs (the campaign's case plus the run's hhc).
+  const auto model_at = [this, &limits](const CampaignRecord& c, const json& hhc_resolved) {
+    auto ticket = admission.enter();
+    json out = api::run_performance(case_with(c.request, hhc_components(hhc_resolved)), limits);
+    metrics.count_evaluations("performance");
+    return out.at("vibration");
+  };
+  const auto find_campaign = [this](const std::smatch& m) {
+    const std::string id = id_param(m, "campaign");
+    auto c = store.campaign(id);
+    if (!c) throw HttpError(404, "not_found", "no campaign " + id);
+    return *c;
+  };
+  const auto read_harmonics = [&limits](Reader& root, const char* member) {
+    json out = json::array();
+    const std::string ptr = root.pointer_of(member);
+    const json& a = root.array(member, 8);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const int n = Reader::check_integer(a[i], api::pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
+      for (const auto& m : out)
+        if (m.get<int>() == n) throw FieldError(code::kInvalidValue, api::pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
+      out.push_back(n);
+    }
+    if (out.empty()) out.push_back(3);
+    return out;
+  };
+
+  add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc, read_harmonics](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    Reader root(body);
+    if (!root.has("name")) throw FieldError(code::kMissingField, "/name", "the campaign's name", "absent");
+    const std::string name = root.string("name", "");
+    if (name.empty() || name.size() > 200)
+      throw FieldError(code::kOutOfRange, "/name", "1 to 200 characters", std::to_string(name.size()) + " characters");
+    const json* c = root.raw("case");
+    if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
+    if (!c->is_object()) throw FieldError(code::kWrongType, "/case", "an object", c->dump().substr(0, 64));
+    if (c->contains("hhc"))
+      throw FieldError(code::kUnknownField, "/case/hhc", "no hhc in the case (each run states its own)", "hhc");
+    {
+      Reader cr(*c, "/case");
+      (void)api::decode_case(cr, limits);
+      cr.finish();
+    }
+    const json harmonics = read_harmonics(root, "harmonics");
+    root.finish();
+    CampaignRecord rec{new_ulid(), now_rfc3339(), name, *c, harmonics, 0};
+    store.put_campaign(rec);
+    res.set_header("Location", "/v1/campaigns/" + rec.id);
+    send_json(res, 201, campaign_doc(rec));
+  });
+
+  add("GET", "/v1/campaigns", Access::kRead, [this, campaign_doc](const auto& req, auto& res, const auto&) {
+    only_params(req, {"limit", "cursor"});
+    const int limit = parse_limit(req);
+    std::optional<std::string> cursor;
+    if (req.has_param("cursor")) {
+      cursor = req.get_param_value("cursor");
+      if (!is_ulid(*cursor)) throw HttpError(400, "invalid_parameter", "cursor must be a campaign id from next_cursor");
+    }
+    auto list = store.list_campaigns(limit + 1, cursor);
+    const bool more = static_cast<int>(list.size()) > limit;
+    if (more) list.pop_back();
+    json items = json::array();
+    for (const auto& c : list) items.push_back(campaign_doc(c));
+    json out = {{"items", items}, {"next_cursor", nullptr}, {"next", nullptr}};
+    if (more) {
+      out["next_cursor"] = list.back().id;
+      out["next"] = "/v1/campaigns?limit=" + std::to_string(limit) + "&cursor=" + list.back().id;
+    }
+    send_json(res, 200, out);
+  });
+
+  add("GET", "/v1/campaigns/{id}", Access::kRead,
+      [this, campaign_doc, run_doc, model_at, find_campaign](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        json out = campaign_doc(c);
+        json runs = json::array();
+        for (const auto& r : store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r.hhc)));
+        out["runs"] = runs;
+        send_json(res, 200, out);
+      });
+
+  add("POST", "/v1/campaigns/{id}/runs", Access::kWrite,
+      [this, &limits, run_doc, model_at, find_campaign](const auto& req, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const json body = body_of(req);
+        Reader root(body);
+        if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
+        const std::string kind = root.string("kind", "", {"baseline", "perturbation", "optimum", "other"});
+        // The inputs, read as the case's performance request would read them (pointers /hhc/...).
+        const json* hhc = root.raw("hhc");
+        json resolved = json::array();
+        {
+          const json perf_doc = case_with(c.request, hhc ? *hhc : json::array());
+          const api::PerformanceRequest perf = api::decode_performance_request(perf_doc, limits);
+          for (const auto& h : perf.rotor_case.harmonics) resolved.push_back(api::encode_hhc_input(h));
+        }
+        std::optional<std::string> cam_id;
+        if (root.has("cam_id")) {
+          cam_id = root.string("cam_id", "");
+          if (!is_ulid(*cam_id) || !store.cam(*cam_id))
+            throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", json(*cam_id).dump());
+        }
+        const bool has_v = root.has("vibration"), has_r = root.has("reduction");
+        if (has_v && has_r)
+          throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
+        if (!has_v && !has_r)
+          throw FieldError(code::kMissingField, "/vibration", "the measured vibration {z} or a reduction request", "absent");
+        std::optional<Reader> vib;
+        json reduction_request;
+        if (has_v) {
+          vib.emplace(root.object("vibration"));
+        } else {
+          const json* r = root.raw("reduction");
+          if (!r->is_object()) throw FieldError(code::kWrongType, "/reduction", "a reduction request object", r->dump().substr(0, 64));
+          reduction_request = *r;
+          // The record was measured on the campaign's rotor, in its air unless the request says otherwise.
+          for (const char* k : {"rotor", "air"})
+            if (!reduction_request.contains(k) && c.request.contains(k)) reduction_request[k] = c.request[k];
+        }
+        const json model = model_at(c, resolved);
+        const json& labels = model.at("labels");
+        const std::size_t n = labels.size();
+        json vibration, reduction;
+        if (vib) {
+          const std::string zp = vib->pointer_of("z");
+          if (!vib->has("z")) throw FieldError(code::kMissingField, zp, "the measured vibration vector z", "absent");
+          const json& z = vib->array("z", 64);
+          if (z.size() != n)
+            throw FieldError(code::kOutOfRange, zp, std::to_string(n) + " entries (" + labels.front().get<std::string>() + " .. " +
+                                                        labels.back().get<std::string>() + ")",
+                             std::to_string(z.size()) + " entries");
+          json zz = json::array();
+          double j = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            const double x = Reader::check_number(z[i], api::pointer_index(zp, i), {});
+            zz.push_back(x);
+            j += x * x;
+          }
+          if (const json* l = vib->raw("labels"); l && *l != labels)
+            throw FieldError(code::kInvalidValue, "/vibration/labels", labels.dump(), l->dump().substr(0, 200));
+          vib->optional_number("j");
+          vib->optional_number("v");
+          const std::string source = vib->string("source", "posted");
+          vib->finish();
+          vibration = {{"labels", labels}, {"z", zz}, {"j", j}, {"v", std::sqrt(j)}, {"source", source}};
+        }
+        root.finish();
+        if (!vib) {
+          reduction = under("/reduction", [&] {
+            auto ticket = admission.enter();
+            return api::run_reduction(reduction_request, limits);
+          });
+          vibration = reduction.at("vibration");
+          if (vibration.at("labels") != labels)
+            throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics",
+                             "the model's vibration labels " + labels.dump(), vibration.at("labels").dump());
+        }
+        RunRecord rec{new_ulid(), c.id, now_rfc3339(), kind, resolved, cam_id, vibration, reduction, !reduction.is_null()};
+        store.put_run(rec);
+        res.set_header("Location", "/v1/campaigns/" + c.id);
+        send_json(res, 201, run_doc(rec, model));
+      });
+
+#ifdef CYCLO_SERVICE_CAM
+  // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction.
+  const auto order_cams = [this, &limits](const std::vector<json>& requests) {
+    std::vector<CamRecord> recs;
+    for (const auto& body : requests) {
+      api::CamArtifacts art = [&] {
+        auto ticket = admission.enter();
+        return api::run_cam(body, limits);
+      }();
+      metrics.count_evaluations("cam");
+      recs.push_back({new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
+                      std::move(art.svg), std::move(art.departure_svg)});
+    }
+    store.put_cams(recs);
+    std::vector<CamSummary> out;
+    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest});
+    return out;
+  };
+#endif
+
+  add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
+      [this, &limits, find_campaign
+#ifdef CYCLO_SERVICE_CAM
+       , order_cams
+#endif
+  ](const auto& req, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const json body = req.body.empty() ? json::object() : body_of(req);
+        Reader root(body);
+        const bool order = root.boolean("order_cam", false);
+        const json* cam = root.raw("cam");
+        if (cam && !order) throw FieldError(code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
+        if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
+        const json* reference_z = root.raw("reference_z");
+        root.finish();
+#ifndef CYCLO_SERVICE_CAM
+        if (order) throw FieldError(code::kInvalidValue, "/order_cam", "false (this build has no cam generator)", "true");
+#endif
+        const auto runs = store.runs(c.id);
+        std::vector<std::size_t> baselines, perturbations;
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+          if (runs[i].kind == "baseline") baselines.push_back(i);
+          if (runs[i].kind == "perturbation") perturbations.push_back(i);
+        }
+        if (baselines.empty())
+          throw FieldError(code::kMissingField, "/runs", "exactly one run of kind baseline",
+                           "none among " + std::to_string(runs.size()) + " runs",
+                           "the campaign has no baseline run; add one (kind baseline) before identifying");
+        if (baselines.size() > 1) {
+          std::string ids;
+          for (std::size_t i : baselines) ids += (ids.empty() ? "" : ", ") + runs[i].id;
+          throw FieldError(code::kConflict, api::pointer_index("/runs", baselines[1]), "exactly one run of kind baseline",
+                           std::to_string(baselines.size()) + " baselines",
+                           "the campaign has " + std::to_string(baselines.size()) + " baseline runs (" + ids +
+                               "); identification needs exactly one");
+        }
+        const RunRecord& base = runs[baselines[0]];
+        for (const auto& h : base.hhc) {
+          for (const auto& n : c.harmonics)
+            if (h.at("harmonic") == n && h.at("amplitude_deg").get<double>() > 0)
+              throw FieldError(code::kInvalidValue, api::pointer_index("/runs", baselines[0]) + "/hhc",
+                               "a baseline without inputs at the identified harmonics " + c.harmonics.dump(), h.dump(),
+                               "the baseline run " + base.id + " has an input at an identified harmonic; perturbations are measured from u = 0");
+        }
+        json ident = {{"harmonics", c.harmonics}, {"baseline", {{"z", base.vibration.at("z")}}}, {"runs", json::array()}};
+        for (std::size_t i : perturbations)
+          ident["runs"].push_back({{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].vibration.at("z")}});
+        if (reference_z) ident["reference_z"] = *reference_z;
+        json request = c.request;
+        request["identification"] = ident;
+        // Pointers into the built request name the campaign's runs instead.
+        const json result = [&] {
+          try {
+            auto ticket = admission.enter();
+            return api::run_identification(request, limits);
+          } catch (const FieldError& e) {
+            std::string p = e.pointer;
+            const std::string runs_prefix = "/identification/runs/";
+            if (p.rfind(runs_prefix, 0) == 0) {
+              const std::size_t slash = p.find('/', runs_prefix.size());
+              const std::size_t k = std::stoul(p.substr(runs_prefix.size(), slash - runs_prefix.size()));
+              p = api::pointer_index("/runs", k < perturbations.size() ? perturbations[k] : k) +
+                  (slash == std::string::npos ? "" : p.substr(slash));
+            } else if (p == "/identification/runs") {
+              p = "/runs";
+            } else if (p.rfind("/identification/baseline", 0) == 0) {
+              p = api::pointer_index("/runs", baselines[0]) + p.substr(std::string("/identification/baseline").size());
+            } else if (p.rfind("/identification", 0) == 0) {
+              p = p.substr(std::string("/identification").size());
+            }
+            const std::string msg = e.what();
+            const std::size_t k = msg.find(": ");
+            throw FieldError(e.code, p, e.expected, e.got, k == std::string::npos ? msg : msg.substr(k + 2));
+          }
+        }();
+        metrics.count_evaluations("identification");
+        json perturbation_ids = json::array();
+        for (std::size_t i : perturbations) perturbation_ids.push_back(runs[i].id);
+        json out = {{"campaign_id", c.id},
+                    {"baseline_run", base.id},
+                    {"perturbation_runs", perturbation_ids},
+                    {"identification", result}};
+#ifdef CYCLO_SERVICE_CAM
+        if (order) {
+          const json& inputs = result.at("single_step").at("inputs");
+          json cam_request = case_with(c.request, hhc_components(inputs));
+          cam_request["cam"] = cam ? *cam : json::object();
+          std::vector<CamSummary> ordered;
+          try {
+            ordered = order_cams({cam_request});
+          } catch (const api::CamCheckFailed&) {
+            throw;
+          } catch (const FieldError& e) {
+            if (e.pointer.rfind("/hhc", 0) != 0) throw;
+            throw FieldError(code::kInfeasible, "/order_cam", "single-step inputs a cam can carry", inputs.dump(),
+                             std::string("the single step's inputs cannot be cut: ") + e.what());
+          }
+          out["cam"] = cam_doc(ordered.front());
+        }
+#endif
+        send_json(res, 200, out);
+      });
+
+#ifdef CYCLO_SERVICE_CAM
+  add("POST", "/v1/campaigns/{id}/perturbation-cams", Access::kWrite,
+      [this, &limits, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const json body = body_of(req);
+        Reader root(body);
+        if (!root.has("harmonic")) throw FieldError(code::kMissingField, "/harmonic", "one of the campaign's harmonics " + c.harmonics.dump(), "absent");
+        const int n = root.integer("harmonic", 0, {.min = 1, .max = double(limits.max_harmonic)});
+        bool known = false;
+        for (const auto& h : c.harmonics) known = known || h.get<int>() == n;
+        if (!known) throw FieldError(code::kInvalidValue, "/harmonic", "one of the campaign's harmonics " + c.harmonics.dump(), std::to_string(n));
+        if (!root.has("amplitudes_deg")) throw FieldError(code::kMissingField, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "absent");
+        const json& a = root.array("amplitudes_deg", 8);
+        if (a.empty()) throw FieldError(code::kOutOfRange, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "[]");
+        std::vector<double> amplitudes;
+        for (std::size_t i = 0; i < a.size(); ++i)
+          amplitudes.push_back(Reader::check_number(a[i], api::pointer_index("/amplitudes_deg", i),
+                                                    {.min = 0, .max = limits.max_hhc_amplitude_deg, .min_exclusive = true}));
+        const json* cam = root.raw("cam");
+        if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
+        root.finish();
+        std::vector<json> requests;
+        json hhcs = json::array();
+        for (double amp : amplitudes) {
+          for (const char* comp : {"sine_deg", "cosine_deg"}) {
+            json h = {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", 0.0}};
+            h[comp] = amp;
+            json r = case_with(c.request, json::array({h}));
+            r["cam"] = cam ? *cam : json::object();
+            requests.push_back(r);
+            const auto perf = api::decode_performance_request(case_with(c.request, json::array({h})), limits);
+            hhcs.push_back(json::array({api::encode_hhc_input(perf.rotor_case.harmonics.front())}));
+          }
+        }
+        const auto ordered = order_cams(requests);
+        json items = json::array();
+        for (std::size_t i = 0; i < ordered.size(); ++i)
+          items.push_back({{"component", i % 2 == 0 ? "sine" : "cosine"},
+                           {"amplitude_deg", amplitudes[i / 2]},
+                           {"hhc", hhcs[i]},
+                           {"cam", cam_doc(ordered[i])}});
+        send_json(res, 201, {{"campaign_id", c.id}, {"harmonic", n}, {"items", items}});
+      });
+#endif
+}
 
 }  // namespace cyclo::service

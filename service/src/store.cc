@@ -33,6 +33,27 @@ CREATE TABLE jobs (
 );
 CREATE INDEX jobs_by_state ON jobs (state);
 )sql",
+    // 2: stored campaigns and their runs (the experimental loop).
+    R"sql(
+CREATE TABLE campaigns (
+  id         TEXT PRIMARY KEY,
+  created_at TEXT NOT NULL,
+  name       TEXT NOT NULL,
+  request    TEXT NOT NULL,
+  harmonics  TEXT NOT NULL
+);
+CREATE TABLE runs (
+  id          TEXT PRIMARY KEY,
+  campaign_id TEXT NOT NULL REFERENCES campaigns (id),
+  created_at  TEXT NOT NULL,
+  kind        TEXT NOT NULL CHECK (kind IN ('baseline', 'perturbation', 'optimum', 'other')),
+  hhc         TEXT NOT NULL,
+  cam_id      TEXT,
+  vibration   TEXT NOT NULL,
+  reduction   TEXT
+);
+CREATE INDEX runs_by_campaign ON runs (campaign_id, id);
+)sql",
 };
 
 class Stmt {
@@ -164,27 +185,42 @@ void Store::migrate() {
   }
 }
 
-void Store::put_cam(const CamRecord& c) {
-  std::lock_guard lock(mu_);
+void Store::insert_cam(const CamRecord& c) {
+  Stmt(db_,
+       "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
+      .text(1, c.id)
+      .text(2, c.created_at)
+      .text(3, c.request.dump())
+      .text(4, c.manifest.dump())
+      .blob(5, c.stl)
+      .blob(6, c.dxf)
+      .blob(7, c.svg)
+      .blob(8, c.departure_svg)
+      .step();
+}
+
+void Store::transaction(const std::function<void()>& body) {
   exec("BEGIN IMMEDIATE");
   try {
-    Stmt(db_,
-         "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg) "
-         "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
-        .text(1, c.id)
-        .text(2, c.created_at)
-        .text(3, c.request.dump())
-        .text(4, c.manifest.dump())
-        .blob(5, c.stl)
-        .blob(6, c.dxf)
-        .blob(7, c.svg)
-        .blob(8, c.departure_svg)
-        .step();
+    body();
     exec("COMMIT");
   } catch (...) {
     exec("ROLLBACK");
     throw;
   }
+}
+
+void Store::put_cam(const CamRecord& c) {
+  std::lock_guard lock(mu_);
+  transaction([&] { insert_cam(c); });
+}
+
+void Store::put_cams(const std::vector<CamRecord>& cams) {
+  std::lock_guard lock(mu_);
+  transaction([&] {
+    for (const auto& c : cams) insert_cam(c);
+  });
 }
 
 std::optional<CamSummary> Store::cam(const std::string& id) {
@@ -274,6 +310,94 @@ std::vector<std::pair<std::string, long long>> Store::job_counts() {
     Stmt s(db_, "SELECT count(*) FROM jobs WHERE state = ?1");
     s.text(1, st);
     out.emplace_back(st, s.step() ? s.col_int(0) : 0);
+  }
+  return out;
+}
+
+// ---- campaigns ----
+
+namespace {
+const char* const kCampaignColumns =
+    "SELECT c.id, c.created_at, c.name, c.request, c.harmonics, "
+    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id) FROM campaigns c ";
+
+CampaignRecord campaign_row(const Stmt& s) {
+  return {s.col_text(0), s.col_text(1), s.col_text(2), parse_stored(s.col_text(3)), parse_stored(s.col_text(4)),
+          s.col_int(5)};
+}
+}  // namespace
+
+void Store::put_campaign(const CampaignRecord& c) {
+  std::lock_guard lock(mu_);
+  transaction([&] {
+    Stmt(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics) VALUES (?1, ?2, ?3, ?4, ?5)")
+        .text(1, c.id)
+        .text(2, c.created_at)
+        .text(3, c.name)
+        .text(4, c.request.dump())
+        .text(5, c.harmonics.dump())
+        .step();
+  });
+}
+
+std::optional<CampaignRecord> Store::campaign(const std::string& id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, (std::string(kCampaignColumns) + "WHERE c.id = ?1").c_str());
+  s.text(1, id);
+  if (!s.step()) return std::nullopt;
+  return campaign_row(s);
+}
+
+std::vector<CampaignRecord> Store::list_campaigns(int limit, const std::optional<std::string>& before) {
+  std::lock_guard lock(mu_);
+  const std::string sql = std::string(kCampaignColumns) + (before ? "WHERE c.id < ?2 " : "") + "ORDER BY c.id DESC LIMIT ?1";
+  Stmt s(db_, sql.c_str());
+  s.integer(1, limit);
+  if (before) s.text(2, *before);
+  std::vector<CampaignRecord> out;
+  while (s.step()) out.push_back(campaign_row(s));
+  return out;
+}
+
+void Store::put_run(const RunRecord& r) {
+  std::lock_guard lock(mu_);
+  transaction([&] {
+    Stmt s(db_,
+           "INSERT INTO runs (id, campaign_id, created_at, kind, hhc, cam_id, vibration, reduction) "
+           "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    s.text(1, r.id).text(2, r.campaign_id).text(3, r.created_at).text(4, r.kind).text(5, r.hhc.dump());
+    if (r.cam_id) s.text(6, *r.cam_id); else s.null(6);
+    s.text(7, r.vibration.dump());
+    if (r.reduction.is_null()) s.null(8); else s.text(8, r.reduction.dump());
+    s.step();
+  });
+}
+
+std::vector<RunRecord> Store::runs(const std::string& campaign_id, bool with_reduction) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, with_reduction
+                  ? "SELECT id, campaign_id, created_at, kind, hhc, cam_id, vibration, reduction FROM runs "
+                    "WHERE campaign_id = ?1 ORDER BY id"
+                  : "SELECT id, campaign_id, created_at, kind, hhc, cam_id, vibration, reduction IS NOT NULL FROM runs "
+                    "WHERE campaign_id = ?1 ORDER BY id");
+  s.text(1, campaign_id);
+  std::vector<RunRecord> out;
+  while (s.step()) {
+    RunRecord r;
+    r.id = s.col_text(0);
+    r.campaign_id = s.col_text(1);
+    r.created_at = s.col_text(2);
+    r.kind = s.col_text(3);
+    r.hhc = parse_stored(s.col_text(4));
+    if (!s.col_null(5)) r.cam_id = s.col_text(5);
+    r.vibration = parse_stored(s.col_text(6));
+    if (with_reduction) {
+      if (!s.col_null(7)) r.reduction = parse_stored(s.col_text(7));
+      r.reduced = !r.reduction.is_null();
+    } else {
+      r.reduced = s.col_int(7) != 0;
+    }
+    out.push_back(std::move(r));
   }
   return out;
 }

@@ -4,7 +4,7 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import {chromium} from 'playwright-core';
-import {startService, tempDir} from './lib/harness.mjs';
+import {startService, tempDir, request} from './lib/harness.mjs';
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 let svc, browser;
@@ -84,4 +84,37 @@ test('order an HHC cam from the form, optimised inputs, plots, downloads', async
   assert.deepEqual(errors, []);
   await page.screenshot({path: tempDir('cyclo-shot-') + '/form.png', fullPage: true});
   await context.close();
+});
+
+test('the campaign page lists a campaign, shows its runs and matrices, and orders the next cam', async () => {
+  const post = async (url, body) => {
+    const r = await request(svc.base, 'POST', url, {body});
+    assert.ok(r.status < 300, r.text);
+    return r.json;
+  };
+  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+  const c = await post('/v1/campaigns', {name: 'browser campaign', case: CASE});
+  for (const [kind, hhc] of [['baseline', []], ['perturbation', [{harmonic: 3, sine_deg: 3}]], ['perturbation', [{harmonic: 3, cosine_deg: 3}]]]) {
+    const z = (await post('/v1/performance', {...CASE, hhc})).vibration.z;
+    await post(`/v1/campaigns/${c.id}/runs`, {kind, hhc, vibration: {z}});
+  }
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(svc.base + '/campaigns');
+  await page.waitForSelector(`#campaign_list tr[data-id="${c.id}"]`);
+  await page.click(`#campaign_list tr[data-id="${c.id}"] a`);
+  await page.waitForSelector('#detail:not([hidden])');
+  assert.equal(await page.$$eval('#runs tbody tr', (rows) => rows.length), 3);
+  assert.ok(await svgHasContent(page, '#bars') >= 6, 'measured vs model bars drawn');
+  await page.click('#identify');
+  await page.waitForSelector('#identification:not([hidden])');
+  assert.match(await page.textContent('#matrix'), /3s identified/);
+  assert.match(await page.textContent('#matrix'), /3c model/);
+  await page.click('#order_next');
+  await page.waitForSelector('#next_cam:not([hidden])', {timeout: 60000});
+  assert.match(await page.textContent('#next_cam_id'), /[0-9A-Z]{26}/);
+  assert.equal(await page.textContent('#banner'), '');
+  assert.deepEqual(errors, []);
+  await page.close();
 });

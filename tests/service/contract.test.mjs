@@ -15,7 +15,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 1);
+  assert.equal(h.json.schema_version, 2);
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');
@@ -28,7 +28,12 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   assertContract('GET', '/', page);
   assert.match(page.text, /<form id="form"/);
   assert.doesNotMatch(page.text, /https?:\/\/(?!127\.0\.0\.1)/, 'no external resources');
-  for (const [u, ct] of [['/app.js', 'text/javascript'], ['/style.css', 'text/css']]) {
+  const cp = await call('GET', '/campaigns');
+  assert.equal(cp.status, 200);
+  assertContract('GET', '/campaigns', cp);
+  assert.match(cp.text, /id="campaign_list"/);
+  assert.doesNotMatch(cp.text, /https?:\/\/(?!127\.0\.0\.1)/, 'no external resources');
+  for (const [u, ct] of [['/app.js', 'text/javascript'], ['/style.css', 'text/css'], ['/campaigns.js', 'text/javascript']]) {
     const r = await call('GET', u);
     assert.equal(r.status, 200);
     assert.ok(r.headers.get('content-type').startsWith(ct));

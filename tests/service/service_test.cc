@@ -166,5 +166,64 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
   std::filesystem::remove_all(dir);
 }
 
+// A database written by a version-1 binary (cams and jobs only) opens, migrates to campaigns and runs,
+// and keeps its cams.
+TEST(Store, MigratesAVersion1DatabaseToCampaigns) {
+  const auto dir = temp_dir("store-v1");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* v1 = R"sql(
+CREATE TABLE schema_version (version INTEGER NOT NULL);
+INSERT INTO schema_version (version) VALUES (1);
+CREATE TABLE cams (id TEXT PRIMARY KEY, created_at TEXT NOT NULL, request TEXT NOT NULL, manifest TEXT NOT NULL,
+  stl BLOB NOT NULL, dxf BLOB NOT NULL, svg BLOB NOT NULL, departure_svg BLOB NOT NULL);
+CREATE TABLE jobs (id TEXT PRIMARY KEY, kind TEXT NOT NULL,
+  state TEXT NOT NULL CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled')),
+  progress REAL NOT NULL DEFAULT 0, created_at TEXT NOT NULL, updated_at TEXT NOT NULL, request TEXT NOT NULL,
+  result TEXT, error TEXT);
+CREATE INDEX jobs_by_state ON jobs (state);
+INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z', '{}', '{"passed":true}',
+  'stl', 'dxf', '<svg/>', '<svg/>');
+)sql";
+    ASSERT_EQ(sqlite3_exec(db, v1, nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), 2);
+  EXPECT_EQ(s.cam_count(), 1);
+  EXPECT_EQ(*s.cam_file("01M9S5EW45V5B7M7RQ88JDR50T", CamFile::kStl), "stl");
+
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  s.put_campaign(c);
+  RunRecord r{new_ulid(), c.id, now_rfc3339(), "baseline", json::array(), std::nullopt,
+              json{{"z", {0.1, 0.2}}}, json{{"revolutions", 8}}, true};
+  s.put_run(r);
+  RunRecord orphan = r;
+  orphan.id = new_ulid();
+  orphan.campaign_id = new_ulid();
+  EXPECT_THROW(s.put_run(orphan), StoreError);  // no such campaign: nothing written
+  RunRecord bad = r;
+  bad.id = new_ulid();
+  bad.kind = "guess";
+  EXPECT_THROW(s.put_run(bad), StoreError);
+  EXPECT_EQ(s.campaign(c.id)->run_count, 1);
+  const auto runs = s.runs(c.id, true);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].reduction["revolutions"], 8);
+  EXPECT_TRUE(s.runs(c.id)[0].reduced);
+  EXPECT_EQ(s.list_campaigns(10, std::nullopt).size(), 1u);
+
+  // Several cams are one transaction: a duplicate id among them stores none.
+  CamRecord a{new_ulid(), now_rfc3339(), json::object(), json::object(), "a", "a", "a", "a"};
+  CamRecord b = a;
+  EXPECT_THROW(s.put_cams({a, b}), StoreError);
+  EXPECT_EQ(s.cam_count(), 1);
+  b.id = new_ulid();
+  s.put_cams({a, b});
+  EXPECT_EQ(s.cam_count(), 3);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace cyclo::service

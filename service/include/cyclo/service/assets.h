@@ -9,5 +9,7 @@ extern const std::string_view openapi_yaml;  ///< api/openapi.yaml
 extern const std::string_view index_html;    ///< service/web/index.html
 extern const std::string_view app_js;        ///< service/web/app.js
 extern const std::string_view style_css;     ///< service/web/style.css
+extern const std::string_view campaigns_html;  ///< service/web/campaigns.html
+extern const std::string_view campaigns_js;    ///< service/web/campaigns.js
 
 }  // namespace cyclo::service::assets

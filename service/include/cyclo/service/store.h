@@ -5,7 +5,8 @@
 // "acknowledged" mean "on disk". A cam is a handful of fsyncs next to seconds of geometry, so the cost
 // does not show.
 //
-// Atomicity: a cam (request, manifest, STL, DXF, SVGs) is one row written in one transaction, so a
+// Atomicity: a campaign, a run (with its reduction) and a set of perturbation cams are each one
+// transaction. A cam (request, manifest, STL, DXF, SVGs) is one row written in one transaction, so a
 // process killed at any moment leaves the cam either whole or absent.
 //
 // Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
@@ -16,6 +17,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -56,6 +58,29 @@ struct JobRecord {
   json error;   ///< null unless failed: {code, message}
 };
 
+/// A stored campaign: the case (a performance request without hhc) and the identified harmonics.
+struct CampaignRecord {
+  std::string id;
+  std::string created_at;
+  std::string name;
+  json request;    ///< {operating_point, rotor, air, model} as given
+  json harmonics;  ///< [3]
+  long long run_count = 0;
+};
+
+/// One measured run of a campaign.
+struct RunRecord {
+  std::string id;
+  std::string campaign_id;
+  std::string created_at;
+  std::string kind;  ///< baseline, perturbation, optimum, other
+  json hhc;          ///< resolved inputs (degrees, sine/cosine and amplitude/phase)
+  std::optional<std::string> cam_id;
+  json vibration;    ///< the measured {z, labels, j, v, source}
+  json reduction;    ///< the reduction response, or null
+  bool reduced = false;
+};
+
 class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -63,7 +88,7 @@ class StoreError : public std::runtime_error {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = 2;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -82,6 +107,18 @@ class Store {
   std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
   long long cam_count();
 
+  /// Several cams in one transaction: all stored or none.
+  void put_cams(const std::vector<CamRecord>& cams);
+
+  void put_campaign(const CampaignRecord& campaign);
+  std::optional<CampaignRecord> campaign(const std::string& id);
+  /// Newest first, like list_cams.
+  std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before);
+  /// One run in one transaction (the campaign must exist).
+  void put_run(const RunRecord& run);
+  /// A campaign's runs, oldest first; the reduction documents only when asked for.
+  std::vector<RunRecord> runs(const std::string& campaign_id, bool with_reduction = false);
+
   void put_job(const JobRecord& job);
   void update_job(const std::string& id, const std::string& state, double progress, const json& result,
                   const json& error);
@@ -90,6 +127,8 @@ class Store {
 
  private:
   void exec(const char* sql);
+  void insert_cam(const CamRecord& cam);
+  void transaction(const std::function<void()>& body);
   void migrate();
   sqlite3* db_ = nullptr;
   std::mutex mu_;

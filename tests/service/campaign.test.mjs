@@ -1,0 +1,231 @@
+// A stored campaign end to end over HTTP (thesis 8.4.4): create it, order the perturbation cams, add a
+// baseline and four perturbation runs (measured vibration posted directly, or a raw force record the
+// service reduces), identify the sensitivity matrix, order the single-step cam and download it.
+// Every body is validated against the contract; bad requests store nothing.
+import {test, before, after} from 'node:test';
+import assert from 'node:assert/strict';
+import {startService, request, assertContract} from './lib/harness.mjs';
+
+let svc;
+before(async () => { svc = await startService(); });
+after(async () => { await svc.stop(); });
+
+const call = (m, u, o) => request(svc.base, m, u, o);
+const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+
+async function modelZ(hhc) {
+  const r = await call('POST', '/v1/performance', {body: {...CASE, hhc}});
+  assert.equal(r.status, 200, r.text);
+  return r.json.vibration;
+}
+
+// A record at 600 RPM (10 rev/s, 2 kHz, 1 s) with a once-per-revolution pulse, whose forces carry the
+// given harmonics of psi on fx and fy: comps[k] = {axis, n, sine, cosine} in newtons.
+function record(comps) {
+  const time = [], fx = [], fy = [], mz = [], pulse = [];
+  for (let i = 0; i < 2000; ++i) {
+    const t = i / 2000, psi = 2 * Math.PI * 10 * t;
+    let x = -0.1, y = 0.56;
+    for (const c of comps) {
+      const f = c.sine * Math.sin(c.n * psi) + c.cosine * Math.cos(c.n * psi);
+      if (c.axis === 'fx') x += f; else y += f;
+    }
+    time.push(t); fx.push(x); fy.push(y); mz.push(0.047);
+    pulse.push((psi % (2 * Math.PI)) < 0.2 ? 1 : 0);
+  }
+  return {units: {time: 's', force: 'N', torque: 'N m'}, time, fx, fy, mz, pulse};
+}
+
+// The reduction is linear in the force harmonics: reduce one unit component at a time to learn the map
+// from force components to z, then build the record whose reduced z is a given vector.
+let basis;
+async function recordFor(z) {
+  if (!basis) {
+    basis = [];
+    for (const n of [4, 8, 12, 16]) for (const axis of ['fx', 'fy']) for (const part of ['sine', 'cosine']) {
+      const comp = {axis, n, sine: part === 'sine' ? 1 : 0, cosine: part === 'cosine' ? 1 : 0};
+      const zero = await call('POST', '/v1/reductions', {body: {record: record([])}});
+      const one = await call('POST', '/v1/reductions', {body: {record: record([comp])}});
+      assert.equal(one.status, 200, one.text);
+      basis.push({comp, dz: one.json.vibration.z.map((v, i) => v - zero.json.vibration.z[i]), z0: zero.json.vibration.z});
+    }
+  }
+  // Solve sum_k a_k dz_k = z - z0 (Gaussian elimination with partial pivoting).
+  const m = z.length, A = z.map((_, i) => [...basis.map((b) => b.dz[i]), z[i] - basis[0].z0[i]]);
+  for (let c = 0; c < m; ++c) {
+    let p = c;
+    for (let r = c + 1; r < m; ++r) if (Math.abs(A[r][c]) > Math.abs(A[p][c])) p = r;
+    [A[c], A[p]] = [A[p], A[c]];
+    for (let r = 0; r < m; ++r) if (r !== c) {
+      const f = A[r][c] / A[c][c];
+      for (let k = c; k <= m; ++k) A[r][k] -= f * A[c][k];
+    }
+  }
+  const a = A.map((row, i) => row[m] / row[i]);
+  return record(basis.map((b, k) => ({...b.comp, sine: b.comp.sine * a[k], cosine: b.comp.cosine * a[k]})));
+}
+
+const relDiff = (A, B) => {
+  let d = 0, n = 0;
+  A.forEach((row, i) => row.forEach((v, k) => { d += (v - B[i][k]) ** 2; n += B[i][k] ** 2; }));
+  return Math.sqrt(d / n);
+};
+
+async function newCampaign(name = 'rig 600 RPM') {
+  const r = await call('POST', '/v1/campaigns', {body: {name, case: CASE, harmonics: [3]}});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/campaigns', r);
+  assert.equal(r.headers.get('location'), '/v1/campaigns/' + r.json.id);
+  return r.json;
+}
+
+async function addRun(id, body, status = 201) {
+  const r = await call('POST', `/v1/campaigns/${id}/runs`, {body});
+  assert.equal(r.status, status, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  return r;
+}
+
+test('a campaign: perturbation cams, baseline and four perturbation runs, identification, the next cam', async () => {
+  const c = await newCampaign();
+  assert.deepEqual(c.harmonics, [3]);
+  assert.equal(c.run_count, 0);
+
+  const l = await call('GET', '/v1/campaigns?limit=5');
+  assert.equal(l.status, 200);
+  assertContract('GET', '/v1/campaigns', l);
+  assert.ok(l.json.items.some((x) => x.id === c.id));
+
+  // Sine and cosine cams at 3 and 6 degrees, in one request.
+  const p = await call('POST', `/v1/campaigns/${c.id}/perturbation-cams`, {body: {harmonic: 3, amplitudes_deg: [3, 6], cam: {bearing_od_mm: 10}}});
+  assert.equal(p.status, 201, p.text);
+  assertContract('POST', '/v1/campaigns/{id}/perturbation-cams', p);
+  assert.equal(p.json.items.length, 4);
+  assert.deepEqual(p.json.items.map((i) => [i.component, i.amplitude_deg]), [['sine', 3], ['cosine', 3], ['sine', 6], ['cosine', 6]]);
+  assert.ok(Math.abs(p.json.items[1].hhc[0].cosine_deg - 3) < 1e-12 && Math.abs(p.json.items[1].hhc[0].sine_deg) < 1e-12);
+  for (const i of p.json.items) {
+    const g = await call('GET', '/v1/cams/' + i.cam.id);
+    assert.equal(g.status, 200);
+  }
+
+  // Baseline from a raw record (reduced by the service), two perturbations posted as vibration, two as records.
+  const z0 = (await modelZ([])).z;
+  const b = await addRun(c.id, {kind: 'baseline', hhc: [], reduction: {record: await recordFor(z0)}});
+  assert.equal(b.json.reduced, true);
+  assert.equal(b.json.measured.source, 'measured');
+  for (let i = 0; i < z0.length; ++i) assert.ok(Math.abs(b.json.measured.z[i] - z0[i]) < 1e-6 + 1e-4 * Math.abs(z0[i]), `z[${i}]`);
+  for (const [k, item] of p.json.items.entries()) {
+    const hhc = [{harmonic: 3, sine_deg: item.hhc[0].sine_deg, cosine_deg: item.hhc[0].cosine_deg}];
+    const z = (await modelZ(hhc)).z;
+    const body = k < 2 ? {kind: 'perturbation', hhc, cam_id: item.cam.id, vibration: {z}}
+                       : {kind: 'perturbation', hhc, cam_id: item.cam.id, reduction: {record: await recordFor(z)}};
+    const r = await addRun(c.id, body);
+    assert.equal(r.json.cam_id, item.cam.id);
+    assert.equal(r.json.reduced, k >= 2);
+    assert.equal(r.json.model.labels.length, z.length);
+  }
+
+  const g = await call('GET', '/v1/campaigns/' + c.id);
+  assert.equal(g.status, 200, g.text);
+  assertContract('GET', '/v1/campaigns/{id}', g);
+  assert.equal(g.json.run_count, 5);
+  assert.deepEqual(g.json.runs.map((r) => r.kind), ['baseline', 'perturbation', 'perturbation', 'perturbation', 'perturbation']);
+  for (const r of g.json.runs) {
+    for (let i = 0; i < 4; ++i) assert.ok(Math.abs(r.measured.z[i] - r.model.z[i]) < 1e-5, 'measured vs model 4/Rev');
+  }
+
+  // Identify only, then identify and order the single-step cam.
+  const id = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {}});
+  assert.equal(id.status, 200, id.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', id);
+  assert.equal(id.json.baseline_run, b.json.id);
+  assert.equal(id.json.perturbation_runs.length, 4);
+  assert.equal(id.json.identification.fit.runs, 4);
+  assert.ok(id.json.identification.model.relative_difference < 0.1, String(id.json.identification.model.relative_difference));
+  assert.ok(relDiff(id.json.identification.matrix, id.json.identification.model.matrix) < 0.1);
+  assert.equal(id.json.cam, undefined);
+
+  const o = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {order_cam: true, cam: {bearing_od_mm: 10}}});
+  assert.equal(o.status, 200, o.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', o);
+  assert.ok(o.json.cam.id);
+  const cam = await call('GET', o.json.cam.links.self);
+  assert.equal(cam.status, 200);
+  assertContract('GET', '/v1/cams/{id}', cam);
+  const stl = await call('GET', o.json.cam.links.stl);
+  assert.equal(stl.status, 200);
+  assertContract('GET', '/v1/cams/{id}/cam.stl', stl);
+  assert.equal(stl.bytes.length, 84 + 50 * stl.bytes.readUInt32LE(80));
+
+  // The optimum run goes into the campaign too.
+  const step = o.json.identification.single_step.inputs.map((h) => ({harmonic: h.harmonic, sine_deg: h.sine_deg, cosine_deg: h.cosine_deg}));
+  const opt = await addRun(c.id, {kind: 'optimum', hhc: step, cam_id: o.json.cam.id, vibration: await modelZ(step)});
+  assert.ok(opt.json.measured.j < 0.5 * b.json.measured.j, 'the single step reduces J');
+});
+
+test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {
+  const ghost = '01M9S5EW45V5B7M7RQ88JDR50T';
+  for (const [m, u, tpl, body] of [['GET', `/v1/campaigns/${ghost}`, '/v1/campaigns/{id}'],
+                                   ['POST', `/v1/campaigns/${ghost}/runs`, '/v1/campaigns/{id}/runs', {kind: 'other', vibration: {z: []}}],
+                                   ['POST', `/v1/campaigns/${ghost}/identification`, '/v1/campaigns/{id}/identification', {}],
+                                   ['POST', `/v1/campaigns/${ghost}/perturbation-cams`, '/v1/campaigns/{id}/perturbation-cams', {harmonic: 3, amplitudes_deg: [3]}]]) {
+    const r = await call(m, u, {body});
+    assert.equal(r.status, 404, u);
+    assertContract(m, tpl, r);
+    assert.equal(r.json.code, 'not_found');
+  }
+  const bad = await call('GET', '/v1/campaigns/not-an-id');
+  assert.equal(bad.status, 400);
+  assertContract('GET', '/v1/campaigns/{id}', bad);
+
+  const expect422 = (r, method, tpl, pointer) => {
+    assert.equal(r.status, 422, r.text);
+    assertContract(method, tpl, r);
+    assert.equal(r.json.pointer, pointer, r.text);
+  };
+  expect422(await call('POST', '/v1/campaigns', {body: {name: 'x', case: {operating_point: {rpm: -1}}}}), 'POST', '/v1/campaigns', '/case/operating_point/rpm');
+  expect422(await call('POST', '/v1/campaigns', {body: {case: CASE}}), 'POST', '/v1/campaigns', '/name');
+  expect422(await call('POST', '/v1/campaigns', {body: {name: 'x', case: {...CASE, hhc: []}}}), 'POST', '/v1/campaigns', '/case/hhc');
+
+  const c = await newCampaign('bad runs');
+  const runs = `/v1/campaigns/${c.id}/runs`, ident = `/v1/campaigns/${c.id}/identification`;
+  const z0 = (await modelZ([])).z;
+  // No baseline yet.
+  expect422(await call('POST', ident, {body: {}}), 'POST', '/v1/campaigns/{id}/identification', '/runs');
+
+  // Malformed runs: each 422 with its pointer, none stored.
+  const unsorted = await recordFor(z0);
+  [unsorted.time[5], unsorted.time[6]] = [unsorted.time[6], unsorted.time[5]];
+  expect422(await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: unsorted}}}), 'POST', '/v1/campaigns/{id}/runs', '/reduction/record/time/6');
+  const nan = await recordFor(z0);
+  nan.fx[10] = 'NaN';
+  expect422(await call('POST', runs, {body: {kind: 'baseline', reduction: {record: nan}}}), 'POST', '/v1/campaigns/{id}/runs', '/reduction/record/fx/10');
+  const units = await recordFor(z0);
+  units.units.force = 'newton';
+  expect422(await call('POST', runs, {body: {kind: 'baseline', reduction: {record: units}}}), 'POST', '/v1/campaigns/{id}/runs', '/reduction/record/units/force');
+  expect422(await call('POST', runs, {body: {kind: 'baseline', vibration: {z: [1, 2]}}}), 'POST', '/v1/campaigns/{id}/runs', '/vibration/z');
+  expect422(await call('POST', runs, {body: {kind: 'guess', vibration: {z: z0}}}), 'POST', '/v1/campaigns/{id}/runs', '/kind');
+  expect422(await call('POST', runs, {body: {kind: 'perturbation', hhc: [{harmonic: 3, sine_deg: 90}], vibration: {z: z0}}}), 'POST', '/v1/campaigns/{id}/runs', '/hhc/0/sine_deg');
+  expect422(await call('POST', runs, {body: {kind: 'baseline', vibration: {z: z0}, reduction: {record: units}}}), 'POST', '/v1/campaigns/{id}/runs', '/reduction');
+  expect422(await call('POST', runs, {body: {kind: 'baseline', cam_id: c.id, vibration: {z: z0}}}), 'POST', '/v1/campaigns/{id}/runs', '/cam_id');
+  let g = await call('GET', '/v1/campaigns/' + c.id);
+  assert.equal(g.json.run_count, 0, 'nothing stored after failed runs');
+  assert.deepEqual(g.json.runs, []);
+
+  // Two baselines: identification names the second.
+  await addRun(c.id, {kind: 'baseline', hhc: [], vibration: {z: z0}});
+  expect422(await call('POST', ident, {body: {}}), 'POST', '/v1/campaigns/{id}/identification', '/runs');  // no perturbations
+  await addRun(c.id, {kind: 'baseline', hhc: [], vibration: {z: z0}});
+  const two = await call('POST', ident, {body: {}});
+  expect422(two, 'POST', '/v1/campaigns/{id}/identification', '/runs/1');
+  assert.match(two.json.detail, /2 baseline runs/);
+  expect422(await call('POST', ident, {body: {cam: {}}}), 'POST', '/v1/campaigns/{id}/identification', '/cam');
+
+  // Perturbation cams: a harmonic the campaign does not identify, an amplitude out of range.
+  const pc = `/v1/campaigns/${c.id}/perturbation-cams`;
+  expect422(await call('POST', pc, {body: {harmonic: 4, amplitudes_deg: [3]}}), 'POST', '/v1/campaigns/{id}/perturbation-cams', '/harmonic');
+  expect422(await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [3, 0]}}), 'POST', '/v1/campaigns/{id}/perturbation-cams', '/amplitudes_deg/1');
+  g = await call('GET', '/v1/campaigns/' + c.id);
+  assertContract('GET', '/v1/campaigns/{id}', g);
+  assert.equal(g.json.run_count, 2);
+});
