@@ -605,6 +605,24 @@ paths:
         '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns/{id}/runs/{run_id}:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+      - {name: run_id, in: path, required: true, description: A run id (ULID)., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+    get:
+      operationId: getCampaignRun
+      summary: One run with its stored reduction (null when the run was posted as a vibration vector)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The run.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CampaignRunDetail'}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '503': {$ref: '#/components/responses/Overloaded'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -1938,4 +1956,22 @@ components:
               amplitude_deg: {type: number}
               hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
               cam: {$ref: '#/components/schemas/Cam'}
+    CampaignRunDetail:
+      type: object
+      additionalProperties: false
+      required: [id, created_at, kind, hhc, cam_id, reduced, measured, model, reduction]
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        kind: {type: string, enum: [baseline, perturbation, optimum, other]}
+        hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+        cam_id: {type: [string, 'null']}
+        reduced: {type: boolean}
+        measured: {$ref: '#/components/schemas/MeasuredVibration'}
+        model: {$ref: '#/components/schemas/Vibration'}
+        reduction:
+          description: The stored reduction response, or null.
+          oneOf:
+            - {$ref: '#/components/schemas/ReductionResponse'}
+            - {type: 'null'}
 # --- schemas added by later operations go above this line ---

@@ -904,6 +904,22 @@ void Service::Impl::add_campaign_routes() {
         send_json(res, 201, run_doc(rec, model));
       });
 
+  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
+      [this, run_doc, model_at, find_campaign](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const std::string run_id = m[2].str();
+        if (!is_ulid(run_id))
+          throw HttpError(400, "invalid_id", "'" + run_id.substr(0, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
+        for (const auto& r : store.runs(c.id, true)) {
+          if (r.id != run_id) continue;
+          json out = run_doc(r, model_at(c, r.hhc));
+          out["reduction"] = r.reduction;
+          send_json(res, 200, out);
+          return;
+        }
+        throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+      });
+
 #ifdef CYCLO_SERVICE_CAM
   // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction.
   const auto order_cams = [this, &limits](const std::vector<json>& requests) {

@@ -4,7 +4,9 @@
 // Every body is validated against the contract; bad requests store nothing.
 import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
-import {startService, request, assertContract} from './lib/harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import {startService, request, assertContract, tempDir} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -113,6 +115,11 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   const b = await addRun(c.id, {kind: 'baseline', hhc: [], reduction: {record: await recordFor(z0)}});
   assert.equal(b.json.reduced, true);
   assert.equal(b.json.measured.source, 'measured');
+  const br = await call('GET', `/v1/campaigns/${c.id}/runs/${b.json.id}`);
+  assert.equal(br.status, 200, br.text);
+  assertContract('GET', '/v1/campaigns/{id}/runs/{run_id}', br);
+  assert.equal(br.json.reduction.revolutions, 8);
+  assert.deepEqual(br.json.reduction.vibration, b.json.measured);
   for (let i = 0; i < z0.length; ++i) assert.ok(Math.abs(b.json.measured.z[i] - z0[i]) < 1e-6 + 1e-4 * Math.abs(z0[i]), `z[${i}]`);
   for (const [k, item] of p.json.items.entries()) {
     const hhc = [{harmonic: 3, sine_deg: item.hhc[0].sine_deg, cosine_deg: item.hhc[0].cosine_deg}];
@@ -174,6 +181,13 @@ test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored aft
     assertContract(m, tpl, r);
     assert.equal(r.json.code, 'not_found');
   }
+  const c0 = await newCampaign('no runs');
+  const noRun = await call('GET', `/v1/campaigns/${c0.id}/runs/${ghost}`);
+  assert.equal(noRun.status, 404);
+  assertContract('GET', '/v1/campaigns/{id}/runs/{run_id}', noRun);
+  const badRun = await call('GET', `/v1/campaigns/${c0.id}/runs/x`);
+  assert.equal(badRun.status, 400);
+  assertContract('GET', '/v1/campaigns/{id}/runs/{run_id}', badRun);
   const bad = await call('GET', '/v1/campaigns/not-an-id');
   assert.equal(bad.status, 400);
   assertContract('GET', '/v1/campaigns/{id}', bad);
@@ -221,11 +235,61 @@ test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored aft
   assert.match(two.json.detail, /2 baseline runs/);
   expect422(await call('POST', ident, {body: {cam: {}}}), 'POST', '/v1/campaigns/{id}/identification', '/cam');
 
+  // Errors about a run point at it in the campaign document.
+  const c2 = await newCampaign('pointer mapping');
+  await addRun(c2.id, {kind: 'baseline', hhc: [], vibration: {z: z0}});
+  await addRun(c2.id, {kind: 'other', hhc: [], vibration: {z: z0}});
+  await addRun(c2.id, {kind: 'perturbation', hhc: [{harmonic: 4, sine_deg: 2}], vibration: {z: z0}});
+  expect422(await call('POST', `/v1/campaigns/${c2.id}/identification`, {body: {}}), 'POST', '/v1/campaigns/{id}/identification', '/runs/2/hhc/0/harmonic');
+
   // Perturbation cams: a harmonic the campaign does not identify, an amplitude out of range.
   const pc = `/v1/campaigns/${c.id}/perturbation-cams`;
   expect422(await call('POST', pc, {body: {harmonic: 4, amplitudes_deg: [3]}}), 'POST', '/v1/campaigns/{id}/perturbation-cams', '/harmonic');
   expect422(await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [3, 0]}}), 'POST', '/v1/campaigns/{id}/perturbation-cams', '/amplitudes_deg/1');
+  // The last of the set fails its pressure-angle check (cosine, 20 deg): none of the set is stored.
+  const stored = async () => Number((await call('GET', '/metrics')).text.match(/^cyclo_cams_stored (\d+)$/m)[1]);
+  const before = await stored();
+  const failing = await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [3, 20], cam: {bearing_od_mm: 10, pressure_angle_limit_deg: 60}}});
+  expect422(failing, 'POST', '/v1/campaigns/{id}/perturbation-cams', '/cam');
+  assert.equal(failing.json.code, 'infeasible');
+  assert.equal(await stored(), before, 'a failed set stores no cam');
   g = await call('GET', '/v1/campaigns/' + c.id);
   assertContract('GET', '/v1/campaigns/{id}', g);
   assert.equal(g.json.run_count, 2);
+});
+
+test('campaigns persist across a restart; writes need the write scope when tokens are configured', async () => {
+  const WRITE = 'w-0123456789abcdef0123', READ = 'r-0123456789abcdef0123';
+  const f = path.join(tempDir(), 'tokens');
+  fs.writeFileSync(f, `${WRITE} write\n${READ} read\n`);
+  const dataDir = tempDir();
+  let s = await startService({dataDir, args: ['--tokens-file', f]});
+  let id;
+  try {
+    const body = {name: 'auth', case: CASE};
+    const none = await request(s.base, 'POST', '/v1/campaigns', {body});
+    assert.equal(none.status, 401);
+    assertContract('POST', '/v1/campaigns', none);
+    const ro = await request(s.base, 'POST', '/v1/campaigns', {body, token: READ});
+    assert.equal(ro.status, 403);
+    assertContract('POST', '/v1/campaigns', ro);
+    const ok = await request(s.base, 'POST', '/v1/campaigns', {body, token: WRITE});
+    assert.equal(ok.status, 201, ok.text);
+    id = ok.json.id;
+    const z = (await request(s.base, 'POST', '/v1/performance', {body: CASE, token: WRITE})).json.vibration.z;
+    const runRo = await request(s.base, 'POST', `/v1/campaigns/${id}/runs`, {body: {kind: 'baseline', vibration: {z}}, token: READ});
+    assert.equal(runRo.status, 403);
+    assertContract('POST', '/v1/campaigns/{id}/runs', runRo);
+    assert.equal((await request(s.base, 'POST', `/v1/campaigns/${id}/runs`, {body: {kind: 'baseline', vibration: {z}}, token: WRITE})).status, 201);
+    const read = await request(s.base, 'GET', '/v1/campaigns/' + id, {token: READ});
+    assert.equal(read.status, 200);
+  } finally { await s.stop(); }
+  s = await startService({dataDir});
+  try {
+    const g = await request(s.base, 'GET', '/v1/campaigns/' + id);
+    assert.equal(g.status, 200);
+    assertContract('GET', '/v1/campaigns/{id}', g);
+    assert.equal(g.json.runs.length, 1);
+    assert.equal(g.json.runs[0].kind, 'baseline');
+  } finally { await s.stop(); }
 });
