@@ -519,7 +519,7 @@ paths:
       description: |
         A run states its kind (baseline, perturbation, optimum, other), the HHC inputs it ran with (pointers
         /hhc/...), optionally the stored cam it used, and either `vibration` (the measured z, in the model's
-        labels) or `reduction` (a ReductionRequest: the service reduces it as POST /v1/reductions does, with
+        labels; j and v are recomputed from z) or `reduction` (a ReductionRequest: the service reduces it as POST /v1/reductions does, with
         the campaign's rotor and air where the request gives none, and stores the reduction with the run;
         errors point under /reduction, e.g. /reduction/record/time/17). The run is stored in one transaction
         after everything has been checked; a rejected run leaves nothing behind.
@@ -533,7 +533,7 @@ paths:
         '201':
           description: Stored; the run with the model's vibration at its inputs.
           headers:
-            Location: {description: 'The campaign: /v1/campaigns/ID.', schema: {type: string}}
+            Location: {description: 'The run: /v1/campaigns/ID/runs/RUN_ID.', schema: {type: string}}
           content:
             application/json:
               schema: {$ref: '#/components/schemas/CampaignRun'}

@@ -900,7 +900,7 @@ void Service::Impl::add_campaign_routes() {
         }
         RunRecord rec{new_ulid(), c.id, now_rfc3339(), kind, resolved, cam_id, vibration, reduction, !reduction.is_null()};
         store.put_run(rec);
-        res.set_header("Location", "/v1/campaigns/" + c.id);
+        res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
         send_json(res, 201, run_doc(rec, model));
       });
 

@@ -85,6 +85,7 @@ async function addRun(id, body, status = 201) {
   const r = await call('POST', `/v1/campaigns/${id}/runs`, {body});
   assert.equal(r.status, status, r.text);
   assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  if (status === 201) assert.equal(r.headers.get('location'), `/v1/campaigns/${id}/runs/${r.json.id}`);
   return r;
 }
 

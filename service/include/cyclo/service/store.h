@@ -10,8 +10,9 @@
 // process killed at any moment leaves the cam either whole or absent.
 //
 // Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
-// its own transaction. Jobs that were queued or running when the previous process died are marked
-// failed with error code "interrupted" on open.
+// its own transaction. Version 1: cams, jobs. Version 2 adds campaigns and their runs (runs.campaign_id
+// references campaigns; foreign keys are on). Jobs that were queued or running when the previous process
+// died are marked failed with error code "interrupted" on open.
 //
 // All methods are thread-safe (one connection behind a mutex; SQLite serialises writers anyway).
 #pragma once
