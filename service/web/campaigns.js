@@ -183,7 +183,34 @@ async function identify(order) {
   }
 }
 
+// "3: 2, 0; 6: 0, 1" -> [{harmonic: 3, sine_deg: 2, cosine_deg: 0}, ...]
+function parseHhc(text) {
+  return text.split(';').map((s) => s.trim()).filter(Boolean).map((part) => {
+    const m = part.match(/^(\d+)\s*:\s*(-?[\d.eE+-]+)\s*,\s*(-?[\d.eE+-]+)$/);
+    if (!m) throw new Error(`HHC input "${part}" is not "harmonic: sine, cosine"`);
+    return {harmonic: Number(m[1]), sine_deg: Number(m[2]), cosine_deg: Number(m[3])};
+  });
+}
+
+async function addRun() {
+  if (!current) return;
+  const file = $('run_file').files[0];
+  if (!file) throw new Error('choose a record file (CSV) first');
+  const body = {
+    kind: $('run_kind').value,
+    hhc: parseHhc($('run_hhc').value),
+    reduction: {record: {units: {time: $('unit_time').value, force: $('unit_force').value, torque: $('unit_torque').value},
+                         csv: await file.text()}},
+  };
+  const cam = $('run_cam').value.trim();
+  if (cam) body.cam_id = cam;
+  await call('POST', current.links.runs, body);
+  await show(current.id);
+  await loadList(true);
+}
+
 function init() {
+  $('add_run').addEventListener('click', () => guarded(addRun));
   $('more').addEventListener('click', () => guarded(() => loadList(false)));
   $('create').addEventListener('click', () => guarded(create));
   $('identify').addEventListener('click', () => guarded(() => identify(false)));

@@ -107,6 +107,19 @@ test('the campaign page lists a campaign, shows its runs and matrices, and order
   await page.waitForSelector('#detail:not([hidden])');
   assert.equal(await page.$$eval('#runs tbody tr', (rows) => rows.length), 3);
   assert.ok(await svgHasContent(page, '#bars') >= 6, 'measured vs model bars drawn');
+  // A run from a CSV record, reduced by the service.
+  const rows = ['time,fx,fy,mz,pulse'];
+  for (let i = 0; i < 2000; ++i) {
+    const t = i / 2000, psi = 2 * Math.PI * 10 * t;
+    rows.push(`${t},${-0.1 - 0.05 * Math.cos(4 * psi)},${0.56 - 0.06 * Math.sin(4 * psi)},0.047,${(psi % (2 * Math.PI)) < 0.2 ? 1 : 0}`);
+  }
+  await page.click('#add_run_box summary');
+  await page.selectOption('#run_kind', 'other');
+  await page.fill('#run_hhc', '');
+  await page.setInputFiles('#run_file', {name: 'run.csv', mimeType: 'text/csv', buffer: Buffer.from(rows.join('\n') + '\n')});
+  await page.click('#add_run');
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 4, null, {timeout: 20000});
+  assert.match(await page.textContent('#runs tbody tr:last-child'), /other \(record\)/);
   await page.click('#identify');
   await page.waitForSelector('#identification:not([hidden])');
   assert.match(await page.textContent('#matrix'), /3s identified/);
