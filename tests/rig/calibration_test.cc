@@ -95,3 +95,52 @@ TEST(Calibration, BadTablesAreRejected) {
 
 }  // namespace
 }  // namespace cyclo::rig
+
+namespace cyclo::rig {
+namespace {
+
+// The whole data path at once: a drifting rotor, noise, and a rig that filters the hub force through a
+// known transfer function. Reduction then correction must recover the hub harmonics within their stated
+// 95 % half-widths (scaled by 1/|H|, as the correction reports them).
+TEST(Calibration, ReductionAndCorrectionRecoverHubHarmonicsThroughTheRig) {
+  const double fn = 180.0;  // rig mode, Hz
+  const auto H = [&](double f) { return sdof(f, fn); };
+  // Hub force truth: Fx = -0.1 + sum Re(G_n e^{i n psi}), phasors G_n = cosine - i sine.
+  const std::vector<std::pair<int, std::complex<double>>> truth = {{4, {-0.052, 0.002}}, {8, {0.001, -0.002}}};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  Record r;
+  const double rate = 20000, seconds = 6.0;
+  double psi = 0.0;
+  for (int i = 0; i < int(rate * seconds); ++i) {
+    const double t = i / rate;
+    const double rpm = 600.0 + 3.0 * t;  // speed drift
+    const double f_rev = rpm / 60.0;
+    if (i > 0) psi += 2 * kPi * f_rev / rate;
+    double fx = -0.1;  // the rig passes the mean (H(0) = 1)
+    for (const auto& [n, g] : truth) fx += std::real(H(n * f_rev) * g * std::polar(1.0, n * psi));
+    r.time_s.push_back(t);
+    r.fx_n.push_back(fx + noise(rng));
+    r.fy_n.push_back(noise(rng));
+    r.mz_n_m.push_back(0.05);
+    r.pulse.push_back(std::fmod(psi, 2 * kPi) < 0.05 ? 1.0 : 0.0);
+  }
+  const Reduction red = reduce(r);
+  ASSERT_GT(red.revolutions, 55);
+  std::vector<TransferPoint> pts;
+  for (double f = 0; f <= 400; f += 2.0) pts.push_back({f, std::abs(H(f)), std::arg(H(f))});
+  const auto corrected = correct(red.fx.harmonics, red.rpm_mean / 60.0, TransferFunction(pts));
+  for (const auto& [n, g] : truth) {
+    const auto& c = corrected[n - 1];
+    // The rig's speed drifts through H(n f_rev) during the record: a bias of |dH/df| n df_rev, below 1e-3 N
+    // here, on top of the statistical half-width.
+    const double tol = 1.5 * c.amplitude_ci95 + 1e-3;
+    EXPECT_NEAR(c.cosine, g.real(), tol) << n;
+    EXPECT_NEAR(c.sine, -g.imag(), tol) << n;
+    // The rig amplifies 4/Rev (40 Hz) by 5 % and 8/Rev (80 Hz) by 24 %: the correction is not a no-op.
+    EXPECT_GT(std::abs(std::abs(c.measured) / std::abs(g) - 1.0), 0.04) << "harmonic " << n;
+  }
+}
+
+}  // namespace
+}  // namespace cyclo::rig
