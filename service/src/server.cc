@@ -348,6 +348,37 @@ struct Service::Impl {
     }
   }
 
+  /// One page of a listing, newest first: ?limit (1..100, default 20) and ?cursor (the last id of the
+  /// previous page). `list(n, cursor)` fetches up to n records; `doc` turns one into its document.
+  template <typename List, typename Doc>
+  static void send_page(const httplib::Request& req, httplib::Response& res, const std::string& path,
+                        const std::string& what, List&& list, Doc&& doc) {
+    only_params(req, {"limit", "cursor"});
+    int limit = 20;
+    if (req.has_param("limit")) {
+      const std::string v = req.get_param_value("limit");
+      const bool digits = !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
+      limit = digits ? std::stoi(v) : 0;
+      if (limit < 1 || limit > 100) throw HttpError(400, "invalid_parameter", "limit must be an integer in [1, 100]");
+    }
+    std::optional<std::string> cursor;
+    if (req.has_param("cursor")) {
+      cursor = req.get_param_value("cursor");
+      if (!is_ulid(*cursor)) throw HttpError(400, "invalid_parameter", "cursor must be a " + what + " id from next_cursor");
+    }
+    auto records = list(limit + 1, cursor);
+    const bool more = static_cast<int>(records.size()) > limit;
+    if (more) records.pop_back();
+    json items = json::array();
+    for (const auto& r : records) items.push_back(doc(r));
+    json out = {{"items", items}, {"next_cursor", nullptr}, {"next", nullptr}};
+    if (more) {
+      out["next_cursor"] = records.back().id;
+      out["next"] = path + "?limit=" + std::to_string(limit) + "&cursor=" + records.back().id;
+    }
+    send_json(res, 200, out);
+  }
+
   json job_doc(const JobRecord& j) const {
     json d = {{"id", j.id},
               {"kind", j.kind},
@@ -458,30 +489,8 @@ struct Service::Impl {
 
     // -- stored cams (reads) --
     add("GET", "/v1/cams", Access::kRead, [this](const auto& req, auto& res, const auto&) {
-      only_params(req, {"limit", "cursor"});
-      int limit = 20;
-      if (req.has_param("limit")) {
-        const std::string v = req.get_param_value("limit");
-        const bool digits = !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
-        limit = digits ? std::stoi(v) : 0;
-        if (limit < 1 || limit > 100) throw HttpError(400, "invalid_parameter", "limit must be an integer in [1, 100]");
-      }
-      std::optional<std::string> cursor;
-      if (req.has_param("cursor")) {
-        cursor = req.get_param_value("cursor");
-        if (!is_ulid(*cursor)) throw HttpError(400, "invalid_parameter", "cursor must be a cam id from next_cursor");
-      }
-      auto cams = store.list_cams(limit + 1, cursor);
-      const bool more = static_cast<int>(cams.size()) > limit;
-      if (more) cams.pop_back();
-      json items = json::array();
-      for (const auto& c : cams) items.push_back(cam_doc(c));
-      json out = {{"items", items}, {"next_cursor", nullptr}, {"next", nullptr}};
-      if (more) {
-        out["next_cursor"] = cams.back().id;
-        out["next"] = "/v1/cams?limit=" + std::to_string(limit) + "&cursor=" + cams.back().id;
-      }
-      send_json(res, 200, out);
+      send_page(req, res, "/v1/cams", "cam", [this](int n, const auto& c) { return store.list_cams(n, c); },
+                [this](const auto& c) { return cam_doc(c); });
     });
     add("GET", "/v1/cams/{id}", Access::kRead, [this](const auto&, auto& res, const auto& m) {
       const std::string id = id_param(m, "cam");
@@ -699,17 +708,6 @@ json case_with(const json& case_request, const json& hhc) {
   return body;
 }
 
-int parse_limit(const httplib::Request& req) {
-  int limit = 20;
-  if (req.has_param("limit")) {
-    const std::string v = req.get_param_value("limit");
-    const bool digits = !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
-    limit = digits ? std::stoi(v) : 0;
-    if (limit < 1 || limit > 100) throw HttpError(400, "invalid_parameter", "limit must be an integer in [1, 100]");
-  }
-  return limit;
-}
-
 }  // namespace
 
 void Service::Impl::add_campaign_routes() {
@@ -792,24 +790,8 @@ void Service::Impl::add_campaign_routes() {
   });
 
   add("GET", "/v1/campaigns", Access::kRead, [this, campaign_doc](const auto& req, auto& res, const auto&) {
-    only_params(req, {"limit", "cursor"});
-    const int limit = parse_limit(req);
-    std::optional<std::string> cursor;
-    if (req.has_param("cursor")) {
-      cursor = req.get_param_value("cursor");
-      if (!is_ulid(*cursor)) throw HttpError(400, "invalid_parameter", "cursor must be a campaign id from next_cursor");
-    }
-    auto list = store.list_campaigns(limit + 1, cursor);
-    const bool more = static_cast<int>(list.size()) > limit;
-    if (more) list.pop_back();
-    json items = json::array();
-    for (const auto& c : list) items.push_back(campaign_doc(c));
-    json out = {{"items", items}, {"next_cursor", nullptr}, {"next", nullptr}};
-    if (more) {
-      out["next_cursor"] = list.back().id;
-      out["next"] = "/v1/campaigns?limit=" + std::to_string(limit) + "&cursor=" + list.back().id;
-    }
-    send_json(res, 200, out);
+    send_page(req, res, "/v1/campaigns", "campaign", [this](int n, const auto& c) { return store.list_campaigns(n, c); },
+              campaign_doc);
   });
 
   add("GET", "/v1/campaigns/{id}", Access::kRead,
