@@ -193,6 +193,26 @@ struct Service::Impl {
     routes.push_back({method, literal, std::regex(re), path_template, access, std::move(h)});
   }
 
+  /// Model evaluations a result reports in its statistics (one when it reports none).
+  static long long model_evaluations(const json& result) {
+    if (result.contains("statistics") && result["statistics"].contains("model_evaluations") &&
+        result["statistics"]["model_evaluations"].is_number())
+      return result["statistics"]["model_evaluations"].get<long long>();
+    return 1;
+  }
+
+  /// A synchronous model operation: read the body, take a compute slot, run the api function, count its
+  /// model evaluations under `metric` (none when null), answer 200 with its document.
+  void add_model_operation(const std::string& path, const char* metric, json (*run)(const json&, const api::Limits&)) {
+    add("POST", path, Access::kWrite, [this, metric, run](const auto& req, auto& res, const auto&) {
+      const json body = body_of(req);
+      auto ticket = admission.enter();
+      json out = run(body, config.limits);
+      if (metric) metrics.count_evaluations(metric, model_evaluations(out));
+      send_json(res, 200, out);
+    });
+  }
+
   /// The route for this method and path; throws 404 / 405.
   const Route& match(const httplib::Request& req, std::smatch& m) const {
     std::string allow;
@@ -430,13 +450,15 @@ struct Service::Impl {
   }
 
   void add_routes() {
-    const Limits& limits = config.limits;
     // -- static --
     add("GET", "/", Access::kOpen, [](const auto&, auto& res, const auto&) {
       res.set_content(std::string(assets::index_html), "text/html; charset=utf-8");
     });
     add("GET", "/app.js", Access::kOpen, [](const auto&, auto& res, const auto&) {
       res.set_content(std::string(assets::app_js), "text/javascript; charset=utf-8");
+    });
+    add("GET", "/common.js", Access::kOpen, [](const auto&, auto& res, const auto&) {
+      res.set_content(std::string(assets::common_js), "text/javascript; charset=utf-8");
     });
     add("GET", "/style.css", Access::kOpen, [](const auto&, auto& res, const auto&) {
       res.set_content(std::string(assets::style_css), "text/css; charset=utf-8");
@@ -459,26 +481,10 @@ struct Service::Impl {
     });
 
     // -- synchronous model operations --
-    add("POST", "/v1/performance", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
-      const json body = body_of(req);
-      auto ticket = admission.enter();
-      json out = api::run_performance(body, limits);
-      metrics.count_evaluations("performance");
-      send_json(res, 200, out);
-    });
+    add_model_operation("/v1/performance", "performance", &api::run_performance);
     // -- measured data (the experimental loop's stateless steps) --
-    add("POST", "/v1/reductions", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
-      const json body = body_of(req);
-      auto ticket = admission.enter();
-      send_json(res, 200, api::run_reduction(body, limits));
-    });
-    add("POST", "/v1/identifications", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
-      const json body = body_of(req);
-      auto ticket = admission.enter();
-      json out = api::run_identification(body, limits);
-      metrics.count_evaluations("identification");
-      send_json(res, 200, out);
-    });
+    add_model_operation("/v1/reductions", nullptr, &api::run_reduction);
+    add_model_operation("/v1/identifications", "identification", &api::run_identification);
 #ifdef CYCLO_SERVICE_HHC
     add_hhc_routes();
 #endif
@@ -626,33 +632,10 @@ void Service::Impl::add_cam_routes() {
 namespace cyclo::service {
 
 #ifdef CYCLO_SERVICE_HHC
-namespace {
-
-long long model_evaluations(const json& result) {
-  if (result.contains("statistics") && result["statistics"].contains("model_evaluations") &&
-      result["statistics"]["model_evaluations"].is_number())
-    return result["statistics"]["model_evaluations"].get<long long>();
-  return 1;
-}
-
-}  // namespace
-
 void Service::Impl::add_hhc_routes() {
   const api::Limits& limits = config.limits;
-  add("POST", "/v1/sensitivity", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
-    const json body = body_of(req);
-    auto ticket = admission.enter();
-    json out = api::run_sensitivity(body, limits);
-    metrics.count_evaluations("sensitivity", model_evaluations(out));
-    send_json(res, 200, out);
-  });
-  add("POST", "/v1/optimisations", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
-    const json body = body_of(req);
-    auto ticket = admission.enter();
-    json out = api::run_optimisation(body, limits);
-    metrics.count_evaluations("optimisation", model_evaluations(out));
-    send_json(res, 200, out);
-  });
+  add_model_operation("/v1/sensitivity", "sensitivity", &api::run_sensitivity);
+  add_model_operation("/v1/optimisations", "optimisation", &api::run_optimisation);
   // A sweep is validated now (422 at once for a bad request), then run as a job.
   add("POST", "/v1/sweeps", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
