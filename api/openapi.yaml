@@ -377,7 +377,7 @@ paths:
   /:
     get:
       operationId: webForm
-      summary: The web form for ordering a cam (HTML, always open; its script and style are /app.js and /style.css)
+      summary: The web form for ordering a cam (HTML, always open; its scripts and style are /common.js, /app.js and /style.css)
       security: []
       responses:
         '200':
@@ -388,7 +388,7 @@ paths:
   /campaigns:
     get:
       operationId: campaignPage
-      summary: The campaign page (HTML, always open; its script is /campaigns.js)
+      summary: The campaign page (HTML, always open; its scripts are /common.js and /campaigns.js)
       security: []
       responses:
         '200':

@@ -15,6 +15,7 @@ set(CYCLO_SERVICE_ASSETS
   openapi_yaml=${PROJECT_SOURCE_DIR}/api/openapi.yaml
   index_html=${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
   app_js=${CMAKE_CURRENT_SOURCE_DIR}/web/app.js
+  common_js=${CMAKE_CURRENT_SOURCE_DIR}/web/common.js
   style_css=${CMAKE_CURRENT_SOURCE_DIR}/web/style.css
   campaigns_html=${CMAKE_CURRENT_SOURCE_DIR}/web/campaigns.html
   campaigns_js=${CMAKE_CURRENT_SOURCE_DIR}/web/campaigns.js

@@ -2,38 +2,7 @@
 // results as inline SVG. No libraries; everything here is served by cyclo-service itself.
 'use strict';
 
-const $ = (id) => document.getElementById(id);
-const SVG_NS = 'http://www.w3.org/2000/svg';
-
-// ---------- requests ----------
-
-class ProblemError extends Error {
-  constructor(problem) {
-    super(problem.detail || problem.title || 'request failed');
-    this.problem = problem;
-  }
-}
-
-async function call(method, url, body) {
-  const headers = {Accept: 'application/json'};
-  const token = $('token').value.trim();
-  if (token) headers.Authorization = 'Bearer ' + token;
-  if (body !== undefined) headers['Content-Type'] = 'application/json';
-  let res;
-  try {
-    res = await fetch(url, {method, headers, body: body === undefined ? undefined : JSON.stringify(body)});
-  } catch (e) {
-    throw new ProblemError({title: 'Network error', detail: 'the service did not answer (' + e.message + ')'});
-  }
-  const text = await res.text();
-  let doc = null;
-  try { doc = text ? JSON.parse(text) : null; } catch (e) { doc = null; }
-  if (!res.ok) {
-    throw new ProblemError(doc && typeof doc === 'object' ? doc
-      : {status: res.status, title: res.statusText, detail: 'HTTP ' + res.status});
-  }
-  return doc;
-}
+// $, SVG_NS, ProblemError and call() come from common.js.
 
 // ---------- fields, validation, messages ----------
 

@@ -2,28 +2,9 @@
 // to the model's, and the next cam. No libraries; everything here is served by cyclo-service itself.
 'use strict';
 
-const $ = (id) => document.getElementById(id);
-const SVG_NS = 'http://www.w3.org/2000/svg';
+// $, SVG_NS, ProblemError and call() come from common.js.
 let current = null;   // the campaign shown
 let cursor = null;    // next page of the list
-
-async function call(method, url, body) {
-  const headers = {Accept: 'application/json'};
-  const token = $('token').value.trim();
-  if (token) headers.Authorization = 'Bearer ' + token;
-  if (body !== undefined) headers['Content-Type'] = 'application/json';
-  let res;
-  try {
-    res = await fetch(url, {method, headers, body: body === undefined ? undefined : JSON.stringify(body)});
-  } catch (e) {
-    throw new Error('the service did not answer (' + e.message + ')');
-  }
-  const text = await res.text();
-  let doc = null;
-  try { doc = text ? JSON.parse(text) : null; } catch (e) { doc = null; }
-  if (!res.ok) throw new Error(doc && doc.detail ? doc.detail + (doc.pointer ? ' (' + doc.pointer + ')' : '') : 'HTTP ' + res.status);
-  return doc;
-}
 
 function banner(text) {
   $('banner').textContent = text || '';
@@ -32,7 +13,12 @@ function banner(text) {
 
 async function guarded(fn) {
   banner('');
-  try { await fn(); } catch (e) { banner(e.message); }
+  try {
+    await fn();
+  } catch (e) {
+    const pointer = e.problem && e.problem.pointer;
+    banner(pointer ? e.message + ' (' + pointer + ')' : e.message);
+  }
 }
 
 function cell(tr, text, cls) {

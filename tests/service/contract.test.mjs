@@ -33,7 +33,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   assertContract('GET', '/campaigns', cp);
   assert.match(cp.text, /id="campaign_list"/);
   assert.doesNotMatch(cp.text, /https?:\/\/(?!127\.0\.0\.1)/, 'no external resources');
-  for (const [u, ct] of [['/app.js', 'text/javascript'], ['/style.css', 'text/css'], ['/campaigns.js', 'text/javascript']]) {
+  for (const [u, ct] of [['/app.js', 'text/javascript'], ['/style.css', 'text/css'], ['/campaigns.js', 'text/javascript'], ['/common.js', 'text/javascript']]) {
     const r = await call('GET', u);
     assert.equal(r.status, 200);
     assert.ok(r.headers.get('content-type').startsWith(ct));
