@@ -623,6 +623,82 @@ paths:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/calibrations:
+    post:
+      operationId: createCalibration
+      summary: Store the rig's transfer functions under a name (tables, or computed from shaker records)
+      description: |
+        Dynamic calibration of the test rig (thesis 4.5), the same document `cyclo calibrate` resolves: per
+        axis a table (frequency, magnitude, phase) or shaker records (input and output force per test
+        frequency, each phase-averaged over whole excitation periods; the single-frequency ratio). Stored as
+        tables under `name`, which reductions and campaigns then give as `"calibration": "NAME"`. A stored
+        calibration never changes (a run's correction can always be traced to it), so a name already taken is
+        409 name_taken: store a recalibration under a new name. Shaker records larger than the body limit
+        (default 1 MiB) need `--max-body-bytes`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CalibrationRequest'}
+            example:
+              name: rig-a-2026-12-14
+              description: balance re-mounted; table from the shaker test of 12 Dec
+              fx: {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 200, magnitude: 1.3, phase_deg: -25}]}
+              fy: {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 200, magnitude: 1.2, phase_deg: -20}]}
+      responses:
+        '201':
+          description: Stored; Location names it.
+          headers:
+            Location: {description: 'The calibration: /v1/calibrations/NAME.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Calibration'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '409':
+          description: A calibration of that name is stored already. Code name_taken, pointer /name.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+    get:
+      operationId: listCalibrations
+      summary: Stored calibrations, newest first, a page at a time
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: limit, in: query, description: Items per page., schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: cursor, in: query, description: The next_cursor of the previous page., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+      responses:
+        '200':
+          description: One page.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/CalibrationList'}
+        '400': {$ref: '#/components/responses/InvalidParameter'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+  /v1/calibrations/{name}:
+    parameters:
+      - {name: name, in: path, required: true, description: A calibration name., schema: {$ref: '#/components/schemas/CalibrationName'}}
+    get:
+      operationId: getCalibration
+      summary: One stored calibration, its transfer functions as tables
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The calibration.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Calibration'}
+        '400':
+          description: The name is not a calibration name. Code invalid_id.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -742,7 +818,7 @@ components:
         RFC 9457 problem document (application/problem+json); every error the service returns is one.
         `code` is an Error code (400 invalid_json, 422 for the others; `pointer` and `errors` name the field)
         or one of the service's: invalid_id and invalid_parameter (400), unauthorized (401), forbidden (403),
-        not_found (404), method_not_allowed (405, with Allow), job_finished (409), payload_too_large (413),
+        not_found (404), method_not_allowed (405, with Allow), job_finished and name_taken (409), payload_too_large (413),
         uri_too_long (414), too_many_jobs (429, Retry-After), overloaded and shutting_down (503,
         Retry-After), internal (500: the detail names only the request id, the log has the rest).
         A cam failing its checks (422 infeasible, pointer /cam) carries `report`.
@@ -1551,8 +1627,15 @@ components:
     TransferFunctionInput:
       type: object
       additionalProperties: false
-      description: 'A table or shaker records (single-frequency output/input ratio at each test frequency).'
+      description: |
+        A table or shaker records (single-frequency output/input ratio at each test frequency). An axis of a
+        resolved calibration (CalibrationTable) reads as a table: its source, min_hz, max_hz and
+        near_resonance_hz are recomputed from the points.
       properties:
+        source: {type: string, enum: [table, shaker]}
+        min_hz: {type: number}
+        max_hz: {type: number}
+        near_resonance_hz: {type: array, items: {type: number}}
         points:
           type: array
           items:
@@ -1602,12 +1685,18 @@ components:
                                    description: 'A revolution longer or shorter than the median by more is a missing or spurious pulse.'}
             vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4}
         calibration:
-          type: object
-          additionalProperties: false
-          properties:
-            fx: {$ref: '#/components/schemas/TransferFunctionInput'}
-            fy: {$ref: '#/components/schemas/TransferFunctionInput'}
-            mz: {$ref: '#/components/schemas/TransferFunctionInput'}
+          description: |
+            Transfer functions per axis given inline (at least one axis), or the name of a stored calibration
+            (POST /v1/calibrations; `cyclo reduce` takes inline ones only).
+          oneOf:
+            - type: object
+              additionalProperties: false
+              minProperties: 1
+              properties:
+                fx: {$ref: '#/components/schemas/TransferFunctionInput'}
+                fy: {$ref: '#/components/schemas/TransferFunctionInput'}
+                mz: {$ref: '#/components/schemas/TransferFunctionInput'}
+            - {$ref: '#/components/schemas/CalibrationName'}
     MeasuredHarmonic:
       type: object
       additionalProperties: false
@@ -1714,6 +1803,14 @@ components:
             fx: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
             fy: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
             mz: {type: array, items: {$ref: '#/components/schemas/CorrectedHarmonic'}}
+        calibration:
+          type: object
+          description: Present with `corrected`, the calibration that corrected them.
+          additionalProperties: false
+          required: [name, axes]
+          properties:
+            name: {type: [string, 'null'], description: 'The stored calibration; null when given inline.'}
+            axes: {type: array, items: {type: string, enum: [fx, fy, mz]}}
         vibration:
           type: object
           additionalProperties: false
@@ -1829,6 +1926,9 @@ components:
         name: {type: string, minLength: 1, maxLength: 200}
         case: {$ref: '#/components/schemas/CampaignCase'}
         harmonics: {type: array, maxItems: 8, items: {type: integer, minimum: 1, maximum: 64}, default: [3], description: The harmonics identified.}
+        calibration:
+          allOf: [{$ref: '#/components/schemas/CalibrationName'}]
+          description: A stored calibration the runs' reductions use unless a run's reduction gives its own.
     CampaignLinks:
       type: object
       required: [self, runs, identification, perturbation_cams]
@@ -1840,7 +1940,7 @@ components:
         perturbation_cams: {type: string}
     Campaign:
       type: object
-      required: [id, created_at, name, case, harmonics, run_count, links]
+      required: [id, created_at, name, case, harmonics, calibration, run_count, links]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -1848,6 +1948,7 @@ components:
         name: {type: string}
         case: {$ref: '#/components/schemas/CampaignCase'}
         harmonics: {type: array, items: {type: integer}}
+        calibration: {type: [string, 'null'], description: 'The default calibration of its runs'' reductions.'}
         run_count: {type: integer, minimum: 0}
         links: {$ref: '#/components/schemas/CampaignLinks'}
     CampaignList:
@@ -1902,7 +2003,7 @@ components:
         model: {$ref: '#/components/schemas/Vibration'}
     CampaignDetail:
       type: object
-      required: [id, created_at, name, case, harmonics, run_count, links, runs]
+      required: [id, created_at, name, case, harmonics, calibration, run_count, links, runs]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -1910,6 +2011,7 @@ components:
         name: {type: string}
         case: {$ref: '#/components/schemas/CampaignCase'}
         harmonics: {type: array, items: {type: integer}}
+        calibration: {type: [string, 'null']}
         run_count: {type: integer, minimum: 0}
         links: {$ref: '#/components/schemas/CampaignLinks'}
         runs: {type: array, items: {$ref: '#/components/schemas/CampaignRun'}}
@@ -1974,4 +2076,74 @@ components:
           oneOf:
             - {$ref: '#/components/schemas/ReductionResponse'}
             - {type: 'null'}
+    CalibrationName:
+      type: string
+      pattern: '^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$'
+      description: 1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit.
+    CalibrationRequest:
+      type: object
+      additionalProperties: false
+      required: [name]
+      description: At least one axis.
+      properties:
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        description: {type: string, maxLength: 2000, default: ''}
+        fx: {$ref: '#/components/schemas/TransferFunctionInput'}
+        fy: {$ref: '#/components/schemas/TransferFunctionInput'}
+        mz: {$ref: '#/components/schemas/TransferFunctionInput'}
+    CalibrationTable:
+      type: object
+      additionalProperties: false
+      required: [source, min_hz, max_hz, near_resonance_hz, points]
+      properties:
+        source: {type: string, enum: [table, shaker], description: How the table was given.}
+        min_hz: {type: number}
+        max_hz: {type: number, description: 'A reduction refuses harmonics n f_rev outside [min_hz, max_hz].'}
+        near_resonance_hz:
+          type: array
+          items: {type: number}
+          description: 'Table frequencies where magnitude or phase change sharply (|d ln|H|/d ln f| > 3 or |d phase/d ln f| > 2 rad); harmonics there are flagged.'
+        points:
+          type: array
+          minItems: 2
+          items:
+            type: object
+            additionalProperties: false
+            required: [frequency_hz, magnitude, phase_deg]
+            properties:
+              frequency_hz: {type: number}
+              magnitude: {type: number, description: '|F_out| / |F_in|'}
+              phase_deg: {type: number, description: 'angle(F_out) - angle(F_in), unwrapped'}
+    CalibrationAxes:
+      type: object
+      additionalProperties: false
+      minProperties: 1
+      properties:
+        fx: {$ref: '#/components/schemas/CalibrationTable'}
+        fy: {$ref: '#/components/schemas/CalibrationTable'}
+        mz: {$ref: '#/components/schemas/CalibrationTable'}
+    Calibration:
+      type: object
+      additionalProperties: false
+      required: [id, name, created_at, description, axes, links]
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        created_at: {type: string, format: date-time}
+        description: {type: string}
+        axes: {$ref: '#/components/schemas/CalibrationAxes'}
+        links:
+          type: object
+          additionalProperties: false
+          required: [self]
+          properties:
+            self: {type: string}
+    CalibrationList:
+      type: object
+      required: [items, next_cursor, next]
+      additionalProperties: false
+      properties:
+        items: {type: array, items: {$ref: '#/components/schemas/Calibration'}}
+        next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
+        next: {type: [string, 'null'], description: The next page's URL.}
 # --- schemas added by later operations go above this line ---

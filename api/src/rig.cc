@@ -1,6 +1,7 @@
 #include "cyclo/api/rig.h"
 
 #include <Eigen/SVD>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -186,6 +187,11 @@ rig::TransferFunction decode_transfer_function(Reader r) {
                      "exactly one of points or shaker", points ? "both" : "neither");
   try {
     if (points) {
+      // A resolved table's results (see run_calibration) are recomputed from its points.
+      if (r.has("source")) (void)r.string("source", "", {"table", "shaker"});
+      (void)r.optional_number("min_hz");
+      (void)r.optional_number("max_hz");
+      (void)r.raw("near_resonance_hz");
       const std::string ptr = r.pointer_of("points");
       const json& a = r.array("points", 10000);
       std::vector<rig::TransferPoint> pts;
@@ -231,7 +237,96 @@ rig::TransferFunction decode_transfer_function(Reader r) {
   }
 }
 
-json run_reduction(const json& body, const Limits&) {
+bool valid_calibration_name(const std::string& name) {
+  if (name.empty() || name.size() > 64 || !std::isalnum(static_cast<unsigned char>(name[0]))) return false;
+  for (char ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-') return false;
+  return true;
+}
+
+namespace {
+
+constexpr const char* kAxes[3] = {"fx", "fy", "mz"};
+
+json encode_table(const rig::TransferFunction& h, const char* source) {
+  json pts = json::array(), flagged = json::array();
+  for (const auto& p : h.points()) {
+    pts.push_back({{"frequency_hz", p.frequency_hz}, {"magnitude", p.magnitude}, {"phase_deg", p.phase_rad * kDegPerRad}});
+    if (h.near_resonance(p.frequency_hz)) flagged.push_back(p.frequency_hz);
+  }
+  return {{"source", source}, {"min_hz", h.min_hz()}, {"max_hz", h.max_hz()}, {"near_resonance_hz", flagged}, {"points", pts}};
+}
+
+// The transfer functions of a reduction's "calibration": inline ({fx, fy, mz}) or a stored one by name.
+struct Calibration {
+  std::optional<rig::TransferFunction> axis[3];
+  json name;  // the stored calibration's name, or null when inline
+};
+
+Calibration decode_calibration(Reader& root, const CalibrationLookup& lookup) {
+  Calibration cal;
+  const json* c = root.raw("calibration");
+  if (!c) return cal;
+  const std::string ptr = root.pointer_of("calibration");
+  if (c->is_string()) {
+    const std::string name = c->get<std::string>();
+    if (!lookup)
+      throw FieldError(code::kInvalidValue, ptr, "an inline calibration {fx, fy, mz} (stored calibrations are named in the service only; "
+                       "`cyclo calibrate` prints one to inline)", c->dump());
+    if (!valid_calibration_name(name))
+      throw FieldError(code::kInvalidValue, ptr, "the name of a stored calibration (1-64 of A-Z a-z 0-9 . _ -)", c->dump());
+    const std::optional<json> axes = lookup(name);
+    if (!axes) throw FieldError(code::kInvalidValue, ptr, "the name of a stored calibration (GET /v1/calibrations lists them)",
+                                c->dump() + " (no calibration of that name)");
+    for (int k = 0; k < 3; ++k)
+      if (axes->contains(kAxes[k])) cal.axis[k] = decode_transfer_function(Reader(axes->at(kAxes[k]), ptr));
+    cal.name = name;
+    return cal;
+  }
+  if (!c->is_object())
+    throw FieldError(code::kWrongType, ptr, "a calibration object {fx, fy, mz} or the name of a stored calibration",
+                     c->dump().substr(0, 64));
+  Reader r(*c, ptr);
+  for (int k = 0; k < 3; ++k)
+    if (auto t = r.optional_object(kAxes[k])) cal.axis[k] = decode_transfer_function(*t);
+  r.finish();
+  if (!cal.axis[0] && !cal.axis[1] && !cal.axis[2])
+    throw FieldError(code::kMissingField, pointer_child(ptr, "fx"), "a transfer function for at least one axis (fx, fy, mz)", "none");
+  return cal;
+}
+
+}  // namespace
+
+json run_calibration(const json& body, const Limits&) {
+  Reader root(body);
+  json out;
+  if (root.has("name")) {
+    const std::string name = root.string("name", "");
+    if (!valid_calibration_name(name))
+      throw FieldError(code::kInvalidValue, "/name", "1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit", json(name).dump());
+    out["name"] = name;
+  } else {
+    out["name"] = nullptr;
+  }
+  const std::string description = root.string("description", "");
+  if (description.size() > 2000)
+    throw FieldError(code::kOutOfRange, "/description", "at most 2000 characters", std::to_string(description.size()) + " characters");
+  out["description"] = description;
+  json axes = json::object();
+  for (const char* axis : kAxes) {
+    if (auto t = root.optional_object(axis)) {
+      const char* source = t->has("shaker") ? "shaker" : "table";
+      axes[axis] = encode_table(decode_transfer_function(*t), source);
+    }
+  }
+  root.finish();
+  if (axes.empty())
+    throw FieldError(code::kMissingField, "/fx", "a transfer function for at least one axis (fx, fy, mz)", "none");
+  out["axes"] = axes;
+  return out;
+}
+
+json run_reduction(const json& body, const Limits&, const CalibrationLookup& lookup) {
   Reader root(body);
   rotor::RotorGeometry g;
   decode_rotor(root.object("rotor"), g);
@@ -261,13 +356,8 @@ json run_reduction(const json& body, const Limits&) {
   std::optional<DecodedRecord> before, after;
   if (auto t = root.optional_object("tare_before")) before = decode_record_doc(*t, false);
   if (auto t = root.optional_object("tare_after")) after = decode_record_doc(*t, false);
-  std::optional<rig::TransferFunction> cal[3];
-  if (auto c = root.optional_object("calibration")) {
-    const char* axes[3] = {"fx", "fy", "mz"};
-    for (int k = 0; k < 3; ++k)
-      if (auto t = c->optional_object(axes[k])) cal[k] = decode_transfer_function(*t);
-    c->finish();
-  }
+  const Calibration calibration = decode_calibration(root, lookup);
+  const auto& cal = calibration.axis;
   root.finish();
 
   auto tare = [](const std::optional<DecodedRecord>& d, rig::TareRecord* out) -> const rig::TareRecord* {
@@ -328,8 +418,9 @@ json run_reduction(const json& body, const Limits&) {
         try {
           return rig::correct(ch[k]->harmonics, red.rpm_mean / 60.0, *cal[k]);
         } catch (const std::domain_error& e) {
-          throw FieldError(code::kInfeasible, std::string("/calibration/") + names[k],
-                           "a transfer function covering n f_rev for n = 1.." + std::to_string(opt.harmonics), e.what());
+          throw FieldError(code::kInfeasible, calibration.name.is_null() ? std::string("/calibration/") + names[k] : "/calibration",
+                           std::string("a ") + names[k] + " transfer function covering n f_rev for n = 1.." + std::to_string(opt.harmonics),
+                           e.what());
         }
       }();
       json cs = json::array();
@@ -344,7 +435,13 @@ json run_reduction(const json& body, const Limits&) {
     }
   }
   out["channels"] = channels;
-  if (!corrected.is_null()) out["corrected"] = corrected;
+  if (!corrected.is_null()) {
+    out["corrected"] = corrected;
+    json axes = json::array();
+    for (int k = 0; k < 3; ++k)
+      if (cal[k]) axes.push_back(names[k]);
+    out["calibration"] = {{"name", calibration.name}, {"axes", axes}};
+  }
   // z as the model's: sine and cosine of C_Tx and C_Ty at k Nb, corrected where a calibration was given.
   json labels = json::array(), z = json::array();
   double j = 0;

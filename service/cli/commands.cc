@@ -204,6 +204,23 @@ rad|deg. Arrays "time", "fx", "fy", "mz" and "pulse" or "angle", or the same as 
 header line. Malformed records (unsorted time, NaN, missing pulses, unknown units) are rejected
 with the field's JSON pointer. Exit status: 0 ok, 2 bad input, 1 internal error.)",
        false, [](const api::json& req, const Options&) { return api::run_reduction(req); }},
+      {"calibrate", "resolve the rig's transfer functions (tables or shaker records) into tables",
+       R"(usage: cyclo calibrate [FILE|-] [--compact]
+
+Dynamic calibration of the test rig (thesis 4.5): per axis (fx, fy, mz), a transfer function
+H(f) = F_out / F_in given as a table or computed from shaker records (input and output force at
+each test frequency, each phase-averaged over whole excitation periods, single-frequency ratio).
+
+  {"name": "rig-a-2026-12", "description": "after re-mounting the balance",
+   "fx": {"points": [{"frequency_hz": 0, "magnitude": 1, "phase_deg": 0}, ...]},
+   "fy": {"shaker": [{"frequency_hz": 40, "units": {"time": "s", "force": "N"},
+                      "time": [...], "input": [...], "output": [...]}, ...]}}
+
+Prints the tables: {"name", "description", "axes": {axis: {"source", "min_hz", "max_hz",
+"near_resonance_hz", "points"}}}. The "axes" object can be given as a reduction's "calibration"
+as it is; POST /v1/calibrations stores the same document under its name for the service's
+reductions and campaigns. Exit status: 0 ok, 2 bad input, 1 internal error.)",
+       false, [](const api::json& req, const Options&) { return api::run_calibration(req); }},
       {"identify", "identify the sensitivity matrix from perturbation runs and solve the single step",
        R"(usage: cyclo identify [FILE|-] [--compact]
 

@@ -483,7 +483,12 @@ struct Service::Impl {
     // -- synchronous model operations --
     add_model_operation("/v1/performance", "performance", &api::run_performance);
     // -- measured data (the experimental loop's stateless steps) --
-    add_model_operation("/v1/reductions", nullptr, &api::run_reduction);
+    add("POST", "/v1/reductions", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
+      const json body = body_of(req);
+      auto ticket = admission.enter();
+      send_json(res, 200, api::run_reduction(body, config.limits, calibration_lookup()));
+    });
+    add_calibration_routes();
     add_model_operation("/v1/identifications", "identification", &api::run_identification);
 #ifdef CYCLO_SERVICE_HHC
     add_hhc_routes();
@@ -539,6 +544,16 @@ struct Service::Impl {
   void add_cam_routes();
 #endif
   void add_campaign_routes();
+  void add_calibration_routes();
+
+  /// Stored calibrations by name, for reductions that name one.
+  api::CalibrationLookup calibration_lookup() {
+    return [this](const std::string& name) -> std::optional<json> {
+      auto c = store.calibration(name);
+      if (!c) return std::nullopt;
+      return c->axes;
+    };
+  }
 };
 
 Service::Service(Config config) : impl_(std::make_unique<Impl>(std::move(config))) {
@@ -703,6 +718,7 @@ void Service::Impl::add_campaign_routes() {
                 {"name", c.name},
                 {"case", c.request},
                 {"harmonics", c.harmonics},
+                {"calibration", c.calibration ? json(*c.calibration) : json(nullptr)},
                 {"run_count", c.run_count},
                 {"links",
                  {{"self", base},
@@ -765,8 +781,15 @@ void Service::Impl::add_campaign_routes() {
       cr.finish();
     }
     const json harmonics = read_harmonics(root, "harmonics");
+    std::optional<std::string> calibration;
+    if (root.has("calibration")) {
+      calibration = root.string("calibration", "");
+      if (!api::valid_calibration_name(*calibration) || !store.calibration(*calibration))
+        throw FieldError(code::kInvalidValue, "/calibration", "the name of a stored calibration (GET /v1/calibrations lists them)",
+                         json(*calibration).dump());
+    }
     root.finish();
-    CampaignRecord rec{new_ulid(), now_rfc3339(), name, *c, harmonics, 0};
+    CampaignRecord rec{new_ulid(), now_rfc3339(), name, *c, harmonics, 0, calibration};
     store.put_campaign(rec);
     res.set_header("Location", "/v1/campaigns/" + rec.id);
     send_json(res, 201, campaign_doc(rec));
@@ -824,6 +847,8 @@ void Service::Impl::add_campaign_routes() {
           // The record was measured on the campaign's rotor, in its air unless the request says otherwise.
           for (const char* k : {"rotor", "air"})
             if (!reduction_request.contains(k) && c.request.contains(k)) reduction_request[k] = c.request[k];
+          // ... and corrected with the campaign's calibration unless the run names or gives its own.
+          if (!reduction_request.contains("calibration") && c.calibration) reduction_request["calibration"] = *c.calibration;
         }
         const json model = model_at(c, resolved);
         const json& labels = model.at("labels");
@@ -856,7 +881,7 @@ void Service::Impl::add_campaign_routes() {
         if (!vib) {
           reduction = under("/reduction", [&] {
             auto ticket = admission.enter();
-            return api::run_reduction(reduction_request, limits);
+            return api::run_reduction(reduction_request, limits, calibration_lookup());
           });
           vibration = reduction.at("vibration");
           if (vibration.at("labels") != labels)
@@ -1052,6 +1077,54 @@ void Service::Impl::add_campaign_routes() {
         send_json(res, 201, {{"campaign_id", c.id}, {"harmonic", n}, {"items", items}});
       });
 #endif
+}
+
+}  // namespace cyclo::service
+
+// ---- stored calibrations (the rig's transfer functions, thesis 4.5) ----
+namespace cyclo::service {
+
+void Service::Impl::add_calibration_routes() {
+  const auto calibration_doc = [](const CalibrationRecord& c) {
+    return json{{"id", c.id},
+                {"name", c.name},
+                {"created_at", c.created_at},
+                {"description", c.description},
+                {"axes", c.axes},
+                {"links", {{"self", "/v1/calibrations/" + c.name}}}};
+  };
+  add("POST", "/v1/calibrations", Access::kWrite, [this, calibration_doc](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    if (body.is_object() && !body.contains("name"))
+      throw api::FieldError(api::code::kMissingField, "/name", "the calibration's name (1-64 of A-Z a-z 0-9 . _ -)", "absent");
+    const json resolved = [&] {
+      auto ticket = admission.enter();
+      return api::run_calibration(body, config.limits);
+    }();
+    CalibrationRecord rec{new_ulid(), resolved.at("name").get<std::string>(), now_rfc3339(),
+                          resolved.at("description").get<std::string>(), body, resolved.at("axes")};
+    try {
+      store.put_calibration(rec);
+    } catch (const StoreConflict&) {
+      throw HttpError(409, "name_taken",
+                      "a calibration named '" + rec.name + "' is stored already; stored calibrations never change, so "
+                      "give the new one its own name (a date, say)", "/name");
+    }
+    res.set_header("Location", "/v1/calibrations/" + rec.name);
+    send_json(res, 201, calibration_doc(rec));
+  });
+  add("GET", "/v1/calibrations", Access::kRead, [this, calibration_doc](const auto& req, auto& res, const auto&) {
+    send_page(req, res, "/v1/calibrations", "calibration",
+              [this](int n, const auto& c) { return store.list_calibrations(n, c); }, calibration_doc);
+  });
+  add("GET", "/v1/calibrations/{name}", Access::kRead, [this, calibration_doc](const auto&, auto& res, const auto& m) {
+    const std::string name = m[1].str();
+    if (!api::valid_calibration_name(name))
+      throw HttpError(400, "invalid_id", "'" + name.substr(0, 64) + "' is not a calibration name (1-64 of A-Z a-z 0-9 . _ -)");
+    auto c = store.calibration(name);
+    if (!c) throw HttpError(404, "not_found", "no calibration " + name);
+    send_json(res, 200, calibration_doc(*c));
+  });
 }
 
 }  // namespace cyclo::service

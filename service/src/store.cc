@@ -54,6 +54,18 @@ CREATE TABLE runs (
 );
 CREATE INDEX runs_by_campaign ON runs (campaign_id, id);
 )sql",
+    // 3: stored calibrations (the rig's transfer functions) and a campaign's default calibration.
+    R"sql(
+CREATE TABLE calibrations (
+  id          TEXT PRIMARY KEY,
+  name        TEXT NOT NULL UNIQUE,
+  created_at  TEXT NOT NULL,
+  description TEXT NOT NULL,
+  request     TEXT NOT NULL,
+  axes        TEXT NOT NULL
+);
+ALTER TABLE campaigns ADD COLUMN calibration TEXT REFERENCES calibrations (name);
+)sql",
 };
 
 class Stmt {
@@ -103,7 +115,9 @@ class Stmt {
     if (rc != SQLITE_OK) fail("bind");
   }
   [[noreturn]] void fail(const char* what) {
-    throw StoreError(std::string("sqlite ") + what + ": " + sqlite3_errmsg(db_));
+    const std::string msg = std::string("sqlite ") + what + ": " + sqlite3_errmsg(db_);
+    if (sqlite3_extended_errcode(db_) == SQLITE_CONSTRAINT_UNIQUE) throw StoreConflict(msg);
+    throw StoreError(msg);
   }
   sqlite3* db_;
   sqlite3_stmt* s_ = nullptr;
@@ -319,24 +333,23 @@ std::vector<std::pair<std::string, long long>> Store::job_counts() {
 namespace {
 const char* const kCampaignColumns =
     "SELECT c.id, c.created_at, c.name, c.request, c.harmonics, "
-    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id) FROM campaigns c ";
+    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration FROM campaigns c ";
 
 CampaignRecord campaign_row(const Stmt& s) {
-  return {s.col_text(0), s.col_text(1), s.col_text(2), parse_stored(s.col_text(3)), parse_stored(s.col_text(4)),
-          s.col_int(5)};
+  CampaignRecord c{s.col_text(0), s.col_text(1), s.col_text(2), parse_stored(s.col_text(3)), parse_stored(s.col_text(4)),
+                   s.col_int(5)};
+  if (!s.col_null(6)) c.calibration = s.col_text(6);
+  return c;
 }
 }  // namespace
 
 void Store::put_campaign(const CampaignRecord& c) {
   std::lock_guard lock(mu_);
   transaction([&] {
-    Stmt(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics) VALUES (?1, ?2, ?3, ?4, ?5)")
-        .text(1, c.id)
-        .text(2, c.created_at)
-        .text(3, c.name)
-        .text(4, c.request.dump())
-        .text(5, c.harmonics.dump())
-        .step();
+    Stmt s(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    s.text(1, c.id).text(2, c.created_at).text(3, c.name).text(4, c.request.dump()).text(5, c.harmonics.dump());
+    if (c.calibration) s.text(6, *c.calibration); else s.null(6);
+    s.step();
   });
 }
 
@@ -399,6 +412,44 @@ std::vector<RunRecord> Store::runs(const std::string& campaign_id, bool with_red
     }
     out.push_back(std::move(r));
   }
+  return out;
+}
+
+// ---- calibrations ----
+
+void Store::put_calibration(const CalibrationRecord& c) {
+  std::lock_guard lock(mu_);
+  transaction([&] {
+    Stmt(db_, "INSERT INTO calibrations (id, name, created_at, description, request, axes) VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+        .text(1, c.id)
+        .text(2, c.name)
+        .text(3, c.created_at)
+        .text(4, c.description)
+        .text(5, c.request.dump())
+        .text(6, c.axes.dump())
+        .step();
+  });
+}
+
+std::optional<CalibrationRecord> Store::calibration(const std::string& name, bool with_request) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, with_request ? "SELECT id, name, created_at, description, axes, request FROM calibrations WHERE name = ?1"
+                           : "SELECT id, name, created_at, description, axes, NULL FROM calibrations WHERE name = ?1");
+  s.text(1, name);
+  if (!s.step()) return std::nullopt;
+  CalibrationRecord c{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))};
+  if (!s.col_null(5)) c.request = parse_stored(s.col_text(5));
+  return c;
+}
+
+std::vector<CalibrationRecord> Store::list_calibrations(int limit, const std::optional<std::string>& before) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, before ? "SELECT id, name, created_at, description, axes FROM calibrations WHERE id < ?2 ORDER BY id DESC LIMIT ?1"
+                     : "SELECT id, name, created_at, description, axes FROM calibrations ORDER BY id DESC LIMIT ?1");
+  s.integer(1, limit);
+  if (before) s.text(2, *before);
+  std::vector<CalibrationRecord> out;
+  while (s.step()) out.push_back({s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))});
   return out;
 }
 

@@ -90,4 +90,18 @@ TEST(Cli, UnknownCommandAndOptionExitTwo) {
   EXPECT_EQ(run("performance --fast", "{}").status, 2);
 }
 
+TEST(Cli, CalibratePrintsTablesAReductionTakesInline) {
+  const CliRun r = run("calibrate --compact", R"({"name": "rig-a", "fx": {"points": [
+      {"frequency_hz": 200, "magnitude": 1.2, "phase_deg": -20}, {"frequency_hz": 0, "magnitude": 1, "phase_deg": 0}]}})");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = cyclo::api::parse_json(r.out);
+  EXPECT_EQ(j["name"], "rig-a");
+  EXPECT_EQ(j["axes"]["fx"]["source"], "table");
+  EXPECT_EQ(j["axes"]["fx"]["points"][0]["frequency_hz"], 0);  // sorted by frequency
+  EXPECT_EQ(j["axes"]["fx"]["max_hz"], 200);
+  const CliRun none = run("calibrate", R"({"name": "rig-a"})");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(none.err)["error"]["pointer"], "/fx");
+}
+
 }  // namespace

@@ -65,6 +65,76 @@ TEST(RigCodec, CalibrationCorrectsAndRefusesUncoveredFrequencies) {
   }
 }
 
+// A calibration resolves into tables; the tables, given back inline or found by name, correct exactly as
+// the original did.
+TEST(RigCodec, ResolvedCalibrationTablesCorrectAsTheOriginal) {
+  const json table = {{"points", {{{"frequency_hz", 0}, {"magnitude", 1.0}, {"phase_deg", 0}},
+                                  {{"frequency_hz", 80}, {"magnitude", 1.6}, {"phase_deg", -20}},
+                                  {{"frequency_hz", 500}, {"magnitude", 0.5}, {"phase_deg", -170}}}}};
+  const json resolved = run_calibration({{"name", "rig-a.2026-12_14"}, {"description", "balance"}, {"fx", table}, {"fy", table}});
+  EXPECT_EQ(resolved["name"], "rig-a.2026-12_14");
+  EXPECT_EQ(resolved["axes"]["fx"]["source"], "table");
+  EXPECT_EQ(resolved["axes"]["fx"]["points"].size(), 3u);
+  EXPECT_DOUBLE_EQ(resolved["axes"]["fx"]["max_hz"].get<double>(), 500.0);
+  EXPECT_FALSE(resolved["axes"].contains("mz"));
+
+  const json direct = run_reduction({{"record", record()}, {"calibration", {{"fx", table}, {"fy", table}}}});
+  const json inlined = run_reduction({{"record", record()}, {"calibration", resolved["axes"]}});
+  const CalibrationLookup lookup = [&](const std::string& name) -> std::optional<json> {
+    if (name == "rig-a.2026-12_14") return resolved["axes"];
+    return std::nullopt;
+  };
+  const json named = run_reduction({{"record", record()}, {"calibration", "rig-a.2026-12_14"}}, {}, lookup);
+  EXPECT_EQ(direct["corrected"], inlined["corrected"]);
+  EXPECT_EQ(direct["corrected"], named["corrected"]);
+  EXPECT_EQ(direct["vibration"], named["vibration"]);
+  EXPECT_TRUE(direct["calibration"]["name"].is_null());
+  EXPECT_EQ(named["calibration"]["name"], "rig-a.2026-12_14");
+  EXPECT_EQ(named["calibration"]["axes"], json::array({"fx", "fy"}));
+
+  auto error_of = [&](const json& body, const CalibrationLookup& l) {
+    try {
+      run_reduction(body, {}, l);
+    } catch (const FieldError& e) {
+      return std::pair(e.pointer, e.code);
+    }
+    return std::pair(std::string("no error"), std::string());
+  };
+  EXPECT_EQ(error_of({{"record", record()}, {"calibration", "rig-a.2026-12_14"}}, {}),
+            std::pair(std::string("/calibration"), std::string(code::kInvalidValue)));  // no store in the CLI
+  EXPECT_EQ(error_of({{"record", record()}, {"calibration", "rig-b"}}, lookup),
+            std::pair(std::string("/calibration"), std::string(code::kInvalidValue)));
+  EXPECT_EQ(error_of({{"record", record()}, {"calibration", "../etc"}}, lookup),
+            std::pair(std::string("/calibration"), std::string(code::kInvalidValue)));
+  EXPECT_EQ(error_of({{"record", record()}, {"calibration", 7}}, lookup),
+            std::pair(std::string("/calibration"), std::string(code::kWrongType)));
+  EXPECT_EQ(error_of({{"record", record()}, {"calibration", json::object()}}, lookup),
+            std::pair(std::string("/calibration/fx"), std::string(code::kMissingField)));
+}
+
+TEST(RigCodec, CalibrationRequestsAreCheckedField_by_field) {
+  const json table = {{"points", {{{"frequency_hz", 0}, {"magnitude", 1.0}, {"phase_deg", 0}},
+                                  {{"frequency_hz", 500}, {"magnitude", 1.0}, {"phase_deg", 0}}}}};
+  auto error_of = [](const json& body) {
+    try {
+      run_calibration(body);
+    } catch (const FieldError& e) {
+      return e.pointer;
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of({{"name", "a"}}), "/fx");                                       // no axis
+  EXPECT_EQ(error_of({{"name", "-a"}, {"fx", table}}), "/name");                     // must start alphanumeric
+  EXPECT_EQ(error_of({{"name", std::string(65, 'a')}, {"fx", table}}), "/name");     // too long
+  EXPECT_EQ(error_of({{"name", "a b"}, {"fx", table}}), "/name");                    // not a path segment
+  EXPECT_EQ(error_of({{"name", "a"}, {"fz", table}}), "/fz");                        // unknown axis
+  json bad = table;
+  bad["points"][1]["magnitude"] = 0;
+  EXPECT_EQ(error_of({{"fy", bad}}), "/fy/points/1/magnitude");
+  EXPECT_EQ(error_of({{"fx", table}, {"description", std::string(2001, 'x')}}), "/description");
+  EXPECT_EQ(error_of({{"fx", table}}), "no error");                                  // the CLI needs no name
+}
+
 TEST(RigCodec, MalformedRecordsAreRejectedNamingTheField) {
   struct Case {
     std::function<void(json&)> spoil;

@@ -284,6 +284,11 @@ test('campaigns persist across a restart; writes need the write scope when token
     assert.equal((await request(s.base, 'POST', `/v1/campaigns/${id}/runs`, {body: {kind: 'baseline', vibration: {z}}, token: WRITE})).status, 201);
     const read = await request(s.base, 'GET', '/v1/campaigns/' + id, {token: READ});
     assert.equal(read.status, 200);
+    const table = {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 200, magnitude: 1.2, phase_deg: -20}]};
+    const calRo = await request(s.base, 'POST', '/v1/calibrations', {body: {name: 'kept', fx: table}, token: READ});
+    assert.equal(calRo.status, 403);
+    assertContract('POST', '/v1/calibrations', calRo);
+    assert.equal((await request(s.base, 'POST', '/v1/calibrations', {body: {name: 'kept', fx: table}, token: WRITE})).status, 201);
   } finally { await s.stop(); }
   s = await startService({dataDir});
   try {
@@ -292,5 +297,108 @@ test('campaigns persist across a restart; writes need the write scope when token
     assertContract('GET', '/v1/campaigns/{id}', g);
     assert.equal(g.json.runs.length, 1);
     assert.equal(g.json.runs[0].kind, 'baseline');
+    const cal = await request(s.base, 'GET', '/v1/calibrations/kept');
+    assert.equal(cal.status, 200);
+    assert.equal(cal.json.axes.fx.points[1].magnitude, 1.2);
   } finally { await s.stop(); }
+});
+
+// The rig's transfer functions stored by name (thesis 4.5): computed from shaker records, named by
+// reductions and as a campaign's default, never changed once stored.
+test('stored calibrations: shaker records in, tables out, used by name in reductions and campaigns', async () => {
+  const mag = (f) => 1 + 0.5 * (f / 200) ** 2, phaseDeg = (f) => -30 * f / 200;
+  const round = (x) => Number(x.toPrecision(9));
+  const shaker = [5, 10, 20, 40, 60, 80, 100, 120, 140, 160, 180, 200].map((f) => {
+    const time = [], input = [], output = [];
+    for (let i = 0; i < 800; ++i) {  // 2 kHz, 0.4 s: whole periods at every test frequency
+      const t = i / 2000, w = 2 * Math.PI * f;
+      time.push(t);
+      input.push(round(Math.sin(w * t)));
+      output.push(round(mag(f) * Math.sin(w * t + phaseDeg(f) * Math.PI / 180)));
+    }
+    return {frequency_hz: f, units: {time: 's', force: 'N'}, time, input, output};
+  });
+  const name = 'rig-a.2026-12-14';
+  const list = async () => (await call('GET', '/v1/calibrations?limit=100')).json.items.map((c) => c.name);
+
+  // A malformed shaker record stores nothing.
+  const broken = structuredClone(shaker);
+  broken[0].output[3] = 'NaN';
+  const bad = await call('POST', '/v1/calibrations', {body: {name, fx: {shaker: broken}}});
+  assert.equal(bad.status, 422, bad.text);
+  assertContract('POST', '/v1/calibrations', bad);
+  assert.equal(bad.json.pointer, '/fx/shaker/0/output/3');
+  for (const [body, pointer] of [[{fx: {shaker}}, '/name'], [{name: 'a b', fx: {shaker}}, '/name'], [{name}, '/fx']]) {
+    const r = await call('POST', '/v1/calibrations', {body});
+    assert.equal(r.status, 422, r.text);
+    assert.equal(r.json.pointer, pointer);
+  }
+  assert.ok(!(await list()).includes(name), 'nothing stored after failed requests');
+
+  const r = await call('POST', '/v1/calibrations', {body: {name, description: 'shaker test', fx: {shaker}, fy: {shaker}}});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/calibrations', r);
+  assert.equal(r.headers.get('location'), '/v1/calibrations/' + name);
+  const fx = r.json.axes.fx;
+  assert.equal(fx.source, 'shaker');
+  assert.equal(fx.points.length, 12);
+  assert.deepEqual(fx.near_resonance_hz, [], 'a smooth rig response has no resonance');
+  for (const p of fx.points) {
+    assert.ok(Math.abs(p.magnitude / mag(p.frequency_hz) - 1) < 1e-6, `|H(${p.frequency_hz})| = ${p.magnitude}`);
+    assert.ok(Math.abs(p.phase_deg - phaseDeg(p.frequency_hz)) < 1e-4, `phase at ${p.frequency_hz}: ${p.phase_deg}`);
+  }
+  const again = await call('POST', '/v1/calibrations', {body: {name, fx: {points: fx.points}}});
+  assert.equal(again.status, 409, again.text);
+  assertContract('POST', '/v1/calibrations', again);
+  assert.equal(again.json.code, 'name_taken');
+  const g = await call('GET', '/v1/calibrations/' + name);
+  assert.equal(g.status, 200);
+  assertContract('GET', '/v1/calibrations/{name}', g);
+  assert.deepEqual(g.json.axes, r.json.axes, 'stored unchanged by the refused second post');
+  const page = await call('GET', '/v1/calibrations');
+  assertContract('GET', '/v1/calibrations', page);
+  assert.ok(page.json.items.some((c) => c.name === name));
+  const none = await call('GET', '/v1/calibrations/rig-z');
+  assert.equal(none.status, 404);
+  assertContract('GET', '/v1/calibrations/{name}', none);
+  const badName = await call('GET', '/v1/calibrations/bad!name');
+  assert.equal(badName.status, 400);
+  assertContract('GET', '/v1/calibrations/{name}', badName);
+
+  // A reduction names it: the correction is the inline one's, and |G_4| = |F_4| / |H(40 Hz)|.
+  const rec = record([{axis: 'fx', n: 4, sine: 0, cosine: 0.05}, {axis: 'fy', n: 4, sine: -0.06, cosine: 0}]);
+  const named = await call('POST', '/v1/reductions', {body: {record: rec, calibration: name}});
+  assert.equal(named.status, 200, named.text);
+  assertContract('POST', '/v1/reductions', named);
+  const inline = await call('POST', '/v1/reductions', {body: {record: rec, calibration: {fx: {shaker}, fy: {shaker}}}});
+  // The same correction, but for the round-off of the stored table's degrees (rad -> deg -> rad).
+  for (const axis of ['fx', 'fy']) {
+    named.json.corrected[axis].forEach((h, i) => {
+      const o = inline.json.corrected[axis][i];
+      for (const k of ['sine', 'cosine', 'amplitude', 'h_magnitude', 'h_phase_deg'])
+        assert.ok(Math.abs(h[k] - o[k]) <= 1e-12 * (1 + Math.abs(o[k])), `${axis} n=${h.n} ${k}: ${h[k]} vs ${o[k]}`);
+    });
+  }
+  assert.deepEqual(named.json.calibration, {name, axes: ['fx', 'fy']});
+  assert.equal(inline.json.calibration.name, null);
+  const g4 = named.json.corrected.fx[3];
+  assert.ok(Math.abs(g4.amplitude - 0.05 / mag(40)) < g4.amplitude_ci95 + 1e-4, JSON.stringify(g4));
+  const unknown = await call('POST', '/v1/reductions', {body: {record: rec, calibration: 'rig-z'}});
+  assert.equal(unknown.status, 422);
+  assert.equal(unknown.json.pointer, '/calibration');
+
+  // A campaign's default calibration corrects its runs' records.
+  const noCal = await call('POST', '/v1/campaigns', {body: {name: 'x', case: CASE, calibration: 'rig-z'}});
+  assert.equal(noCal.status, 422);
+  assert.equal(noCal.json.pointer, '/calibration');
+  const c = await call('POST', '/v1/campaigns', {body: {name: 'calibrated rig', case: CASE, calibration: name}});
+  assert.equal(c.status, 201, c.text);
+  assertContract('POST', '/v1/campaigns', c);
+  assert.equal(c.json.calibration, name);
+  const run = await addRun(c.json.id, {kind: 'baseline', reduction: {record: rec}});
+  assert.equal(run.json.measured.source, 'corrected');
+  assert.deepEqual(run.json.measured.z, named.json.vibration.z, 'the campaign\'s calibration, as the named reduction');
+  const detail = await call('GET', `/v1/campaigns/${c.json.id}/runs/${run.json.id}`);
+  assertContract('GET', '/v1/campaigns/{id}/runs/{run_id}', detail);
+  assert.equal(detail.json.reduction.calibration.name, name);
 });

@@ -190,7 +190,7 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
     sqlite3_close(db);
   }
   Store s(dir);
-  EXPECT_EQ(s.schema_version(), 2);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(s.cam_count(), 1);
   EXPECT_EQ(*s.cam_file("01M9S5EW45V5B7M7RQ88JDR50T", CamFile::kStl), "stl");
 
@@ -222,6 +222,52 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
   b.id = new_ulid();
   s.put_cams({a, b});
   EXPECT_EQ(s.cam_count(), 3);
+  std::filesystem::remove_all(dir);
+}
+
+// Version 3: a version-2 database keeps its campaigns; calibrations are unique by name and a campaign's
+// default calibration must be a stored one.
+TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
+  const auto dir = temp_dir("store-v2");
+  const std::string campaign_id = new_ulid();
+  {
+    Store s(dir);  // today's binary, then the database is put back to version 2 as a v2 binary left it
+    CampaignRecord c{campaign_id, now_rfc3339(), "old rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+    s.put_campaign(c);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "DROP TABLE calibrations; ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), 3);
+  ASSERT_TRUE(s.campaign(campaign_id));
+  EXPECT_EQ(s.campaign(campaign_id)->name, "old rig");
+  EXPECT_FALSE(s.campaign(campaign_id)->calibration);
+
+  const json axes = {{"fx", {{"source", "table"}, {"points", json::array()}}}};
+  CalibrationRecord cal{new_ulid(), "rig-a", now_rfc3339(), "balance as mounted", json{{"fx", "as posted"}}, axes};
+  s.put_calibration(cal);
+  CalibrationRecord again = cal;
+  again.id = new_ulid();
+  EXPECT_THROW(s.put_calibration(again), StoreConflict);  // the name is taken: nothing written
+  EXPECT_EQ(s.list_calibrations(10, std::nullopt).size(), 1u);
+  EXPECT_EQ(s.calibration("rig-a")->axes, axes);
+  EXPECT_TRUE(s.calibration("rig-a")->request.is_null());  // only when asked for
+  EXPECT_EQ(s.calibration("rig-a", true)->request, cal.request);
+  EXPECT_FALSE(s.calibration("rig-b"));
+
+  CampaignRecord with{new_ulid(), now_rfc3339(), "new rig", json::object(), json::array({3}), 0, std::string("rig-a")};
+  s.put_campaign(with);
+  EXPECT_EQ(*s.campaign(with.id)->calibration, "rig-a");
+  CampaignRecord dangling = with;
+  dangling.id = new_ulid();
+  dangling.calibration = "nowhere";
+  EXPECT_THROW(s.put_campaign(dangling), StoreError);  // foreign key: no such calibration
+  EXPECT_FALSE(s.campaign(dangling.id));
   std::filesystem::remove_all(dir);
 }
 

@@ -11,6 +11,10 @@
 // Channel errors point into the document: /record/time/17, /record/csv (line 18), /record/units/force.
 #pragma once
 
+#include <functional>
+#include <optional>
+#include <string>
+
 #include "cyclo/api/performance.h"
 #include "cyclo/rig/calibration.h"
 #include "cyclo/rig/identification.h"
@@ -22,13 +26,31 @@ namespace cyclo::api {
 rig::Record decode_record(Reader r, bool with_rotation = true);
 
 /// A transfer function: {"points": [{"frequency_hz", "magnitude", "phase_deg"}]} or
-/// {"shaker": [{"frequency_hz", "units", "time", "input", "output"}]}.
+/// {"shaker": [{"frequency_hz", "units", "time", "input", "output"}]}. A resolved table (an axis of
+/// run_calibration's "axes") reads as points too: its "source", "min_hz", "max_hz" and
+/// "near_resonance_hz" are results, accepted and recomputed.
 rig::TransferFunction decode_transfer_function(Reader r);
+
+/// A stored calibration's name: 1 to 64 of [A-Za-z0-9._-], starting with a letter or digit (it is a
+/// path segment of /v1/calibrations/{name}).
+bool valid_calibration_name(const std::string& name);
+
+/// POST /v1/calibrations and `cyclo calibrate`: {"name"?, "description"?, "fx"?, "fy"?, "mz"?} with at
+/// least one axis, each a transfer function (table or shaker records). Answers {"name", "description",
+/// "axes": {axis: {"source": "table"|"shaker", "min_hz", "max_hz", "near_resonance_hz": [...],
+/// "points": [{"frequency_hz", "magnitude", "phase_deg"}]}}}; the phase is unwrapped. The "axes" object
+/// is what the service stores, and it can be given inline as a reduction's "calibration".
+json run_calibration(const json& body, const Limits& limits = {});
+
+/// Finds a stored calibration by name: its "axes" object, or nullopt when there is none of that name.
+using CalibrationLookup = std::function<std::optional<json>(const std::string& name)>;
 
 /// POST /v1/reductions and `cyclo reduce`: revolutions, speed statistics, per-channel mean, phase-averaged
 /// curve and scatter, harmonics with 95 % half-widths, coefficients with the measured air, the vibration
-/// vector z (labels as the model's), and, with a calibration, the corrected harmonics.
-json run_reduction(const json& body, const Limits& limits = {});
+/// vector z (labels as the model's), and, with a calibration, the corrected harmonics. "calibration" is
+/// inline ({fx, fy, mz} transfer functions) or the name of a stored one, found with `lookup` (without a
+/// lookup, as in the CLI, a name is an error that says so).
+json run_reduction(const json& body, const Limits& limits = {}, const CalibrationLookup& lookup = {});
 
 /// POST /v1/identifications and `cyclo identify`: the sensitivity matrix from perturbation runs (least
 /// squares, residuals, condition number), the model's matrix beside it, and the single-step inputs.

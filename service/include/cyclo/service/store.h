@@ -11,7 +11,9 @@
 //
 // Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
 // its own transaction. Version 1: cams, jobs. Version 2 adds campaigns and their runs (runs.campaign_id
-// references campaigns; foreign keys are on). Jobs that were queued or running when the previous process
+// references campaigns; foreign keys are on). Version 3 adds stored calibrations (transfer-function
+// tables, unique by name, never changed once stored) and a campaign's default calibration
+// (campaigns.calibration references calibrations.name). Jobs that were queued or running when the previous process
 // died are marked failed with error code "interrupted" on open.
 //
 // All methods are thread-safe (one connection behind a mutex; SQLite serialises writers anyway).
@@ -67,6 +69,17 @@ struct CampaignRecord {
   json request;    ///< {operating_point, rotor, air, model} as given
   json harmonics;  ///< [3]
   long long run_count = 0;
+  std::optional<std::string> calibration;  ///< the stored calibration its runs' reductions use by default
+};
+
+/// A stored calibration: the rig's transfer functions as tables, under a unique name.
+struct CalibrationRecord {
+  std::string id;
+  std::string name;
+  std::string created_at;
+  std::string description;
+  json request;  ///< as posted (tables or shaker records); not returned by the listing
+  json axes;     ///< {fx?, fy?, mz?: {source, min_hz, max_hz, near_resonance_hz, points}}
 };
 
 /// One measured run of a campaign.
@@ -87,9 +100,15 @@ class StoreError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A write refused by a uniqueness constraint (a calibration name already taken).
+class StoreConflict : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 class Store {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -119,6 +138,13 @@ class Store {
   void put_run(const RunRecord& run);
   /// A campaign's runs, oldest first; the reduction documents only when asked for.
   std::vector<RunRecord> runs(const std::string& campaign_id, bool with_reduction = false);
+
+  /// Throws StoreConflict when the name is taken.
+  void put_calibration(const CalibrationRecord& calibration);
+  /// By name; the posted request only when asked for.
+  std::optional<CalibrationRecord> calibration(const std::string& name, bool with_request = false);
+  /// Newest first, without the requests.
+  std::vector<CalibrationRecord> list_calibrations(int limit, const std::optional<std::string>& before);
 
   void put_job(const JobRecord& job);
   void update_job(const std::string& id, const std::string& state, double progress, const json& result,
