@@ -1,23 +1,39 @@
-// The campaign page: stored campaigns, their runs (measured vs model 4/Rev), the identified matrix next
-// to the model's, and the next cam. No libraries; everything here is served by cyclo-service itself.
+// The campaign page: stored campaigns, their runs (measured vs model, per z component and as the 4/Rev
+// magnitude), one run's reduced record, the perturbation cams, the identified matrix next to the model's,
+// the single step's predicted z, and the next cam. No libraries; everything here is served by cyclo-service.
 'use strict';
 
 // $, SVG_NS, ProblemError and call() come from common.js.
-let current = null;   // the campaign shown
-let cursor = null;    // next page of the list
+let current = null;     // the campaign shown
+let cursor = null;      // next page of the list
+let selectedRun = null; // id of the run whose details are shown
+let runDetail = null;   // the GET .../runs/{id} document of the selected reduced run
+let detailSeq = 0;      // discards run details that arrive after another run was chosen
+
+const CONDITION_WARN = 100;     // condition number of the perturbation inputs above which the fit is fragile
+const RESIDUAL_WARN = 0.1;      // residual rms above this fraction of the baseline's rms z entry
 
 function banner(text) {
   $('banner').textContent = text || '';
   $('banner').hidden = !text;
 }
 
-async function guarded(fn) {
+// Runs fn with the banner cleared and the given buttons disabled until it settles; a failure lands in the
+// banner with its JSON pointer, and a pointer at /runs/i marks that run's row.
+async function guarded(fn, ...buttons) {
   banner('');
+  for (const tr of document.querySelectorAll('#runs tr.bad')) tr.classList.remove('bad');
+  const held = buttons.filter((b) => b && !b.disabled);
+  for (const b of held) { b.disabled = true; b.setAttribute('aria-busy', 'true'); }
   try {
     await fn();
   } catch (e) {
     const pointer = e.problem && e.problem.pointer;
     banner(pointer ? e.message + ' (' + pointer + ')' : e.message);
+    const m = pointer && pointer.match(/^\/runs\/(\d+)/);
+    if (m) $('runs').tBodies[0].rows[Number(m[1])]?.classList.add('bad');
+  } finally {
+    for (const b of held) { b.disabled = false; b.removeAttribute('aria-busy'); }
   }
 }
 
@@ -27,6 +43,57 @@ function cell(tr, text, cls) {
   if (cls) td.className = cls;
   tr.appendChild(td);
   return td;
+}
+
+function headCell(tr, text, attrs) {
+  const th = document.createElement('th');
+  th.textContent = text;
+  for (const [k, v] of Object.entries(attrs || {})) th.setAttribute(k, v);
+  tr.appendChild(th);
+  return th;
+}
+
+function link(href, text, opts) {
+  const a = document.createElement('a');
+  a.href = href;
+  a.textContent = text;
+  if (opts && opts.download) a.setAttribute('download', '');
+  if (opts && opts.blank) a.target = '_blank';
+  if (opts && opts.cls) a.className = opts.cls;
+  return a;
+}
+
+// Number formatting: z entries and matrix figures in exponent form, physical values to 4 significant figures.
+const isNum = (v) => typeof v === 'number' && Number.isFinite(v);
+const expo = (v, d = 3) => (isNum(v) ? v.toExponential(d) : '—');
+function sig(v, d = 4) {
+  if (!isNum(v)) return '—';
+  if (v === 0) return '0';
+  const a = Math.abs(v);
+  return a >= 1e-3 && a < 1e5 ? String(Number(v.toPrecision(d))) : v.toExponential(d - 1);
+}
+const fixed = (v, d = 2) => (isNum(v) ? v.toFixed(d) : '—');
+const pm = (v, ci) => sig(v) + ' ± ' + sig(ci, 2);
+const norm = (z) => Math.sqrt(z.reduce((s, x) => s + x * x, 0));
+
+function hhcText(hhc) {
+  return (hhc || []).map((h) => `${h.harmonic}: ${h.sine_deg.toFixed(2)}, ${h.cosine_deg.toFixed(2)}`).join('; ') || '—';
+}
+
+// The add-run form's syntax, exact numbers: "3: 2, 0; 6: 0, 1".
+function hhcField(hhc) {
+  return (hhc || []).map((h) => `${h.harmonic}: ${h.sine_deg}, ${h.cosine_deg}`).join('; ');
+}
+
+// "ctx_s_4" -> "C_Tx, sine part of the 4/Rev harmonic"
+function describeLabel(label) {
+  const m = /^ct([xy])_([sc])_(\d+)$/.exec(label);
+  if (!m) return label;
+  return `C_T${m[1]}, ${m[2] === 's' ? 'sine' : 'cosine'} part of the ${m[3]}/Rev harmonic (non-dimensional)`;
+}
+
+function runName(r, i) {
+  return `${i + 1} ${r.kind}${r.reduced ? ' (record)' : ''}`;
 }
 
 // ---------- the list ----------
@@ -61,13 +128,22 @@ async function create() {
   await show(c.id);
 }
 
-// ---------- one campaign ----------
+// ---------- charts ----------
 
 function svgEl(name, attrs, parent) {
   const e = document.createElementNS(SVG_NS, name);
   for (const [k, v] of Object.entries(attrs || {})) e.setAttribute(k, v);
   if (parent) parent.appendChild(e);
   return e;
+}
+
+function legend(svg, x, y, items) {
+  let at = x;
+  for (const [cls, text] of items) {
+    svgEl('rect', {x: at, y, width: 12, height: 10, class: cls}, svg);
+    svgEl('text', {x: at + 16, y: y + 9, class: 'tick'}, svg).textContent = text;
+    at += 24 + 7 * text.length;
+  }
 }
 
 // Amplitude of the 4/Rev hub force: sqrt of the sum of squares of the ct?_?_4 entries.
@@ -100,42 +176,430 @@ function drawBars(host, runs) {
       .appendChild(svgEl('title')).textContent = `${r.kind} model ${b[i].toExponential(3)}`;
     svgEl('text', {x: x + bw, y: m.t + ph + 14, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = `${i + 1} ${r.kind.slice(0, 4)}`;
   });
-  svgEl('rect', {x: m.l + pw - 150, y: 6, width: 12, height: 10, class: 'bar-base'}, svg);
-  svgEl('text', {x: m.l + pw - 132, y: 15, class: 'tick'}, svg).textContent = 'measured';
-  svgEl('rect', {x: m.l + pw - 70, y: 6, width: 12, height: 10, class: 'bar-hhc'}, svg);
-  svgEl('text', {x: m.l + pw - 52, y: 15, class: 'tick'}, svg).textContent = 'model';
+  legend(svg, m.l + pw - 150, 6, [['bar-base', 'measured'], ['bar-hhc', 'model']]);
   svgEl('text', {x: m.l + pw / 2, y: H - 6, 'text-anchor': 'middle', class: 'axis-label'}, svg).textContent = 'run';
+  svgEl('text', {x: 12, y: m.t + ph / 2, 'text-anchor': 'middle', class: 'axis-label', transform: `rotate(-90 12 ${m.t + ph / 2})`}, svg)
+    .textContent = '|C_T| at 4/Rev';
+}
+
+// Signed grouped bars: one group per label, one bar per series ({name, values, cls}).
+function drawGrouped(host, labels, series, title) {
+  host.textContent = '';
+  if (!labels.length) return;
+  const W = 720, H = 290, m = {l: 70, r: 12, t: 26, b: 64}, pw = W - m.l - m.r, ph = H - m.t - m.b;
+  const svg = svgEl('svg', {viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title, class: 'chart'}, host);
+  svgEl('title', {}, svg).textContent = title;
+  const all = series.flatMap((s) => s.values.filter(isNum));
+  let lo = Math.min(0, ...all), hi = Math.max(0, ...all);
+  if (hi - lo < 1e-300) { lo = -1e-12; hi = 1e-12; }
+  const pad = 0.08 * (hi - lo);
+  lo -= lo < 0 ? pad : 0;
+  hi += hi > 0 ? pad : 0;
+  const sy = (v) => m.t + ph * (hi - v) / (hi - lo);
+  for (let k = 0; k <= 4; ++k) {
+    const v = lo + (hi - lo) * k / 4;
+    svgEl('line', {x1: m.l, x2: m.l + pw, y1: sy(v), y2: sy(v), class: 'grid'}, svg);
+    svgEl('text', {x: m.l - 6, y: sy(v) + 4, 'text-anchor': 'end', class: 'tick'}, svg).textContent = v.toExponential(1);
+  }
+  svgEl('line', {x1: m.l, x2: m.l + pw, y1: sy(0), y2: sy(0), class: 'zero'}, svg);
+  const slot = pw / labels.length, bw = slot * 0.8 / series.length;
+  labels.forEach((label, i) => {
+    const x0 = m.l + slot * i + slot * 0.1;
+    series.forEach((s, k) => {
+      const v = s.values[i];
+      if (!isNum(v)) return;
+      const y = Math.min(sy(v), sy(0)), h = Math.max(0.5, Math.abs(sy(v) - sy(0)));
+      svgEl('rect', {x: x0 + k * bw, y, width: bw, height: h, class: s.cls}, svg)
+        .appendChild(svgEl('title')).textContent = `${label} ${s.name} ${v.toExponential(3)}`;
+    });
+    const tx = m.l + slot * (i + 0.5), ty = m.t + ph + 8;
+    svgEl('text', {x: tx, y: ty, 'text-anchor': 'end', class: 'tick', transform: `rotate(-55 ${tx} ${ty})`}, svg).textContent = label;
+  });
+  legend(svg, m.l + 4, 6, series.map((s) => [s.cls, s.name]));
+  svgEl('text', {x: 12, y: m.t + ph / 2, 'text-anchor': 'middle', class: 'axis-label', transform: `rotate(-90 12 ${m.t + ph / 2})`}, svg)
+    .textContent = 'z entry (non-dimensional)';
+}
+
+// Phase-averaged channels, one panel each, sharing the azimuth axis: mean line and ±scatter band.
+function drawPhaseAverage(host, panels) {
+  host.textContent = '';
+  const W = 720, panelH = 150, gap = 26, m = {l: 70, r: 12, t: 10, b: 36};
+  const H = m.t + panels.length * panelH + (panels.length - 1) * gap + m.b, pw = W - m.l - m.r;
+  const svg = svgEl('svg', {viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': 'phase-averaged hub forces against azimuth', class: 'chart'}, host);
+  svgEl('title', {}, svg).textContent = 'Phase-averaged hub forces against azimuth, mean ± 1 standard deviation over revolutions';
+  const sx = (deg) => m.l + pw * deg / 360;
+  panels.forEach((p, k) => {
+    const top = m.t + k * (panelH + gap), ph = panelH - 8;
+    const az = p.pa.azimuth_deg, mean = p.pa.mean, sc = p.pa.scatter || mean.map(() => 0);
+    let lo = Math.min(...mean.map((v, i) => v - sc[i])), hi = Math.max(...mean.map((v, i) => v + sc[i]));
+    if (!(hi - lo > 1e-9 * Math.max(1, Math.abs(hi)))) { const c = (hi + lo) / 2, d = Math.max(1e-3, Math.abs(c) * 0.05); lo = c - d; hi = c + d; }
+    const pad = 0.06 * (hi - lo);
+    lo -= pad; hi += pad;
+    const sy = (v) => top + ph * (hi - v) / (hi - lo);
+    for (let j = 0; j <= 3; ++j) {
+      const v = lo + (hi - lo) * j / 3;
+      svgEl('line', {x1: m.l, x2: m.l + pw, y1: sy(v), y2: sy(v), class: 'grid'}, svg);
+      svgEl('text', {x: m.l - 6, y: sy(v) + 4, 'text-anchor': 'end', class: 'tick'}, svg).textContent = sig(v, 3);
+    }
+    for (let deg = 0; deg <= 360; deg += 90) svgEl('line', {x1: sx(deg), x2: sx(deg), y1: top, y2: top + ph, class: 'grid'}, svg);
+    const upper = az.map((a, i) => `${sx(a).toFixed(1)},${sy(mean[i] + sc[i]).toFixed(1)}`);
+    const lower = az.map((a, i) => `${sx(a).toFixed(1)},${sy(mean[i] - sc[i]).toFixed(1)}`).reverse();
+    svgEl('polygon', {points: upper.concat(lower).join(' '), class: 'band ' + p.cls}, svg)
+      .appendChild(svgEl('title')).textContent = `${p.name} mean ± 1 standard deviation`;
+    svgEl('polyline', {points: az.map((a, i) => `${sx(a).toFixed(1)},${sy(mean[i]).toFixed(1)}`).join(' '), class: 'trace ' + p.cls}, svg);
+    svgEl('text', {x: 12, y: top + ph / 2, 'text-anchor': 'middle', class: 'axis-label', transform: `rotate(-90 12 ${top + ph / 2})`}, svg)
+      .textContent = `${p.name} (${p.unit})`;
+  });
+  const bottom = H - m.b;
+  for (let deg = 0; deg <= 360; deg += 90) svgEl('text', {x: sx(deg), y: bottom + 14, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = String(deg);
+  svgEl('text', {x: m.l + pw / 2, y: H - 6, 'text-anchor': 'middle', class: 'axis-label'}, svg).textContent = 'azimuth (deg)';
+}
+
+// ---------- one campaign ----------
+
+function campaignCaseText(c) {
+  const op = (c.case && c.case.operating_point) || {};
+  const parts = [];
+  if (isNum(op.rpm)) parts.push(`${op.rpm} RPM`);
+  if (op.pitch && isNum(op.pitch.amplitude_deg)) parts.push(`pitch amplitude ${op.pitch.amplitude_deg} deg`);
+  return parts.join(' · ');
 }
 
 async function show(id) {
   const c = await call('GET', '/v1/campaigns/' + id);
+  const sameCampaign = current && current.id === c.id;
   current = c;
   $('detail').hidden = false;
   $('identification').hidden = true;
   $('next_cam').hidden = true;
   $('campaign_title').textContent = c.name;
-  $('campaign_case').textContent = `${c.id} · harmonics ${c.harmonics.join(', ')} · case ${JSON.stringify(c.case)}`;
+  $('campaign_case').textContent = `${c.id} · harmonics ${c.harmonics.join(', ')} · ${campaignCaseText(c) || 'case'} · case ${JSON.stringify(c.case)}`;
+  if (!sameCampaign) {
+    selectedRun = null;
+    runDetail = null;
+    $('run_detail').hidden = true;
+    $('perturbation_items').hidden = true;
+    $('perturbation_items').tBodies[0].textContent = '';
+  }
+  const harm = $('pert_harmonic');
+  const kept = harm.value;
+  harm.textContent = '';
+  for (const n of c.harmonics) {
+    const o = document.createElement('option');
+    o.value = String(n);
+    o.textContent = `${n}/Rev`;
+    harm.appendChild(o);
+  }
+  if (c.harmonics.map(String).includes(kept)) harm.value = kept;
+
   const body = $('runs').tBodies[0];
   body.textContent = '';
   for (const r of c.runs) {
     const tr = document.createElement('tr');
     tr.dataset.id = r.id;
+    tr.tabIndex = 0;
+    tr.title = 'show this run';
     cell(tr, r.kind + (r.reduced ? ' (record)' : ''));
-    cell(tr, r.hhc.map((h) => `${h.harmonic}: ${h.sine_deg.toFixed(2)}, ${h.cosine_deg.toFixed(2)}`).join('; ') || '—');
+    cell(tr, hhcText(r.hhc));
     cell(tr, r.cam_id || '—');
     cell(tr, r.measured.j.toExponential(3));
     cell(tr, r.model.j.toExponential(3));
+    const open = () => guarded(() => selectRun(r.id));
+    tr.addEventListener('click', open);
+    tr.addEventListener('keydown', (ev) => { if (ev.key === 'Enter' || ev.key === ' ') { ev.preventDefault(); open(); } });
     body.appendChild(tr);
   }
+  if (selectedRun && !c.runs.some((r) => r.id === selectedRun)) { selectedRun = null; $('run_detail').hidden = true; }
+  markSelected();
+  fillZRunSelect();
+  drawComponents();
   drawBars($('bars'), c.runs);
+  if (selectedRun) await selectRun(selectedRun);
 }
+
+function markSelected() {
+  for (const tr of $('runs').tBodies[0].rows) tr.classList.toggle('selected', tr.dataset.id === selectedRun);
+}
+
+// ---------- z per component ----------
+
+function fillZRunSelect() {
+  const sel = $('z_run');
+  const kept = selectedRun || sel.value;
+  sel.textContent = '';
+  current.runs.forEach((r, i) => {
+    const o = document.createElement('option');
+    o.value = r.id;
+    o.textContent = runName(r, i);
+    sel.appendChild(o);
+  });
+  if (current.runs.some((r) => r.id === kept)) sel.value = kept;
+  else if (current.runs.length) sel.value = current.runs[current.runs.length - 1].id;
+}
+
+function drawComponents() {
+  const runs = current.runs;
+  const t = $('components');
+  t.tHead.textContent = '';
+  t.tBodies[0].textContent = '';
+  drawZPlot();
+  if (!runs.length) return;
+  const labels = runs[0].model.labels;
+  const h1 = t.tHead.insertRow(), h2 = t.tHead.insertRow();
+  headCell(h1, 'component', {rowspan: 2});
+  runs.forEach((r, i) => {
+    const th = headCell(h1, runName(r, i), {colspan: 2, title: r.id});
+    th.className = 'group';
+    headCell(h2, 'measured');
+    headCell(h2, 'model').className = 'model';
+  });
+  labels.forEach((label, k) => {
+    const tr = t.tBodies[0].insertRow();
+    tr.dataset.label = label;
+    const td = cell(tr, label, 'label');
+    td.title = describeLabel(label);
+    if (/_4$/.test(label)) tr.className = 'four';
+    for (const r of runs) {
+      const a = r.measured.z[k], b = r.model.z[k];
+      cell(tr, expo(a), 'group-start');
+      const mc = cell(tr, expo(b), 'model');
+      if (isNum(a) && isNum(b)) mc.title = `measured − model ${expo(a - b, 2)}`;
+    }
+  });
+}
+
+function drawZPlot() {
+  const host = $('z_plot');
+  const r = current.runs.find((x) => x.id === $('z_run').value);
+  if (!r) { host.textContent = 'no runs yet'; return; }
+  const i = current.runs.indexOf(r);
+  drawGrouped(host, r.model.labels, [
+    {name: 'measured', values: r.measured.z, cls: 'bar-base'},
+    {name: 'model', values: r.model.z, cls: 'bar-hhc'},
+  ], `z per component, run ${runName(r, i)}: measured vs model`);
+}
+
+// ---------- one run ----------
+
+function summaryRow(t, name, value, cls) {
+  const tr = t.insertRow();
+  headCell(tr, name);
+  const td = cell(tr, value);
+  if (cls) tr.className = cls;
+  return td;
+}
+
+async function selectRun(id) {
+  const r = current && current.runs.find((x) => x.id === id);
+  if (!r) return;
+  const seq = ++detailSeq;
+  selectedRun = id;
+  markSelected();
+  if ($('z_run').value !== id) { $('z_run').value = id; drawZPlot(); }
+  const i = current.runs.indexOf(r);
+  $('run_detail').hidden = false;
+  $('run_title').textContent = `Run ${runName(r, i)}`;
+  const t = $('run_summary');
+  t.textContent = '';
+  summaryRow(t, 'id', r.id).className = 'mono';
+  summaryRow(t, 'added', r.created_at);
+  summaryRow(t, 'HHC inputs', (r.hhc || []).map((h) =>
+    `${h.harmonic}/Rev: sine ${h.sine_deg.toFixed(2)}, cosine ${h.cosine_deg.toFixed(2)} deg (amplitude ${h.amplitude_deg.toFixed(2)} deg at ${h.phase_deg.toFixed(1)} deg)`).join('; ') || 'none');
+  summaryRow(t, 'measured', `J ${expo(r.measured.j)} · V ${expo(r.measured.v)} · source ${r.measured.source}`);
+  summaryRow(t, 'model', `J ${expo(r.model.j)} · V ${expo(r.model.v)}`);
+  const dz = r.measured.z.map((v, k) => v - r.model.z[k]), nm = norm(r.model.z);
+  summaryRow(t, '|z measured − z model|', `${expo(norm(dz))}` + (nm > 0 ? ` (${(100 * norm(dz) / nm).toFixed(1)} % of |z model|)` : ''));
+
+  $('run_cam_links').hidden = !r.cam_id;
+  if (r.cam_id) {
+    $('run_cam_id').textContent = r.cam_id;
+    $('run_cam_preview').href = `/v1/cams/${r.cam_id}/preview.svg`;
+    $('run_cam_stl').href = `/v1/cams/${r.cam_id}/cam.stl`;
+  }
+  $('run_no_record').hidden = r.reduced;
+  $('run_reduction').hidden = true;
+  runDetail = null;
+  if (!r.reduced) return;
+  $('run_loading').hidden = false;
+  let doc;
+  try {
+    doc = await call('GET', `${current.links.runs}/${id}`);
+  } finally {
+    if (seq === detailSeq) $('run_loading').hidden = true;
+  }
+  if (seq !== detailSeq) return;  // another run was chosen meanwhile
+  runDetail = doc;
+  showReduction(doc);
+}
+
+function showReduction(doc) {
+  const red = doc.reduction;
+  if (!red) { $('run_no_record').hidden = false; return; }
+  $('run_reduction').hidden = false;
+  const t = $('reduction_summary');
+  t.textContent = '';
+  summaryRow(t, 'revolutions', String(red.revolutions));
+  const sp = red.speed || {};
+  summaryRow(t, 'speed', `${fixed(sp.rpm_mean, 2)} ± ${fixed(sp.rpm_std, 2)} RPM (mean ± std; min ${fixed(sp.rpm_min, 2)}, max ${fixed(sp.rpm_max, 2)})`);
+  if (red.air) summaryRow(t, 'air density', `${sig(red.air.density_kg_m3)} kg/m³ (${red.air.source})`);
+  const ta = red.tare;
+  if (ta) {
+    summaryRow(t, 'tare', ta.applied ? `applied: Fx ${sig(ta.fx_n)} N, Fy ${sig(ta.fy_n)} N, Mz ${sig(ta.mz_n_m)} N m` : 'none applied (no tare records)');
+    summaryRow(t, 'tare drift (after − before)', `Fx ${sig(ta.drift_fx_n)} N, Fy ${sig(ta.drift_fy_n)} N, Mz ${sig(ta.drift_mz_n_m)} N m`);
+  }
+  const mn = red.mean;
+  if (mn) {
+    summaryRow(t, 'mean', `Fx ${sig(mn.fx_n)} N, Fy ${sig(mn.fy_n)} N, Mz ${sig(mn.mz_n_m)} N m`);
+    summaryRow(t, 'thrust', `${sig(mn.thrust_n)} N at ${fixed(mn.thrust_direction_deg, 1)} deg · C_T ${sig(mn.ct)}`);
+    summaryRow(t, 'power', `${sig(mn.power_w)} W · C_P ${sig(mn.cp)} · power loading ${sig(mn.power_loading_n_per_w)} N/W`);
+  }
+  if (red.vibration) summaryRow(t, 'vibration', `J ${expo(red.vibration.j)} · V ${expo(red.vibration.v)} · from the ${red.vibration.source} harmonics`);
+
+  const ch = red.channels || {};
+  const panels = [];
+  for (const [key, name, cls] of [['fx', 'Fx', 'fx'], ['fy', 'Fy', 'fy']]) {
+    const c = ch[key];
+    if (c && c.phase_average && c.phase_average.azimuth_deg && c.phase_average.azimuth_deg.length)
+      panels.push({name, unit: c.unit || 'N', pa: c.phase_average, cls});
+  }
+  if (panels.length) drawPhaseAverage($('phase_plot'), panels);
+  else $('phase_plot').textContent = 'no phase average in this reduction';
+  drawHarmonics();
+}
+
+// The harmonic orders that enter z (the labels' n), shown in bold.
+function vibrationOrders() {
+  const out = new Set();
+  if (current && current.runs.length)
+    for (const l of current.runs[0].model.labels) { const m = /_(\d+)$/.exec(l); if (m) out.add(Number(m[1])); }
+  return out;
+}
+
+function drawHarmonics() {
+  if (!runDetail || !runDetail.reduction) return;
+  const red = runDetail.reduction, key = $('harm_channel').value;
+  const c = (red.channels || {})[key];
+  const fRev = red.speed && isNum(red.speed.rpm_mean) ? red.speed.rpm_mean / 60 : NaN;
+  const orders = vibrationOrders();
+  const t = $('harmonics');
+  t.textContent = '';
+  const unit = (c && c.unit) || '';
+  const head = t.createTHead().insertRow();
+  for (const h of ['n', 'frequency (Hz)', `sine (${unit})`, `cosine (${unit})`, `amplitude (${unit})`, 'phase (deg)']) headCell(head, h);
+  const body = t.createTBody();
+  for (const h of (c && c.harmonics) || []) {
+    const tr = body.insertRow();
+    if (orders.has(h.n)) tr.className = 'vib';
+    cell(tr, String(h.n));
+    cell(tr, isNum(fRev) ? fixed(h.n * fRev, 1) : '—');
+    cell(tr, pm(h.sine, h.sine_ci95));
+    cell(tr, pm(h.cosine, h.cosine_ci95));
+    cell(tr, pm(h.amplitude, h.amplitude_ci95));
+    cell(tr, fixed(h.phase_deg, 1));
+  }
+  const corr = red.corrected && red.corrected[key];
+  $('corrected_box').hidden = !(red.corrected && Object.keys(red.corrected).length);
+  const ct = $('corrected');
+  ct.textContent = '';
+  if (!corr) {
+    if (!$('corrected_box').hidden) ct.createTBody().insertRow().insertCell().textContent =
+      `no transfer function for ${key} (corrected: ${Object.keys(red.corrected).join(', ')})`;
+    return;
+  }
+  const chead = ct.createTHead().insertRow();
+  for (const h of ['n', 'frequency (Hz)', `amplitude (${unit})`, 'phase (deg)', '|H|', '∠H (deg)', 'flag']) headCell(chead, h);
+  const cbody = ct.createTBody();
+  for (const h of corr) {
+    const tr = cbody.insertRow();
+    const cls = [];
+    if (orders.has(h.n)) cls.push('vib');
+    if (h.near_resonance) cls.push('resonance');
+    tr.className = cls.join(' ');
+    cell(tr, String(h.n));
+    cell(tr, fixed(h.frequency_hz, 1));
+    cell(tr, pm(h.amplitude, h.amplitude_ci95));
+    cell(tr, fixed(h.phase_deg, 1));
+    cell(tr, sig(h.h_magnitude));
+    cell(tr, fixed(h.h_phase_deg, 1));
+    cell(tr, h.near_resonance ? '⚠ near resonance' : '');
+  }
+}
+
+// ---------- perturbation cams ----------
+
+function parseAmplitudes(text) {
+  const parts = text.split(',').map((s) => s.trim()).filter(Boolean);
+  if (!parts.length) throw new Error('give at least one perturbation amplitude in degrees, e.g. "2, 4"');
+  return parts.map((s) => {
+    const v = Number(s);
+    if (!Number.isFinite(v)) throw new Error(`perturbation amplitude "${s}" is not a number (degrees, comma-separated)`);
+    return v;
+  });
+}
+
+async function orderPerturbation() {
+  if (!current) return;
+  const body = {
+    harmonic: Number($('pert_harmonic').value),
+    amplitudes_deg: parseAmplitudes($('pert_amplitudes').value),
+    cam: {bearing_od_mm: Number($('pert_od').value)},
+  };
+  const doc = await call('POST', current.links.perturbation_cams, body);
+  const tb = $('perturbation_items').tBodies[0];
+  tb.textContent = '';
+  for (const item of doc.items) {
+    const tr = tb.insertRow();
+    tr.dataset.cam = item.cam.id;
+    cell(tr, item.component);
+    cell(tr, String(item.amplitude_deg));
+    cell(tr, hhcText(item.hhc));
+    cell(tr, item.cam.id, 'mono');
+    const files = cell(tr, '', 'downloads');
+    files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
+                 link(item.cam.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
+                 link(item.cam.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
+    const use = document.createElement('button');
+    use.type = 'button';
+    use.className = 'small use';
+    use.textContent = 'Use for the next run';
+    use.title = 'fill the add-run form with this cam and its inputs';
+    use.addEventListener('click', () => prefillRun(item));
+    cell(tr, '').appendChild(use);
+  }
+  $('perturbation_items').hidden = false;
+}
+
+function prefillRun(item) {
+  $('run_kind').value = 'perturbation';
+  $('run_hhc').value = hhcField(item.hhc);
+  $('run_cam').value = item.cam.id;
+  $('add_run_box').open = true;
+  $('add_run_box').scrollIntoView({block: 'nearest'});
+  $('run_file').focus();
+}
+
+// ---------- identification ----------
 
 function showIdentification(doc) {
   const id = doc.identification;
   $('identification').hidden = false;
-  $('fit').textContent = `${id.fit.runs} perturbation runs · residual rms ${id.fit.residual_rms.toExponential(2)} · ` +
-    `condition number ${id.fit.condition_number.toFixed(2)}` +
+  const s = id.single_step;
+  const baseRun = current.runs.find((r) => r.id === doc.baseline_run);
+  const zBase = baseRun ? baseRun.measured.z : null;
+  const baseRms = zBase && zBase.length ? norm(zBase) / Math.sqrt(zBase.length) : NaN;
+  $('fit').textContent = `${id.fit.runs} perturbation runs · residual rms ${id.fit.residual_rms.toExponential(2)}` +
+    (baseRms > 0 ? ` (${(100 * id.fit.residual_rms / baseRms).toFixed(1)} % of the baseline's rms z entry)` : '') +
+    ` · condition number ${id.fit.condition_number.toFixed(2)} · rank ${s.rank} of ${id.columns.length} inputs` +
     (id.model ? ` · relative difference to the model ${(100 * id.model.relative_difference).toFixed(1)} %` : '');
+  const warnings = [];
+  if (!(id.fit.condition_number <= CONDITION_WARN))
+    warnings.push(`condition number ${id.fit.condition_number.toFixed(1)} > ${CONDITION_WARN}: the perturbation inputs are nearly collinear; perturb the sine and cosine of each harmonic in separate runs`);
+  if (baseRms > 0 && id.fit.residual_rms > RESIDUAL_WARN * baseRms)
+    warnings.push(`residual rms is ${(100 * id.fit.residual_rms / baseRms).toFixed(0)} % of the baseline's rms z entry (> ${100 * RESIDUAL_WARN} %): the runs are not explained by one linear T; check the runs or repeat them`);
+  if (s.rank < id.columns.length) warnings.push(`rank ${s.rank} < ${id.columns.length} inputs: the single step uses only part of the inputs`);
+  $('ident_warning').textContent = warnings.length ? '⚠ ' + warnings.join('; ') : '';
+  $('ident_warning').hidden = !warnings.length;
+
   const t = $('matrix');
   t.textContent = '';
   const head = document.createElement('tr');
@@ -151,9 +615,34 @@ function showIdentification(doc) {
     if (id.model) for (const v of id.model.matrix[i]) cell(tr, v.toExponential(3), 'model');
     t.appendChild(tr);
   });
-  const s = id.single_step;
   $('single_step').textContent = 'Single step: ' + s.inputs.map((h) => `n=${h.harmonic} ${h.amplitude_deg.toFixed(2)} deg at ${h.phase_deg.toFixed(1)} deg`).join(', ') +
-    ` · predicted J reduction ${(100 * s.reduction.j).toFixed(1)} %`;
+    ` · predicted J ${expo(s.predicted_j)} from ${expo(s.baseline_j)} · reduction of J ${(100 * s.reduction.j).toFixed(1)} %, of V ${(100 * s.reduction.v).toFixed(1)} %`;
+
+  // z before and after the step.
+  const atStep = id.model && id.model.at_single_step ? id.model.at_single_step.z : null;
+  const series = [];
+  if (zBase) series.push({name: 'baseline (measured)', values: zBase, cls: 'bar-base'});
+  series.push({name: 'predicted', values: s.predicted_z, cls: 'bar-hhc'});
+  if (atStep) series.push({name: 'model at the step', values: atStep, cls: 'bar-model'});
+  drawGrouped($('predicted_plot'), id.rows, series, 'z per component: baseline and predicted after the single step');
+  const pt = $('predicted');
+  pt.tHead.textContent = '';
+  pt.tBodies[0].textContent = '';
+  pt.tFoot.textContent = '';
+  const hr = pt.tHead.insertRow();
+  headCell(hr, 'component');
+  for (const sr of series) headCell(hr, sr.name);
+  id.rows.forEach((row, k) => {
+    const tr = pt.tBodies[0].insertRow();
+    if (/_4$/.test(row)) tr.className = 'four';
+    cell(tr, row, 'label').title = describeLabel(row);
+    for (const sr of series) cell(tr, expo(sr.values[k]), sr.cls === 'bar-model' ? 'model' : '');
+  });
+  const fr = pt.tFoot.insertRow();
+  headCell(fr, 'J = zᵀz');
+  if (zBase) cell(fr, expo(s.baseline_j));
+  cell(fr, expo(s.predicted_j));
+  if (atStep) cell(fr, expo(id.model.at_single_step.j), 'model');
 }
 
 async function identify(order) {
@@ -168,6 +657,8 @@ async function identify(order) {
     $('next_svg').href = doc.cam.links.preview;
   }
 }
+
+// ---------- adding a run ----------
 
 // "3: 2, 0; 6: 0, 1" -> [{harmonic: 3, sine_deg: 2, cosine_deg: 0}, ...]
 function parseHhc(text) {
@@ -196,11 +687,14 @@ async function addRun() {
 }
 
 function init() {
-  $('add_run').addEventListener('click', () => guarded(addRun));
-  $('more').addEventListener('click', () => guarded(() => loadList(false)));
-  $('create').addEventListener('click', () => guarded(create));
-  $('identify').addEventListener('click', () => guarded(() => identify(false)));
-  $('order_next').addEventListener('click', () => guarded(() => identify(true)));
+  $('add_run').addEventListener('click', () => guarded(addRun, $('add_run')));
+  $('more').addEventListener('click', () => guarded(() => loadList(false), $('more')));
+  $('create').addEventListener('click', () => guarded(create, $('create')));
+  $('identify').addEventListener('click', () => guarded(() => identify(false), $('identify'), $('order_next')));
+  $('order_next').addEventListener('click', () => guarded(() => identify(true), $('identify'), $('order_next')));
+  $('order_perturbation').addEventListener('click', () => guarded(orderPerturbation, $('order_perturbation')));
+  $('z_run').addEventListener('change', () => { if (current) drawZPlot(); });
+  $('harm_channel').addEventListener('change', drawHarmonics);
   $('token').addEventListener('change', () => guarded(() => loadList(true)));
   guarded(async () => {
     await loadList(true);
