@@ -1,5 +1,6 @@
 add_library(cyclo_api
   src/cam.cc
+  src/campaign.cc
   src/hhc.cc
   src/performance.cc
   src/reader.cc

@@ -43,7 +43,8 @@ FieldError::FieldError(std::string c, std::string p, std::string e, std::string 
       code(std::move(c)),
       pointer(std::move(p)),
       expected(std::move(e)),
-      got(std::move(g)) {}
+      got(std::move(g)),
+      detail(std::move(detail)) {}
 
 std::string format_number(double x) {
   char buf[64];

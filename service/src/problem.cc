@@ -2,10 +2,7 @@
 
 #include "cyclo/rotor/kinematics.h"
 
-#if __has_include("cyclo/api/cam.h")
 #include "cyclo/api/cam.h"
-#define CYCLO_SERVICE_CAM 1
-#endif
 
 namespace cyclo::service {
 
@@ -58,12 +55,10 @@ Problem map_exception(std::exception_ptr ep, const std::string& request_id) {
     p.retry_after_s = e.retry_after_s;
     p.allow = e.allow;
     return p;
-#ifdef CYCLO_SERVICE_CAM
   } catch (const api::CamCheckFailed& e) {
     Problem p = from_field_error(e);  // 422 infeasible, pointer /cam
     p.body["report"] = e.report;
     return p;
-#endif
   } catch (const api::FieldError& e) {
     return from_field_error(e);
   } catch (const rotor::GeometryError& e) {

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "cyclo/api/campaign.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
 #include "cyclo/service/assets.h"
@@ -20,14 +21,8 @@
 #include "cyclo/service/problem.h"
 #include "cyclo/service/store.h"
 
-#if __has_include("cyclo/api/hhc.h")
 #include "cyclo/api/hhc.h"
-#define CYCLO_SERVICE_HHC 1
-#endif
-#if __has_include("cyclo/api/cam.h")
 #include "cyclo/api/cam.h"
-#define CYCLO_SERVICE_CAM 1
-#endif
 
 namespace cyclo::service {
 namespace {
@@ -490,12 +485,8 @@ struct Service::Impl {
     });
     add_calibration_routes();
     add_model_operation("/v1/identifications", "identification", &api::run_identification);
-#ifdef CYCLO_SERVICE_HHC
     add_hhc_routes();
-#endif
-#ifdef CYCLO_SERVICE_CAM
     add_cam_routes();
-#endif
     add_campaign_routes();
 
     // -- stored cams (reads) --
@@ -537,12 +528,8 @@ struct Service::Impl {
     add("POST", "/v1/jobs/{id}/cancel", Access::kWrite, cancel);
   }
 
-#ifdef CYCLO_SERVICE_HHC
   void add_hhc_routes();
-#endif
-#ifdef CYCLO_SERVICE_CAM
   void add_cam_routes();
-#endif
   void add_campaign_routes();
   void add_calibration_routes();
 
@@ -606,7 +593,6 @@ void Service::stop() {
 
 namespace cyclo::service {
 
-#ifdef CYCLO_SERVICE_CAM
 void Service::Impl::add_cam_routes() {
   const api::Limits& limits = config.limits;
   // Order a cam: generated, checked, stored in one transaction, then acknowledged.
@@ -640,13 +626,11 @@ void Service::Impl::add_cam_routes() {
     send_json(res, 200, {{"manifest", art.manifest}, {"preview_svg", art.svg}, {"departure_svg", art.departure_svg}});
   });
 }
-#endif
 
 }  // namespace cyclo::service
 
 namespace cyclo::service {
 
-#ifdef CYCLO_SERVICE_HHC
 void Service::Impl::add_hhc_routes() {
   const api::Limits& limits = config.limits;
   add_model_operation("/v1/sensitivity", "sensitivity", &api::run_sensitivity);
@@ -665,7 +649,6 @@ void Service::Impl::add_hhc_routes() {
     send_json(res, 202, job_doc(job));
   });
 }
-#endif
 
 }  // namespace cyclo::service
 
@@ -677,34 +660,6 @@ namespace {
 using api::FieldError;
 using api::Reader;
 namespace code = api::code;
-
-/// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of this
-/// route's document that f read as a whole document).
-template <class F>
-auto under(const std::string& prefix, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const FieldError& e) {
-    if (e.code == code::kInvalidJson) throw;
-    const std::string msg = e.what();
-    const std::size_t k = msg.find(": ");
-    throw FieldError(e.code, prefix + e.pointer, e.expected, e.got, k == std::string::npos ? msg : msg.substr(k + 2));
-  }
-}
-
-/// {harmonic, sine_deg, cosine_deg} of a resolved input (the request form the decoders take).
-json hhc_components(const json& resolved) {
-  json out = json::array();
-  for (const auto& h : resolved)
-    out.push_back({{"harmonic", h.at("harmonic")}, {"sine_deg", h.at("sine_deg")}, {"cosine_deg", h.at("cosine_deg")}});
-  return out;
-}
-
-json case_with(const json& case_request, const json& hhc) {
-  json body = case_request;
-  body["hhc"] = hhc;
-  return body;
-}
 
 }  // namespace
 
@@ -739,9 +694,9 @@ void Service::Impl::add_campaign_routes() {
   // The model's vibration at a run's inputs (the campaign's case plus the run's hhc).
   const auto model_at = [this, &limits](const CampaignRecord& c, const json& hhc_resolved) {
     auto ticket = admission.enter();
-    json out = api::run_performance(case_with(c.request, hhc_components(hhc_resolved)), limits);
+    json out = api::campaign_model(c.request, hhc_resolved, limits);
     metrics.count_evaluations("performance");
-    return out.at("vibration");
+    return out;
   };
   const auto find_campaign = [this](const std::smatch& m) {
     const std::string id = id_param(m, "campaign");
@@ -772,14 +727,7 @@ void Service::Impl::add_campaign_routes() {
       throw FieldError(code::kOutOfRange, "/name", "1 to 200 characters", std::to_string(name.size()) + " characters");
     const json* c = root.raw("case");
     if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
-    if (!c->is_object()) throw FieldError(code::kWrongType, "/case", "an object", c->dump().substr(0, 64));
-    if (c->contains("hhc"))
-      throw FieldError(code::kUnknownField, "/case/hhc", "no hhc in the case (each run states its own)", "hhc");
-    {
-      Reader cr(*c, "/case");
-      (void)api::decode_case(cr, limits);
-      cr.finish();
-    }
+    api::check_campaign_case(*c, "/case", limits);
     const json harmonics = read_harmonics(root, "harmonics");
     std::optional<std::string> calibration;
     if (root.has("calibration")) {
@@ -811,87 +759,22 @@ void Service::Impl::add_campaign_routes() {
       });
 
   add("POST", "/v1/campaigns/{id}/runs", Access::kWrite,
-      [this, &limits, run_doc, model_at, find_campaign](const auto& req, auto& res, const auto& m) {
+      [this, &limits, run_doc, find_campaign](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
         const json body = body_of(req);
-        Reader root(body);
-        if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
-        const std::string kind = root.string("kind", "", {"baseline", "perturbation", "optimum", "other"});
-        // The inputs, read as the case's performance request would read them (pointers /hhc/...).
-        const json* hhc = root.raw("hhc");
-        json resolved = json::array();
-        {
-          const json perf_doc = case_with(c.request, hhc ? *hhc : json::array());
-          const api::PerformanceRequest perf = api::decode_performance_request(perf_doc, limits);
-          for (const auto& h : perf.rotor_case.harmonics) resolved.push_back(api::encode_hhc_input(h));
-        }
-        std::optional<std::string> cam_id;
-        if (root.has("cam_id")) {
-          cam_id = root.string("cam_id", "");
-          if (!is_ulid(*cam_id) || !store.cam(*cam_id))
-            throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", json(*cam_id).dump());
-        }
-        const bool has_v = root.has("vibration"), has_r = root.has("reduction");
-        if (has_v && has_r)
-          throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
-        if (!has_v && !has_r)
-          throw FieldError(code::kMissingField, "/vibration", "the measured vibration {z} or a reduction request", "absent");
-        std::optional<Reader> vib;
-        json reduction_request;
-        if (has_v) {
-          vib.emplace(root.object("vibration"));
-        } else {
-          const json* r = root.raw("reduction");
-          if (!r->is_object()) throw FieldError(code::kWrongType, "/reduction", "a reduction request object", r->dump().substr(0, 64));
-          reduction_request = *r;
-          // The record was measured on the campaign's rotor, in its air unless the request says otherwise.
-          for (const char* k : {"rotor", "air"})
-            if (!reduction_request.contains(k) && c.request.contains(k)) reduction_request[k] = c.request[k];
-          // ... and corrected with the campaign's calibration unless the run names or gives its own.
-          if (!reduction_request.contains("calibration") && c.calibration) reduction_request["calibration"] = *c.calibration;
-        }
-        const json model = model_at(c, resolved);
-        const json& labels = model.at("labels");
-        const std::size_t n = labels.size();
-        json vibration, reduction;
-        if (vib) {
-          const std::string zp = vib->pointer_of("z");
-          if (!vib->has("z")) throw FieldError(code::kMissingField, zp, "the measured vibration vector z", "absent");
-          const json& z = vib->array("z", 64);
-          if (z.size() != n)
-            throw FieldError(code::kOutOfRange, zp, std::to_string(n) + " entries (" + labels.front().get<std::string>() + " .. " +
-                                                        labels.back().get<std::string>() + ")",
-                             std::to_string(z.size()) + " entries");
-          json zz = json::array();
-          double j = 0;
-          for (std::size_t i = 0; i < n; ++i) {
-            const double x = Reader::check_number(z[i], api::pointer_index(zp, i), {});
-            zz.push_back(x);
-            j += x * x;
-          }
-          if (const json* l = vib->raw("labels"); l && *l != labels)
-            throw FieldError(code::kInvalidValue, "/vibration/labels", labels.dump(), l->dump().substr(0, 200));
-          vib->optional_number("j");
-          vib->optional_number("v");
-          const std::string source = vib->string("source", "posted");
-          vib->finish();
-          vibration = {{"labels", labels}, {"z", zz}, {"j", j}, {"v", std::sqrt(j)}, {"source", source}};
-        }
-        root.finish();
-        if (!vib) {
-          reduction = under("/reduction", [&] {
-            auto ticket = admission.enter();
-            return api::run_reduction(reduction_request, limits, calibration_lookup());
-          });
-          vibration = reduction.at("vibration");
-          if (vibration.at("labels") != labels)
-            throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics",
-                             "the model's vibration labels " + labels.dump(), vibration.at("labels").dump());
-        }
-        RunRecord rec{new_ulid(), c.id, now_rfc3339(), kind, resolved, cam_id, vibration, reduction, !reduction.is_null()};
+        api::CampaignRun run = [&] {
+          auto ticket = admission.enter();
+          return api::read_campaign_run(c.request, body, limits, calibration_lookup(),
+                                        c.calibration ? json(*c.calibration) : json(nullptr));
+        }();
+        metrics.count_evaluations("performance");
+        if (run.cam_id && (!is_ulid(*run.cam_id) || !store.cam(*run.cam_id)))
+          throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", json(*run.cam_id).dump());
+        RunRecord rec{new_ulid(), c.id, now_rfc3339(), run.kind, run.hhc, run.cam_id, run.vibration, run.reduction,
+                      !run.reduction.is_null()};
         store.put_run(rec);
         res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
-        send_json(res, 201, run_doc(rec, model));
+        send_json(res, 201, run_doc(rec, run.model));
       });
 
   add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
@@ -910,7 +793,6 @@ void Service::Impl::add_campaign_routes() {
         throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
       });
 
-#ifdef CYCLO_SERVICE_CAM
   // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction.
   const auto order_cams = [this, &limits](const std::vector<json>& requests) {
     std::vector<CamRecord> recs;
@@ -928,14 +810,9 @@ void Service::Impl::add_campaign_routes() {
     for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest});
     return out;
   };
-#endif
 
   add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
-      [this, &limits, find_campaign
-#ifdef CYCLO_SERVICE_CAM
-       , order_cams
-#endif
-  ](const auto& req, auto& res, const auto& m) {
+      [this, &limits, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
         const json body = req.body.empty() ? json::object() : body_of(req);
         Reader root(body);
@@ -945,78 +822,17 @@ void Service::Impl::add_campaign_routes() {
         if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
         const json* reference_z = root.raw("reference_z");
         root.finish();
-#ifndef CYCLO_SERVICE_CAM
-        if (order) throw FieldError(code::kInvalidValue, "/order_cam", "false (this build has no cam generator)", "true");
-#endif
-        const auto runs = store.runs(c.id);
-        std::vector<std::size_t> baselines, perturbations;
-        for (std::size_t i = 0; i < runs.size(); ++i) {
-          if (runs[i].kind == "baseline") baselines.push_back(i);
-          if (runs[i].kind == "perturbation") perturbations.push_back(i);
+        std::vector<api::CampaignRunRef> runs;
+        for (const auto& r : store.runs(c.id)) runs.push_back({r.id, r.kind, r.hhc, r.vibration.at("z")});
+        json out = {{"campaign_id", c.id}};
+        {
+          auto ticket = admission.enter();
+          out.update(api::identify_campaign(c.request, c.harmonics, runs, reference_z ? *reference_z : json(nullptr), limits));
         }
-        if (baselines.empty())
-          throw FieldError(code::kMissingField, "/runs", "exactly one run of kind baseline",
-                           "none among " + std::to_string(runs.size()) + " runs",
-                           "the campaign has no baseline run; add one (kind baseline) before identifying");
-        if (baselines.size() > 1) {
-          std::string ids;
-          for (std::size_t i : baselines) ids += (ids.empty() ? "" : ", ") + runs[i].id;
-          throw FieldError(code::kConflict, api::pointer_index("/runs", baselines[1]), "exactly one run of kind baseline",
-                           std::to_string(baselines.size()) + " baselines",
-                           "the campaign has " + std::to_string(baselines.size()) + " baseline runs (" + ids +
-                               "); identification needs exactly one");
-        }
-        const RunRecord& base = runs[baselines[0]];
-        for (const auto& h : base.hhc) {
-          for (const auto& n : c.harmonics)
-            if (h.at("harmonic") == n && h.at("amplitude_deg").get<double>() > 0)
-              throw FieldError(code::kInvalidValue, api::pointer_index("/runs", baselines[0]) + "/hhc",
-                               "a baseline without inputs at the identified harmonics " + c.harmonics.dump(), h.dump(),
-                               "the baseline run " + base.id + " has an input at an identified harmonic; perturbations are measured from u = 0");
-        }
-        json ident = {{"harmonics", c.harmonics}, {"baseline", {{"z", base.vibration.at("z")}}}, {"runs", json::array()}};
-        for (std::size_t i : perturbations)
-          ident["runs"].push_back({{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].vibration.at("z")}});
-        if (reference_z) ident["reference_z"] = *reference_z;
-        json request = c.request;
-        request["identification"] = ident;
-        // Pointers into the built request name the campaign's runs instead.
-        const json result = [&] {
-          try {
-            auto ticket = admission.enter();
-            return api::run_identification(request, limits);
-          } catch (const FieldError& e) {
-            std::string p = e.pointer;
-            const std::string runs_prefix = "/identification/runs/";
-            if (p.rfind(runs_prefix, 0) == 0) {
-              const std::size_t slash = p.find('/', runs_prefix.size());
-              const std::size_t k = std::stoul(p.substr(runs_prefix.size(), slash - runs_prefix.size()));
-              p = api::pointer_index("/runs", k < perturbations.size() ? perturbations[k] : k) +
-                  (slash == std::string::npos ? "" : p.substr(slash));
-            } else if (p == "/identification/runs") {
-              p = "/runs";
-            } else if (p.rfind("/identification/baseline", 0) == 0) {
-              p = api::pointer_index("/runs", baselines[0]) + p.substr(std::string("/identification/baseline").size());
-            } else if (p.rfind("/identification", 0) == 0) {
-              p = p.substr(std::string("/identification").size());
-            }
-            const std::string msg = e.what();
-            const std::size_t k = msg.find(": ");
-            throw FieldError(e.code, p, e.expected, e.got, k == std::string::npos ? msg : msg.substr(k + 2));
-          }
-        }();
         metrics.count_evaluations("identification");
-        json perturbation_ids = json::array();
-        for (std::size_t i : perturbations) perturbation_ids.push_back(runs[i].id);
-        json out = {{"campaign_id", c.id},
-                    {"baseline_run", base.id},
-                    {"perturbation_runs", perturbation_ids},
-                    {"identification", result}};
-#ifdef CYCLO_SERVICE_CAM
         if (order) {
-          const json& inputs = result.at("single_step").at("inputs");
-          json cam_request = case_with(c.request, hhc_components(inputs));
-          cam_request["cam"] = cam ? *cam : json::object();
+          const json& inputs = out["identification"].at("single_step").at("inputs");
+          const json cam_request = api::single_step_cam_request(c.request, out["identification"], cam ? *cam : json(nullptr));
           std::vector<CamSummary> ordered;
           try {
             ordered = order_cams({cam_request});
@@ -1029,11 +845,9 @@ void Service::Impl::add_campaign_routes() {
           }
           out["cam"] = cam_doc(ordered.front());
         }
-#endif
         send_json(res, 200, out);
       });
 
-#ifdef CYCLO_SERVICE_CAM
   add("POST", "/v1/campaigns/{id}/perturbation-cams", Access::kWrite,
       [this, &limits, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
@@ -1060,10 +874,10 @@ void Service::Impl::add_campaign_routes() {
           for (const char* comp : {"sine_deg", "cosine_deg"}) {
             json h = {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", 0.0}};
             h[comp] = amp;
-            json r = case_with(c.request, json::array({h}));
+            json r = api::case_with(c.request, json::array({h}));
             r["cam"] = cam ? *cam : json::object();
             requests.push_back(r);
-            const auto perf = api::decode_performance_request(case_with(c.request, json::array({h})), limits);
+            const auto perf = api::decode_performance_request(api::case_with(c.request, json::array({h})), limits);
             hhcs.push_back(json::array({api::encode_hhc_input(perf.rotor_case.harmonics.front())}));
           }
         }
@@ -1076,7 +890,6 @@ void Service::Impl::add_campaign_routes() {
                            {"cam", cam_doc(ordered[i])}});
         send_json(res, 201, {{"campaign_id", c.id}, {"harmonic", n}, {"items", items}});
       });
-#endif
 }
 
 }  // namespace cyclo::service

@@ -43,6 +43,7 @@ class FieldError : public std::runtime_error {
   const std::string pointer;   ///< JSON pointer of the offending field ("" for the document)
   const std::string expected;
   const std::string got;       ///< the given value, as compact JSON (or "absent")
+  const std::string detail;    ///< the message without its pointer, when one was given
 };
 
 /// A number as it reads in an error message (6 significant digits).

@@ -1,0 +1,80 @@
+// A rig campaign's documents (thesis 8.4.4), shared by the service's stored campaigns and `cyclo campaign`:
+// runs read and reduced against the campaign's case, and the identification from its runs.
+//
+// A campaign's case is a performance request without hhc (each run states its own inputs). A run is
+//
+//   {"kind": "baseline" | "perturbation" | "optimum" | "other",
+//    "hhc": [{"harmonic": 3, "sine_deg": 2}],          // the inputs its cam applied
+//    "cam_id": "...",                                   // optional, the service checks it
+//    "vibration": {"z": [...]}  or  "reduction": {reduction request}}
+//
+// A reduction is measured on the campaign's rotor, in its air, and corrected with its default calibration,
+// unless the reduction request gives its own.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cyclo/api/rig.h"
+
+namespace cyclo::api {
+
+/// Checks a campaign's case (errors point under `pointer`); an hhc member is refused.
+void check_campaign_case(const json& case_request, const std::string& pointer, const Limits& limits = {});
+
+/// {harmonic, sine_deg, cosine_deg} of resolved inputs (the form the decoders take).
+json hhc_components(const json& resolved);
+
+/// The case with these inputs: a performance (or, with "cam", a cam) request.
+json case_with(const json& case_request, const json& hhc);
+
+/// The model's vibration at a run's resolved inputs (the case plus its hhc).
+json campaign_model(const json& case_request, const json& hhc_resolved, const Limits& limits = {});
+
+/// One run as read: what a campaign stores.
+struct CampaignRun {
+  std::string kind;
+  json hhc;                           ///< resolved inputs
+  std::optional<std::string> cam_id;  ///< as given
+  json vibration;                     ///< measured {labels, z, j, v, source}
+  json reduction;                     ///< the reduction document, or null when z was posted
+  json model;                         ///< the model's vibration at the run's inputs
+};
+
+/// Reads a run document of the campaign with `case_request`. `default_calibration` (a name or an inline
+/// calibration, or null) corrects its record unless the reduction gives its own; `lookup` finds named
+/// ones. Errors point into the run document.
+CampaignRun read_campaign_run(const json& case_request, const json& run, const Limits& limits = {},
+                              const CalibrationLookup& lookup = {}, const json& default_calibration = nullptr);
+
+/// A stored or listed run as identification needs it.
+struct CampaignRunRef {
+  std::string id;  ///< how answers name it (a ULID in the service, "runs/3" in the CLI)
+  std::string kind;
+  json hhc;        ///< resolved inputs
+  json z;
+};
+
+/// Identifies the sensitivity matrix from a campaign's runs: exactly one baseline (without inputs at the
+/// identified harmonics) and its perturbation runs; `reference_z` (or null) as in run_identification.
+/// Errors point at /runs/k of `runs`. Answers {"baseline_run", "perturbation_runs", "identification"}.
+json identify_campaign(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                       const json& reference_z, const Limits& limits = {});
+
+/// The cam request that carries the single step: the case plus its inputs and the cam options.
+json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
+
+/// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of the
+/// caller's document that f read as a whole document).
+template <class F>
+auto with_pointer_prefix(const std::string& prefix, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const FieldError& e) {
+    if (e.code == code::kInvalidJson) throw;
+    throw FieldError(e.code, prefix + e.pointer, e.expected, e.got, e.detail);
+  }
+}
+
+}  // namespace cyclo::api

@@ -1,0 +1,164 @@
+#include "cyclo/api/campaign.h"
+
+#include <cmath>
+
+namespace cyclo::api {
+
+void check_campaign_case(const json& c, const std::string& pointer, const Limits& limits) {
+  if (!c.is_object()) throw FieldError(code::kWrongType, pointer, "the case {operating_point, rotor, air, model}", c.dump().substr(0, 64));
+  if (c.contains("hhc"))
+    throw FieldError(code::kUnknownField, pointer_child(pointer, "hhc"), "no hhc in the case (each run states its own)", "hhc");
+  Reader r(c, pointer);
+  (void)decode_case(r, limits);
+  r.finish();
+}
+
+json hhc_components(const json& resolved) {
+  json out = json::array();
+  for (const auto& h : resolved)
+    out.push_back({{"harmonic", h.at("harmonic")}, {"sine_deg", h.at("sine_deg")}, {"cosine_deg", h.at("cosine_deg")}});
+  return out;
+}
+
+json case_with(const json& case_request, const json& hhc) {
+  json body = case_request;
+  body["hhc"] = hhc;
+  return body;
+}
+
+json campaign_model(const json& case_request, const json& hhc_resolved, const Limits& limits) {
+  return run_performance(case_with(case_request, hhc_components(hhc_resolved)), limits).at("vibration");
+}
+
+CampaignRun read_campaign_run(const json& case_request, const json& body, const Limits& limits,
+                              const CalibrationLookup& lookup, const json& default_calibration) {
+  CampaignRun run;
+  Reader root(body);
+  if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
+  run.kind = root.string("kind", "", {"baseline", "perturbation", "optimum", "other"});
+  // The inputs, read as the case's performance request would read them (pointers /hhc/...).
+  const json* hhc = root.raw("hhc");
+  run.hhc = json::array();
+  {
+    const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
+    for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
+  }
+  if (root.has("cam_id")) run.cam_id = root.string("cam_id", "");
+  const bool has_v = root.has("vibration"), has_r = root.has("reduction");
+  if (has_v && has_r) throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
+  if (!has_v && !has_r)
+    throw FieldError(code::kMissingField, "/vibration", "the measured vibration {z} or a reduction request", "absent");
+  std::optional<Reader> vib;
+  json reduction_request;
+  if (has_v) {
+    vib.emplace(root.object("vibration"));
+  } else {
+    const json* r = root.raw("reduction");
+    if (!r->is_object()) throw FieldError(code::kWrongType, "/reduction", "a reduction request object", r->dump().substr(0, 64));
+    reduction_request = *r;
+    // The record was measured on the campaign's rotor, in its air, and is corrected with its calibration,
+    // unless the request says otherwise.
+    for (const char* k : {"rotor", "air"})
+      if (!reduction_request.contains(k) && case_request.contains(k)) reduction_request[k] = case_request[k];
+    if (!reduction_request.contains("calibration") && !default_calibration.is_null())
+      reduction_request["calibration"] = default_calibration;
+  }
+  run.model = campaign_model(case_request, run.hhc, limits);
+  const json& labels = run.model.at("labels");
+  const std::size_t n = labels.size();
+  if (vib) {
+    const std::string zp = vib->pointer_of("z");
+    if (!vib->has("z")) throw FieldError(code::kMissingField, zp, "the measured vibration vector z", "absent");
+    const json& z = vib->array("z", 64);
+    if (z.size() != n)
+      throw FieldError(code::kOutOfRange, zp,
+                       std::to_string(n) + " entries (" + labels.front().get<std::string>() + " .. " + labels.back().get<std::string>() + ")",
+                       std::to_string(z.size()) + " entries");
+    json zz = json::array();
+    double j = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = Reader::check_number(z[i], pointer_index(zp, i), {});
+      zz.push_back(x);
+      j += x * x;
+    }
+    if (const json* l = vib->raw("labels"); l && *l != labels)
+      throw FieldError(code::kInvalidValue, vib->pointer_of("labels"), labels.dump(), l->dump().substr(0, 200));
+    vib->optional_number("j");
+    vib->optional_number("v");
+    const std::string source = vib->string("source", "posted");
+    vib->finish();
+    run.vibration = {{"labels", labels}, {"z", zz}, {"j", j}, {"v", std::sqrt(j)}, {"source", source}};
+  }
+  root.finish();
+  if (!vib) {
+    run.reduction = with_pointer_prefix("/reduction", [&] { return run_reduction(reduction_request, limits, lookup); });
+    run.vibration = run.reduction.at("vibration");
+    if (run.vibration.at("labels") != labels)
+      throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics", "the model's vibration labels " + labels.dump(),
+                       run.vibration.at("labels").dump());
+  }
+  return run;
+}
+
+json identify_campaign(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                       const json& reference_z, const Limits& limits) {
+  std::vector<std::size_t> baselines, perturbations;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].kind == "baseline") baselines.push_back(i);
+    if (runs[i].kind == "perturbation") perturbations.push_back(i);
+  }
+  if (baselines.empty())
+    throw FieldError(code::kMissingField, "/runs", "exactly one run of kind baseline", "none among " + std::to_string(runs.size()) + " runs",
+                     "the campaign has no baseline run; add one (kind baseline) before identifying");
+  if (baselines.size() > 1) {
+    std::string ids;
+    for (std::size_t i : baselines) ids += (ids.empty() ? "" : ", ") + runs[i].id;
+    throw FieldError(code::kConflict, pointer_index("/runs", baselines[1]), "exactly one run of kind baseline",
+                     std::to_string(baselines.size()) + " baselines",
+                     "the campaign has " + std::to_string(baselines.size()) + " baseline runs (" + ids + "); identification needs exactly one");
+  }
+  const CampaignRunRef& base = runs[baselines[0]];
+  for (const auto& h : base.hhc) {
+    for (const auto& n : harmonics)
+      if (h.at("harmonic") == n && h.at("amplitude_deg").get<double>() > 0)
+        throw FieldError(code::kInvalidValue, pointer_index("/runs", baselines[0]) + "/hhc",
+                         "a baseline without inputs at the identified harmonics " + harmonics.dump(), h.dump(),
+                         "the baseline run " + base.id + " has an input at an identified harmonic; perturbations are measured from u = 0");
+  }
+  json ident = {{"harmonics", harmonics}, {"baseline", {{"z", base.z}}}, {"runs", json::array()}};
+  for (std::size_t i : perturbations) ident["runs"].push_back({{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].z}});
+  if (!reference_z.is_null()) ident["reference_z"] = reference_z;
+  json request = case_request;
+  request["identification"] = ident;
+  // Pointers into the built request name the campaign's runs instead.
+  json result;
+  try {
+    result = run_identification(request, limits);
+  } catch (const FieldError& e) {
+    std::string p = e.pointer;
+    const std::string runs_prefix = "/identification/runs/", baseline_prefix = "/identification/baseline";
+    if (p.rfind(runs_prefix, 0) == 0) {
+      const std::size_t slash = p.find('/', runs_prefix.size());
+      const std::size_t k = std::stoul(p.substr(runs_prefix.size(), slash - runs_prefix.size()));
+      p = pointer_index("/runs", k < perturbations.size() ? perturbations[k] : k) + (slash == std::string::npos ? "" : p.substr(slash));
+    } else if (p == "/identification/runs") {
+      p = "/runs";
+    } else if (p.rfind(baseline_prefix, 0) == 0) {
+      p = pointer_index("/runs", baselines[0]) + p.substr(baseline_prefix.size());
+    } else if (p.rfind("/identification", 0) == 0) {
+      p = p.substr(std::string("/identification").size());
+    }
+    throw FieldError(e.code, p, e.expected, e.got, e.detail);
+  }
+  json perturbation_ids = json::array();
+  for (std::size_t i : perturbations) perturbation_ids.push_back(runs[i].id);
+  return {{"baseline_run", base.id}, {"perturbation_runs", perturbation_ids}, {"identification", result}};
+}
+
+json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options) {
+  json request = case_with(case_request, hhc_components(identification.at("single_step").at("inputs")));
+  request["cam"] = cam_options.is_null() ? json::object() : cam_options;
+  return request;
+}
+
+}  // namespace cyclo::api
