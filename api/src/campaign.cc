@@ -13,6 +13,20 @@ void check_campaign_case(const json& c, const std::string& pointer, const Limits
   r.finish();
 }
 
+json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits) {
+  json out = json::array();
+  const std::string ptr = root.pointer_of(member);
+  const json& a = root.array(member, 8);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const int n = Reader::check_integer(a[i], pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
+    for (const auto& m : out)
+      if (m.get<int>() == n) throw FieldError(code::kInvalidValue, pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
+    out.push_back(n);
+  }
+  if (out.empty()) out.push_back(3);
+  return out;
+}
+
 json hhc_components(const json& resolved) {
   json out = json::array();
   for (const auto& h : resolved)
@@ -159,6 +173,39 @@ json single_step_cam_request(const json& case_request, const json& identificatio
   json request = case_with(case_request, hhc_components(identification.at("single_step").at("inputs")));
   request["cam"] = cam_options.is_null() ? json::object() : cam_options;
   return request;
+}
+
+std::vector<PerturbationCam> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                       const Limits& limits) {
+  Reader root(body);
+  if (!root.has("harmonic")) throw FieldError(code::kMissingField, "/harmonic", "one of the campaign's harmonics " + harmonics.dump(), "absent");
+  const int n = root.integer("harmonic", 0, {.min = 1, .max = double(limits.max_harmonic)});
+  bool known = false;
+  for (const auto& h : harmonics) known = known || h.get<int>() == n;
+  if (!known) throw FieldError(code::kInvalidValue, "/harmonic", "one of the campaign's harmonics " + harmonics.dump(), std::to_string(n));
+  if (!root.has("amplitudes_deg")) throw FieldError(code::kMissingField, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "absent");
+  const json& a = root.array("amplitudes_deg", 8);
+  if (a.empty()) throw FieldError(code::kOutOfRange, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "[]");
+  std::vector<double> amplitudes;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    amplitudes.push_back(Reader::check_number(a[i], pointer_index("/amplitudes_deg", i),
+                                              {.min = 0, .max = limits.max_hhc_amplitude_deg, .min_exclusive = true}));
+  const json* cam = root.raw("cam");
+  if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
+  root.finish();
+  std::vector<PerturbationCam> out;
+  for (double amp : amplitudes) {
+    for (const char* comp : {"sine", "cosine"}) {
+      json h = {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", 0.0}};
+      h[std::string(comp) + "_deg"] = amp;
+      PerturbationCam p{comp, amp, json(), case_with(case_request, json::array({h}))};
+      const PerformanceRequest perf = decode_performance_request(p.cam_request, limits);
+      p.hhc = json::array({encode_hhc_input(perf.rotor_case.harmonics.front())});
+      p.cam_request["cam"] = cam ? *cam : json::object();
+      out.push_back(std::move(p));
+    }
+  }
+  return out;
 }
 
 }  // namespace cyclo::api

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cyclo/api/cam.h"
+#include "cyclo/api/campaign.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
@@ -20,10 +21,9 @@ void write_file(const std::filesystem::path& path, const std::string& bytes) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
-/// `cyclo cam`: writes the artifacts into --out DIR and returns the manifest. A cam that fails its
-/// checks leaves DIR/checks.json and prints the check report before the error document.
-api::json run_cam_command(const api::json& req, const Options& opt) {
-  const std::filesystem::path dir(opt.out_dir);
+/// Cuts one cam into `dir` and returns its manifest. A cam that fails its checks leaves dir/checks.json
+/// and prints the check report before the error document.
+api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const Options& opt) {
   std::filesystem::create_directories(dir);
   try {
     const api::CamArtifacts a = api::run_cam(req);
@@ -38,6 +38,85 @@ api::json run_cam_command(const api::json& req, const Options& opt) {
     if (!opt.quiet) std::cerr << e.report.dump(2) << "\n";
     throw;
   }
+}
+
+/// `cyclo cam`: writes the artifacts into --out DIR and returns the manifest.
+api::json run_cam_command(const api::json& req, const Options& opt) { return cut_cam(req, opt.out_dir, opt); }
+
+/// A campaign file's case and harmonics, read and checked.
+struct CampaignFile {
+  api::json case_request, harmonics;
+};
+
+CampaignFile read_campaign_head(api::Reader& root) {
+  const api::json* c = root.raw("case");
+  if (!c) throw api::FieldError(api::code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
+  api::check_campaign_case(*c, "/case");
+  return {*c, api::read_campaign_harmonics(root, "harmonics")};
+}
+
+/// `cyclo campaign`: a whole campaign from one file, as the service does it for a stored one.
+api::json run_campaign_command(const api::json& req, const Options& opt) {
+  api::Reader root(req);
+  const CampaignFile head = read_campaign_head(root);
+  const api::json* calibration = root.raw("calibration");
+  if (calibration && !calibration->is_object())
+    throw api::FieldError(api::code::kWrongType, "/calibration", "an inline calibration {fx, fy, mz} (from `cyclo calibrate`)",
+                          calibration->dump().substr(0, 64));
+  const bool order = root.boolean("order_cam", false);
+  const api::json* cam = root.raw("cam");
+  if (cam && !order) throw api::FieldError(api::code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
+  if (order && opt.out_dir.empty())
+    throw api::FieldError(api::code::kConflict, "/order_cam", "--out DIR to write the cam into", "no --out");
+  const api::json* reference_z = root.raw("reference_z");
+  if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
+  const api::json& runs = root.array("runs", 1000);
+  root.finish();
+
+  api::json listed = api::json::array();
+  std::vector<api::CampaignRunRef> refs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string ptr = api::pointer_index("/runs", i);
+    if (!opt.quiet) std::cerr << "cyclo campaign: run " << i + 1 << " of " << runs.size() << "\n";
+    const api::CampaignRun run = api::with_pointer_prefix(ptr, [&] {
+      return api::read_campaign_run(head.case_request, runs[i], {}, {}, calibration ? *calibration : api::json(nullptr));
+    });
+    refs.push_back({ptr.substr(1), run.kind, run.hhc, run.vibration.at("z")});
+    api::json doc = {{"run", ptr.substr(1)}, {"kind", run.kind}, {"hhc", run.hhc},
+                     {"cam_id", run.cam_id ? api::json(*run.cam_id) : api::json(nullptr)}, {"reduced", !run.reduction.is_null()},
+                     {"measured", run.vibration}, {"model", run.model}};
+    if (!run.reduction.is_null()) doc["reduction"] = run.reduction;
+    listed.push_back(doc);
+  }
+  api::json out = {{"runs", listed}};
+  out.update(api::identify_campaign(head.case_request, head.harmonics, refs, reference_z ? *reference_z : api::json(nullptr)));
+  if (order) {
+    const api::json request = api::single_step_cam_request(head.case_request, out["identification"], cam ? *cam : api::json(nullptr));
+    out["cam"] = cut_cam(request, opt.out_dir, opt);
+    out["cam_dir"] = opt.out_dir;
+  }
+  return out;
+}
+
+/// `cyclo perturbation-cams`: the sine and cosine cams of one harmonic at each amplitude, one directory each.
+api::json run_perturbation_cams_command(const api::json& req, const Options& opt) {
+  api::Reader root(req);
+  const CampaignFile head = read_campaign_head(root);
+  api::json set_body = api::json::object();
+  for (const char* k : {"harmonic", "amplitudes_deg", "cam"})
+    if (const api::json* v = root.raw(k)) set_body[k] = *v;
+  root.finish();
+  const auto set = api::perturbation_cam_requests(head.case_request, head.harmonics, set_body);
+  api::json items = api::json::array();
+  for (const auto& p : set) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s-%d-%gdeg", p.component.c_str(), set_body["harmonic"].get<int>(), p.amplitude_deg);
+    if (!opt.quiet) std::cerr << "cyclo perturbation-cams: " << name << "\n";
+    const api::json manifest = cut_cam(p.cam_request, std::filesystem::path(opt.out_dir) / name, opt);
+    items.push_back({{"component", p.component}, {"amplitude_deg", p.amplitude_deg}, {"hhc", p.hhc}, {"dir", name},
+                     {"checks_passed", manifest.value("passed", true)}});
+  }
+  return {{"harmonic", set_body["harmonic"]}, {"items", items}};
 }
 
 }  // namespace
@@ -242,6 +321,42 @@ with the identified prediction and the model's prediction at those inputs.
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
        false, [](const api::json& req, const Options&) { return api::run_identification(req); }},
+      {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
+       R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
+
+The experimental loop of thesis 8.4.4 from one file, as the service runs a stored campaign:
+
+  {"case": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+   "harmonics": [3],
+   "calibration": {"fx": {...}, "fy": {...}},          optional: inline, as `cyclo calibrate` prints
+   "runs": [{"kind": "baseline", "reduction": {"record": {...}}},
+            {"kind": "perturbation", "hhc": [{"harmonic": 3, "sine_deg": 3}], "vibration": {"z": [...]}},
+            ...],
+   "reference_z": [...],                                optional target, default 0
+   "order_cam": true, "cam": {"bearing_od_mm": 10}}    optional, needs --out DIR
+
+Each run states its kind (baseline, perturbation, optimum, other), the HHC inputs its cam applied,
+and either its measured z or a reduction request for its record (the case's rotor and air, and the
+file's calibration, unless the reduction gives its own). Prints every run's measured vibration
+beside the model's at its inputs, the identified matrix (least squares over the perturbation runs,
+exactly one baseline), the model's matrix, the single step and, with "order_cam", the manifest of
+its cam, cut into DIR as `cyclo cam` does. Errors point into the file (/runs/2/reduction/record/time/17).
+Exit status: 0 ok, 2 bad input or a failed cam check, 1 internal error.)",
+       false, run_campaign_command, true},
+      {"perturbation-cams", "the sine and cosine perturbation cams of one harmonic, at several amplitudes",
+       R"(usage: cyclo perturbation-cams [FILE|-] --out DIR [--compact] [--quiet]
+
+The cams a campaign's identification needs (thesis 8.4.4): for each amplitude, a sine and a cosine
+input at one harmonic on top of the case, each cut into its own directory of DIR
+(sine-3-2deg/, cosine-3-2deg/, ...; files as `cyclo cam` writes them).
+
+  {"case": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+   "harmonics": [3], "harmonic": 3, "amplitudes_deg": [2, 4], "cam": {"bearing_od_mm": 10}}
+
+The same set as POST /v1/campaigns/{id}/perturbation-cams. A cam failing its checks stops the set
+(its checks.json is left in its directory). Exit status: 0 ok, 2 bad input or a failed check,
+1 internal error.)",
+       true, run_perturbation_cams_command},
   };
   return list;
 }

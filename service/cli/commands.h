@@ -21,6 +21,7 @@ struct Command {
   std::string usage;     ///< full text for `cyclo NAME --help`
   bool needs_out_dir = false;
   std::function<api::json(const api::json& request, const Options& options)> run;
+  bool takes_out_dir = false;  ///< --out DIR accepted but not required
 };
 
 /// Every subcommand, in the order `cyclo --help` lists them.

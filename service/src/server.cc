@@ -704,21 +704,7 @@ void Service::Impl::add_campaign_routes() {
     if (!c) throw HttpError(404, "not_found", "no campaign " + id);
     return *c;
   };
-  const auto read_harmonics = [&limits](Reader& root, const char* member) {
-    json out = json::array();
-    const std::string ptr = root.pointer_of(member);
-    const json& a = root.array(member, 8);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const int n = Reader::check_integer(a[i], api::pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
-      for (const auto& m : out)
-        if (m.get<int>() == n) throw FieldError(code::kInvalidValue, api::pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
-      out.push_back(n);
-    }
-    if (out.empty()) out.push_back(3);
-    return out;
-  };
-
-  add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc, read_harmonics](const auto& req, auto& res, const auto&) {
+  add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
     Reader root(body);
     if (!root.has("name")) throw FieldError(code::kMissingField, "/name", "the campaign's name", "absent");
@@ -728,7 +714,7 @@ void Service::Impl::add_campaign_routes() {
     const json* c = root.raw("case");
     if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
     api::check_campaign_case(*c, "/case", limits);
-    const json harmonics = read_harmonics(root, "harmonics");
+    const json harmonics = api::read_campaign_harmonics(root, "harmonics", limits);
     std::optional<std::string> calibration;
     if (root.has("calibration")) {
       calibration = root.string("calibration", "");
@@ -852,42 +838,17 @@ void Service::Impl::add_campaign_routes() {
       [this, &limits, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
         const json body = body_of(req);
-        Reader root(body);
-        if (!root.has("harmonic")) throw FieldError(code::kMissingField, "/harmonic", "one of the campaign's harmonics " + c.harmonics.dump(), "absent");
-        const int n = root.integer("harmonic", 0, {.min = 1, .max = double(limits.max_harmonic)});
-        bool known = false;
-        for (const auto& h : c.harmonics) known = known || h.get<int>() == n;
-        if (!known) throw FieldError(code::kInvalidValue, "/harmonic", "one of the campaign's harmonics " + c.harmonics.dump(), std::to_string(n));
-        if (!root.has("amplitudes_deg")) throw FieldError(code::kMissingField, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "absent");
-        const json& a = root.array("amplitudes_deg", 8);
-        if (a.empty()) throw FieldError(code::kOutOfRange, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "[]");
-        std::vector<double> amplitudes;
-        for (std::size_t i = 0; i < a.size(); ++i)
-          amplitudes.push_back(Reader::check_number(a[i], api::pointer_index("/amplitudes_deg", i),
-                                                    {.min = 0, .max = limits.max_hhc_amplitude_deg, .min_exclusive = true}));
-        const json* cam = root.raw("cam");
-        if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
-        root.finish();
+        const auto set = api::perturbation_cam_requests(c.request, c.harmonics, body, limits);
         std::vector<json> requests;
-        json hhcs = json::array();
-        for (double amp : amplitudes) {
-          for (const char* comp : {"sine_deg", "cosine_deg"}) {
-            json h = {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", 0.0}};
-            h[comp] = amp;
-            json r = api::case_with(c.request, json::array({h}));
-            r["cam"] = cam ? *cam : json::object();
-            requests.push_back(r);
-            const auto perf = api::decode_performance_request(api::case_with(c.request, json::array({h})), limits);
-            hhcs.push_back(json::array({api::encode_hhc_input(perf.rotor_case.harmonics.front())}));
-          }
-        }
+        for (const auto& p : set) requests.push_back(p.cam_request);
         const auto ordered = order_cams(requests);
         json items = json::array();
         for (std::size_t i = 0; i < ordered.size(); ++i)
-          items.push_back({{"component", i % 2 == 0 ? "sine" : "cosine"},
-                           {"amplitude_deg", amplitudes[i / 2]},
-                           {"hhc", hhcs[i]},
+          items.push_back({{"component", set[i].component},
+                           {"amplitude_deg", set[i].amplitude_deg},
+                           {"hhc", set[i].hhc},
                            {"cam", cam_doc(ordered[i])}});
+        const int n = body.at("harmonic").get<int>();
         send_json(res, 201, {{"campaign_id", c.id}, {"harmonic", n}, {"items", items}});
       });
 }

@@ -104,4 +104,66 @@ TEST(Cli, CalibratePrintsTablesAReductionTakesInline) {
   EXPECT_EQ(cyclo::api::parse_json(none.err)["error"]["pointer"], "/fx");
 }
 
+// A campaign file from model-made runs: the identified single step is the model's HHC optimum (3/Rev,
+// thesis 8.4.4); errors point into the file; the cam needs --out.
+TEST(Cli, CampaignIdentifiesFromItsRunsAndCutsTheNextCam) {
+  const std::string kCase = R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})";
+  auto model_z = [&](const std::string& hhc) {
+    const CliRun r = run("performance --compact", R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}, "hhc": )" + hhc + "}");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return cyclo::api::parse_json(r.out)["vibration"]["z"];
+  };
+  cyclo::api::json runs = cyclo::api::json::array();
+  runs.push_back({{"kind", "baseline"}, {"vibration", {{"z", model_z("[]")}}}});
+  for (const char* h : {R"([{"harmonic": 3, "sine_deg": 3}])", R"([{"harmonic": 3, "cosine_deg": 3}])"})
+    runs.push_back({{"kind", "perturbation"}, {"hhc", cyclo::api::parse_json(h)}, {"vibration", {{"z", model_z(h)}}}});
+  cyclo::api::json doc = {{"case", cyclo::api::parse_json(kCase)}, {"harmonics", {3}}, {"runs", runs}};
+
+  const CliRun r = run("campaign --compact --quiet", doc.dump());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = cyclo::api::parse_json(r.out);
+  EXPECT_EQ(out["baseline_run"], "runs/0");
+  EXPECT_EQ(out["perturbation_runs"], cyclo::api::json({"runs/1", "runs/2"}));
+  EXPECT_EQ(out["runs"].size(), 3u);
+  const auto& step = out["identification"]["single_step"]["inputs"][0];
+  // A 3 deg secant of the model: within 0.1 deg and 1 deg of the exact optimum (2.15 deg at 9.1 deg).
+  constexpr double kAmplitudeTolDeg = 0.1, kPhaseTolDeg = 1.0;
+  EXPECT_NEAR(step["amplitude_deg"].get<double>(), 2.15, kAmplitudeTolDeg);
+  EXPECT_NEAR(step["phase_deg"].get<double>(), 9.1, kPhaseTolDeg);
+  EXPECT_LT(out["identification"]["model"]["relative_difference"].get<double>(), 0.05);
+
+  cyclo::api::json bad = doc;
+  bad["runs"][1]["vibration"]["z"] = {1, 2};
+  const CliRun e = run("campaign --quiet", bad.dump());
+  EXPECT_EQ(e.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(e.err)["error"]["pointer"], "/runs/1/vibration/z");
+
+  doc["order_cam"] = true;
+  const CliRun no_out = run("campaign --quiet", doc.dump());
+  EXPECT_EQ(no_out.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(no_out.err)["error"]["pointer"], "/order_cam");
+  const std::string dir = testing::TempDir() + "cyclo_campaign_cam_" + std::to_string(getpid());
+  const CliRun cut = run("campaign --compact --quiet --out " + dir, doc.dump());
+  ASSERT_EQ(cut.status, 0) << cut.err;
+  EXPECT_TRUE(cyclo::api::parse_json(cut.out)["cam"]["passed"].get<bool>());
+  EXPECT_TRUE(std::ifstream(dir + "/cam.stl").good());
+}
+
+TEST(Cli, PerturbationCamsCutSineAndCosineAtEachAmplitude) {
+  const std::string dir = testing::TempDir() + "cyclo_pcams_" + std::to_string(getpid());
+  const CliRun r = run("perturbation-cams --compact --quiet --out " + dir,
+                       R"({"case": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+                           "harmonic": 3, "amplitudes_deg": [2, 4]})");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = cyclo::api::parse_json(r.out);
+  ASSERT_EQ(out["items"].size(), 4u);
+  EXPECT_EQ(out["items"][1]["component"], "cosine");
+  EXPECT_DOUBLE_EQ(out["items"][1]["hhc"][0]["cosine_deg"].get<double>(), 2.0);
+  for (const auto& item : out["items"]) EXPECT_TRUE(std::ifstream(dir + "/" + item["dir"].get<std::string>() + "/cam.stl").good());
+  const CliRun e = run("perturbation-cams --quiet --out " + dir,
+                       R"({"case": {}, "harmonics": [3], "harmonic": 5, "amplitudes_deg": [2]})");
+  EXPECT_EQ(e.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(e.err)["error"]["pointer"], "/harmonic");
+}
+
 }  // namespace

@@ -6,7 +6,8 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import {startService, request, assertContract, tempDir} from './lib/harness.mjs';
+import {execFileSync} from 'node:child_process';
+import {startService, request, assertContract, tempDir, BIN} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -401,4 +402,24 @@ test('stored calibrations: shaker records in, tables out, used by name in reduct
   const detail = await call('GET', `/v1/campaigns/${c.json.id}/runs/${run.json.id}`);
   assertContract('GET', '/v1/campaigns/{id}/runs/{run_id}', detail);
   assert.equal(detail.json.reduction.calibration.name, name);
+});
+
+// One codec: `cyclo campaign` on a file of the same runs answers what the stored campaign answers.
+test('the CLI campaign and the stored campaign identify the same matrix and single step', async () => {
+  const c = await newCampaign('cli twin');
+  const runs = [];
+  for (const [kind, hhc] of [['baseline', []], ['perturbation', [{harmonic: 3, sine_deg: 3}]], ['perturbation', [{harmonic: 3, cosine_deg: 3}]],
+                             ['other', [{harmonic: 3, sine_deg: 1}]]]) {
+    const run = {kind, hhc, vibration: {z: (await modelZ(hhc)).z}};
+    runs.push(run);
+    await addRun(c.id, run);
+  }
+  const svc2 = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {}});
+  assert.equal(svc2.status, 200, svc2.text);
+  const out = execFileSync(path.join(BIN, 'cyclo'), ['campaign', '-', '--compact', '--quiet'],
+                           {input: JSON.stringify({case: CASE, harmonics: [3], runs})});
+  const cli = JSON.parse(out);
+  assert.deepEqual(cli.identification, svc2.json.identification);
+  assert.equal(cli.baseline_run, 'runs/0');
+  assert.deepEqual(cli.perturbation_runs, ['runs/1', 'runs/2']);
 });

@@ -23,6 +23,9 @@ namespace cyclo::api {
 /// Checks a campaign's case (errors point under `pointer`); an hhc member is refused.
 void check_campaign_case(const json& case_request, const std::string& pointer, const Limits& limits = {});
 
+/// The harmonics a campaign identifies: up to 8 distinct integers in 1..max_harmonic; absent or empty is [3].
+json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits = {});
+
 /// {harmonic, sine_deg, cosine_deg} of resolved inputs (the form the decoders take).
 json hhc_components(const json& resolved);
 
@@ -64,6 +67,17 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
 
 /// The cam request that carries the single step: the case plus its inputs and the cam options.
 json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
+
+/// The perturbation cams of one harmonic (thesis 8.4.4): for each amplitude a sine and a cosine input,
+/// in that order. `body` is {harmonic, amplitudes_deg, cam?}; the harmonic must be one of `harmonics`.
+struct PerturbationCam {
+  std::string component;  ///< "sine" or "cosine"
+  double amplitude_deg = 0;
+  json hhc;               ///< the resolved input
+  json cam_request;       ///< the case with the input and the cam options
+};
+std::vector<PerturbationCam> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                       const Limits& limits = {});
 
 /// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of the
 /// caller's document that f read as a whole document).
