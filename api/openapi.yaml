@@ -24,7 +24,7 @@ info:
     model.harmonics (--max-harmonic, 64), HHC inputs per request (--max-hhc-inputs, 16), sensitivity harmonics
     (32), optimisation harmonics (8), Ipopt iterations (1000), NLopt evaluations (20000), sweep harmonics (32),
     sweep grid points, harmonics x amplitudes x phases (--max-sweep-points, 100000), request body
-    (--max-body-bytes, 1 MiB: 413). Concurrency: --threads requests compute at once, --max-queue more may
+    (--max-body-bytes, 16 MiB: 413). Concurrency: --threads requests compute at once, --max-queue more may
     wait (then 503 overloaded with Retry-After); --max-queue sweeps may wait (then 429 too_many_jobs).
 servers:
   - url: http://127.0.0.1:8080
@@ -406,7 +406,7 @@ paths:
         with 95 % half-widths (1.96 sigma / sqrt(N) over revolutions); tare records before and after
         subtracted, interpolated in time, their drift reported; coefficients with the measured air; with
         transfer functions per axis, corrected harmonics G_n = F_n / H(n f_rev). Units must be stated. Records
-        larger than the body limit (default 1 MiB) need `--max-body-bytes`.
+        larger than the body limit (default 16 MiB) need `--max-body-bytes`.
       requestBody:
         required: true
         content:
@@ -634,7 +634,7 @@ paths:
         tables under `name`, which reductions and campaigns then give as `"calibration": "NAME"`. A stored
         calibration never changes (a run's correction can always be traced to it), so a name already taken is
         409 name_taken: store a recalibration under a new name. Shaker records larger than the body limit
-        (default 1 MiB) need `--max-body-bytes`.
+        (default 16 MiB) need `--max-body-bytes`.
       requestBody:
         required: true
         content:
@@ -738,7 +738,7 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     PayloadTooLarge:
-      description: The body exceeds --max-body-bytes (default 1 MiB). Code payload_too_large.
+      description: The body exceeds --max-body-bytes (default 16 MiB). Code payload_too_large.
       content:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}

@@ -13,7 +13,7 @@ services:
     environment:
       CYCLO_THREADS: "2"
       CYCLO_MAX_QUEUE: "16"
-      CYCLO_MAX_BODY_BYTES: "1048576"
+      CYCLO_MAX_BODY_BYTES: "16777216"
       # CYCLO_TOKENS_FILE: /run/secrets/cyclo-tokens   # one "TOKEN SCOPE" per line; see the README
       # CYCLO_OPEN_READS: "true"
     command: ["--max-steps-per-revolution", "3600"]

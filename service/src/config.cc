@@ -40,7 +40,7 @@ const std::vector<Flag>& flags() {
        [](Config& c, const std::string& v) { c.threads = std::stoi(v); }},
       {"data-dir", "CYCLO_DATA_DIR", Kind::kString, "directory of the SQLite store (default ./data)",
        [](Config& c, const std::string& v) { c.data_dir = v; }},
-      {"max-body-bytes", "CYCLO_MAX_BODY_BYTES", Kind::kSize, "largest request body accepted, else 413 (default 1048576)",
+      {"max-body-bytes", "CYCLO_MAX_BODY_BYTES", Kind::kSize, "largest request body accepted, else 413 (default 16777216: a 60 s rig record at 5 kHz as CSV is about 12 MB)",
        [](Config& c, const std::string& v) { c.max_body_bytes = std::stoull(v); }},
       {"max-queue", "CYCLO_MAX_QUEUE", Kind::kInt,
        "requests that may wait for a compute slot, else 503; sweeps that may wait, else 429 (default 16)",

@@ -423,3 +423,21 @@ test('the CLI campaign and the stored campaign identify the same matrix and sing
   assert.equal(cli.baseline_run, 'runs/0');
   assert.deepEqual(cli.perturbation_runs, ['runs/1', 'runs/2']);
 });
+
+// A record of rig size goes through under the default body limit: 20 s at 5 kHz (200 revolutions), ~4 MB of CSV.
+test('a rig-sized record (100 000 samples as CSV) is reduced under the default body limit', async () => {
+  const rows = ['time,fx,fy,mz,pulse'];
+  for (let i = 0; i < 100000; ++i) {
+    const t = i / 5000, psi = 2 * Math.PI * 10 * t;
+    rows.push(`${t.toFixed(5)},${(-0.1 - 0.05 * Math.cos(4 * psi)).toFixed(6)},${(0.56 - 0.06 * Math.sin(4 * psi)).toFixed(6)},0.047,${(psi % (2 * Math.PI)) < 0.1 ? 1 : 0}`);
+  }
+  const body = {record: {units: {time: 's', force: 'N', torque: 'N m'}, csv: rows.join('\n') + '\n'}};
+  assert.ok(JSON.stringify(body).length > 3e6, 'a record of several megabytes');
+  const r = await call('POST', '/v1/reductions', {body});
+  assert.equal(r.status, 200, r.text.slice(0, 400));
+  assertContract('POST', '/v1/reductions', r);
+  assert.ok(r.json.revolutions >= 198, `revolutions ${r.json.revolutions}`);
+  // The half-width shrinks as 1/sqrt(N) over revolutions: the 4/Rev cosine of Fx to within its own 95 % interval.
+  const h4 = r.json.channels.fx.harmonics[3];
+  assert.ok(Math.abs(h4.cosine + 0.05) < h4.cosine_ci95 + 5e-5, JSON.stringify(h4));
+});

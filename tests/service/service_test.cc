@@ -36,7 +36,7 @@ TEST(Config, DefaultsThenEnvironmentThenFlags) {
   EXPECT_EQ(c.bind, "127.0.0.1");
   EXPECT_EQ(c.port, 8080);
   EXPECT_EQ(c.data_dir, "./data");
-  EXPECT_EQ(c.max_body_bytes, 1u << 20);
+  EXPECT_EQ(c.max_body_bytes, 16u << 20);
   EXPECT_GE(c.threads, 1);
   EXPECT_FALSE(c.open_reads);
 

@@ -22,7 +22,7 @@ struct Config {
   int port = 8080;                         ///< 0 picks a free port (printed on stderr at start)
   int threads = 0;                         ///< compute slots; 0 means the number of cores
   std::string data_dir = "./data";
-  std::size_t max_body_bytes = 1 << 20;    ///< larger request bodies get 413
+  std::size_t max_body_bytes = 16u << 20;  ///< larger request bodies get 413 (a 60 s rig record at 5 kHz as CSV is ~12 MB)
   int max_queue = 16;                      ///< requests waiting for a compute slot before 503; queued jobs before 429
   std::string tokens_file;                 ///< empty: no access control
   bool open_reads = false;                 ///< with tokens: GET operations need no token
