@@ -125,6 +125,20 @@ class Stmt {
 
 json parse_stored(const std::string& text) { return text.empty() ? json() : json::parse(text); }
 
+/// One page of a listing, newest first: `select` is "SELECT ... FROM table", `id` its id column (ULIDs
+/// sort by time); `before` continues after that id. `row(stmt)` makes one item. The caller holds the lock.
+template <class Row>
+auto list_page(sqlite3* db, const std::string& select, const char* id, int limit, const std::optional<std::string>& before,
+               Row&& row) {
+  const std::string sql = select + (before ? std::string(" WHERE ") + id + " < ?2" : "") + " ORDER BY " + id + " DESC LIMIT ?1";
+  Stmt s(db, sql.c_str());
+  s.integer(1, limit);
+  if (before) s.text(2, *before);
+  std::vector<decltype(row(s))> out;
+  while (s.step()) out.push_back(row(s));
+  return out;
+}
+
 }  // namespace
 
 Store::Store(const std::filesystem::path& data_dir) {
@@ -258,13 +272,9 @@ std::optional<std::string> Store::cam_file(const std::string& id, CamFile which)
 
 std::vector<CamSummary> Store::list_cams(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, before ? "SELECT id, created_at, manifest FROM cams WHERE id < ?2 ORDER BY id DESC LIMIT ?1"
-                     : "SELECT id, created_at, manifest FROM cams ORDER BY id DESC LIMIT ?1");
-  s.integer(1, limit);
-  if (before) s.text(2, *before);
-  std::vector<CamSummary> out;
-  while (s.step()) out.push_back({s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))});
-  return out;
+  return list_page(db_, "SELECT id, created_at, manifest FROM cams", "id", limit, before, [](const Stmt& s) {
+    return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))};
+  });
 }
 
 long long Store::cam_count() {
@@ -363,13 +373,7 @@ std::optional<CampaignRecord> Store::campaign(const std::string& id) {
 
 std::vector<CampaignRecord> Store::list_campaigns(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
-  const std::string sql = std::string(kCampaignColumns) + (before ? "WHERE c.id < ?2 " : "") + "ORDER BY c.id DESC LIMIT ?1";
-  Stmt s(db_, sql.c_str());
-  s.integer(1, limit);
-  if (before) s.text(2, *before);
-  std::vector<CampaignRecord> out;
-  while (s.step()) out.push_back(campaign_row(s));
-  return out;
+  return list_page(db_, kCampaignColumns, "c.id", limit, before, campaign_row);
 }
 
 void Store::put_run(const RunRecord& r) {
@@ -444,13 +448,9 @@ std::optional<CalibrationRecord> Store::calibration(const std::string& name, boo
 
 std::vector<CalibrationRecord> Store::list_calibrations(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, before ? "SELECT id, name, created_at, description, axes FROM calibrations WHERE id < ?2 ORDER BY id DESC LIMIT ?1"
-                     : "SELECT id, name, created_at, description, axes FROM calibrations ORDER BY id DESC LIMIT ?1");
-  s.integer(1, limit);
-  if (before) s.text(2, *before);
-  std::vector<CalibrationRecord> out;
-  while (s.step()) out.push_back({s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))});
-  return out;
+  return list_page(db_, "SELECT id, name, created_at, description, axes FROM calibrations", "id", limit, before, [](const Stmt& s) {
+    return CalibrationRecord{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))};
+  });
 }
 
 }  // namespace cyclo::service
