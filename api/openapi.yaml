@@ -623,6 +623,17 @@ paths:
         '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
         '503': {$ref: '#/components/responses/Overloaded'}
+    delete:
+      operationId: deleteCampaignRun
+      summary: Remove a run posted by mistake (the wrong kind, a second baseline, a bad record)
+      description: The run is gone from the campaign and from its identification; the cams it names stay stored.
+      security: [{}, {bearer: []}]
+      responses:
+        '204': {description: Removed.}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/calibrations:
     post:
       operationId: createCalibration

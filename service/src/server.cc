@@ -763,12 +763,25 @@ void Service::Impl::add_campaign_routes() {
         send_json(res, 201, run_doc(rec, run.model));
       });
 
-  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
-      [this, run_doc, model_at, find_campaign](const auto&, auto& res, const auto& m) {
+  const auto run_id_param = [](const std::smatch& m) {
+    const std::string run_id = m[2].str();
+    if (!is_ulid(run_id))
+      throw HttpError(400, "invalid_id", "'" + run_id.substr(0, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
+    return run_id;
+  };
+  // A run posted by mistake (the wrong kind, a second baseline) is removed; identification then uses the rest.
+  add("DELETE", "/v1/campaigns/{id}/runs/{run_id}", Access::kWrite,
+      [this, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
-        const std::string run_id = m[2].str();
-        if (!is_ulid(run_id))
-          throw HttpError(400, "invalid_id", "'" + run_id.substr(0, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
+        const std::string run_id = run_id_param(m);
+        if (!store.delete_run(c.id, run_id)) throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+        log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "run deleted"}, {"campaign", c.id}, {"run", run_id}});
+        res.status = 204;
+      });
+  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
+      [this, run_doc, model_at, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const std::string run_id = run_id_param(m);
         for (const auto& r : store.runs(c.id, true)) {
           if (r.id != run_id) continue;
           json out = run_doc(r, model_at(c, r.hhc));

@@ -390,6 +390,16 @@ void Store::put_run(const RunRecord& r) {
   });
 }
 
+bool Store::delete_run(const std::string& campaign_id, const std::string& run_id) {
+  std::lock_guard lock(mu_);
+  bool removed = false;
+  transaction([&] {
+    Stmt(db_, "DELETE FROM runs WHERE campaign_id = ?1 AND id = ?2").text(1, campaign_id).text(2, run_id).step();
+    removed = sqlite3_changes(db_) > 0;
+  });
+  return removed;
+}
+
 std::vector<RunRecord> Store::runs(const std::string& campaign_id, bool with_reduction) {
   std::lock_guard lock(mu_);
   Stmt s(db_, with_reduction

@@ -236,6 +236,21 @@ test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored aft
   expect422(two, 'POST', '/v1/campaigns/{id}/identification', '/runs/1');
   assert.match(two.json.detail, /2 baseline runs/);
   expect422(await call('POST', ident, {body: {cam: {}}}), 'POST', '/v1/campaigns/{id}/identification', '/cam');
+  // The second baseline was a mistake: removed, identification is back to wanting perturbations.
+  const second = (await call('GET', '/v1/campaigns/' + c.id)).json.runs[1].id;
+  const del = await call('DELETE', `${runs}/${second}`);
+  assert.equal(del.status, 204, del.text);
+  assert.equal(del.text, '');
+  const again = await call('DELETE', `${runs}/${second}`);
+  assert.equal(again.status, 404);
+  assertContract('DELETE', '/v1/campaigns/{id}/runs/{run_id}', again);
+  const badDel = await call('DELETE', `${runs}/not-a-run`);
+  assert.equal(badDel.status, 400);
+  assertContract('DELETE', '/v1/campaigns/{id}/runs/{run_id}', badDel);
+  const one = await call('POST', ident, {body: {}});
+  expect422(one, 'POST', '/v1/campaigns/{id}/identification', '/runs');
+  assert.doesNotMatch(one.json.detail, /baseline runs/);
+  await addRun(c.id, {kind: 'baseline', hhc: [], vibration: {z: z0}});  // as the checks below expect
 
   // Errors about a run point at it in the campaign document.
   const c2 = await newCampaign('pointer mapping');

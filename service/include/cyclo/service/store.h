@@ -136,6 +136,8 @@ class Store {
   std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before);
   /// One run in one transaction (the campaign must exist).
   void put_run(const RunRecord& run);
+  /// Removes a run posted by mistake; false when the campaign has no such run.
+  bool delete_run(const std::string& campaign_id, const std::string& run_id);
   /// A campaign's runs, oldest first; the reduction documents only when asked for.
   std::vector<RunRecord> runs(const std::string& campaign_id, bool with_reduction = false);
 
