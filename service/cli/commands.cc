@@ -281,7 +281,9 @@ table does not cover and flagging those near a resonance.
 Units must be stated: time s|ms, force N|kN|lbf|kgf, torque "N m"|"N mm"|"lbf in", encoder angle
 rad|deg. Arrays "time", "fx", "fy", "mz" and "pulse" or "angle", or the same as "csv" text with a
 header line. Malformed records (unsorted time, NaN, missing pulses, unknown units) are rejected
-with the field's JSON pointer. Exit status: 0 ok, 2 bad input, 1 internal error.)",
+with the field's JSON pointer. The "axes" that `cyclo calibrate` prints can be the "calibration" as
+they are; a calibration's name works only in the service, which stores them. Exit status: 0 ok,
+2 bad input, 1 internal error.)",
        false, [](const api::json& req, const Options&) { return api::run_reduction(req); }},
       {"calibrate", "resolve the rig's transfer functions (tables or shaker records) into tables",
        R"(usage: cyclo calibrate [FILE|-] [--compact]
