@@ -1,6 +1,7 @@
 // The campaign page: stored campaigns, their runs (measured vs model, per z component and as the 4/Rev
 // magnitude), one run's reduced record, the perturbation cams, the identified matrix next to the model's,
-// the single step's predicted z, and the next cam. No libraries; everything here is served by cyclo-service.
+// the single step's predicted z, and the next cam; the rig's stored calibrations (Bode plot and table, new
+// ones from CSV tables). No libraries; everything here is served by cyclo-service.
 'use strict';
 
 // $, SVG_NS, ProblemError and call() come from common.js.
@@ -9,6 +10,9 @@ let cursor = null;      // next page of the list
 let selectedRun = null; // id of the run whose details are shown
 let runDetail = null;   // the GET .../runs/{id} document of the selected reduced run
 let detailSeq = 0;      // discards run details that arrive after another run was chosen
+let calibrations = [];  // the stored calibrations, newest first
+let shownCalibration = null; // name of the calibration shown
+let shownCal = null;    // its document
 
 const CONDITION_WARN = 100;     // condition number of the perturbation inputs above which the fit is fragile
 const RESIDUAL_WARN = 0.1;      // residual rms above this fraction of the baseline's rms z entry
@@ -119,11 +123,14 @@ async function loadList(reset) {
 
 async function create() {
   const harmonics = $('new_harmonics').value.split(',').map((s) => s.trim()).filter(Boolean).map(Number);
-  const c = await call('POST', '/v1/campaigns', {
+  const body = {
     name: $('new_name').value,
     case: {operating_point: {rpm: Number($('new_rpm').value), pitch: {amplitude_deg: Number($('new_amplitude').value)}}},
     harmonics,
-  });
+  };
+  const calibration = $('new_calibration').value;
+  if (calibration) body.calibration = calibration;
+  const c = await call('POST', '/v1/campaigns', body);
   await loadList(true);
   await show(c.id);
 }
@@ -274,12 +281,14 @@ async function show(id) {
   $('next_cam').hidden = true;
   $('campaign_title').textContent = c.name;
   $('campaign_case').textContent = `${c.id} · harmonics ${c.harmonics.join(', ')} · ${campaignCaseText(c) || 'case'} · case ${JSON.stringify(c.case)}`;
+  showCampaignCalibration(c);
   if (!sameCampaign) {
     selectedRun = null;
     runDetail = null;
     $('run_detail').hidden = true;
     $('perturbation_items').hidden = true;
     $('perturbation_items').tBodies[0].textContent = '';
+    $('run_calibration').value = '';  // a run's own calibration does not carry over to another campaign
   }
   const harm = $('pert_harmonic');
   const kept = harm.value;
@@ -315,6 +324,22 @@ async function show(id) {
   drawComponents();
   drawBars($('bars'), c.runs);
   if (selectedRun) await selectRun(selectedRun);
+}
+
+function showCampaignCalibration(c) {
+  const p = $('campaign_calibration');
+  p.textContent = '';
+  p.dataset.calibration = c.calibration || '';
+  if (c.calibration) {
+    const a = link('#', c.calibration, {cls: 'mono'});
+    a.title = 'show this calibration';
+    a.addEventListener('click', (ev) => { ev.preventDefault(); guarded(() => showCalibration(c.calibration)); });
+    p.append('Calibration ', a, ': corrects the harmonics of every run\'s record unless the run names its own.');
+  } else {
+    p.append('No calibration: records are reduced as measured unless a run names a calibration.');
+  }
+  fillCalibrationSelects();
+  if (shownCal) drawBode($('cal_plot'), shownCal);  // the campaign's harmonic frequencies on it
 }
 
 function markSelected() {
@@ -453,6 +478,10 @@ function showReduction(doc) {
     summaryRow(t, 'thrust', `${sig(mn.thrust_n)} N at ${fixed(mn.thrust_direction_deg, 1)} deg · C_T ${sig(mn.ct)}`);
     summaryRow(t, 'power', `${sig(mn.power_w)} W · C_P ${sig(mn.cp)} · power loading ${sig(mn.power_loading_n_per_w)} N/W`);
   }
+  const cal = red.calibration;
+  summaryRow(t, 'calibration', cal
+    ? `${cal.name === null ? 'given inline' : cal.name} · corrects ${(cal.axes || []).join(', ') || 'no axis'}`
+    : 'none: the harmonics as measured');
   if (red.vibration) summaryRow(t, 'vibration', `J ${expo(red.vibration.j)} · V ${expo(red.vibration.v)} · from the ${red.vibration.source} harmonics`);
 
   const ch = red.channels || {};
@@ -658,6 +687,338 @@ async function identify(order) {
   }
 }
 
+// ---------- calibrations ----------
+
+const AXES = ['fx', 'fy', 'mz'];
+const AXIS_NAME = {fx: 'Fx', fy: 'Fy', mz: 'Mz'};
+const CAL_HEADER = ['frequency_hz', 'magnitude', 'phase_deg'];
+
+function axesOf(cal) {
+  return AXES.filter((a) => cal.axes && cal.axes[a]);
+}
+
+function calRangeText(cal) {
+  const ax = axesOf(cal);
+  const ranges = ax.map((a) => `${sig(cal.axes[a].min_hz)}–${sig(cal.axes[a].max_hz)}`);
+  if (ranges.every((r) => r === ranges[0])) return ranges[0] || '—';
+  return ax.map((a, i) => `${a} ${ranges[i]}`).join(', ');
+}
+
+function resonanceCount(cal) {
+  return axesOf(cal).reduce((s, a) => s + (cal.axes[a].near_resonance_hz || []).length, 0);
+}
+
+// The flagged table frequencies as runs of neighbouring table points: "135–310 (36 points)".
+function resonanceText(ax) {
+  const flagged = new Set(ax.near_resonance_hz || []), runs = [];
+  let open = null;
+  for (const p of ax.points) {
+    if (flagged.has(p.frequency_hz)) {
+      if (open) { open.to = p.frequency_hz; ++open.n; } else runs.push(open = {from: p.frequency_hz, to: p.frequency_hz, n: 1});
+    } else open = null;
+  }
+  return runs.map((r) => (r.n === 1 ? sig(r.from) : `${sig(r.from)}–${sig(r.to)} (${r.n} points)`)).join(', ');
+}
+
+const shortTime = (iso) => (typeof iso === 'string' ? iso.slice(0, 16).replace('T', ' ') : '—');
+
+// Every stored calibration, newest first (a few pages at most: a rig is calibrated now and then).
+async function loadCalibrations() {
+  const all = [];
+  let next = null;
+  for (let page = 0; page < 20; ++page) {
+    const doc = await call('GET', '/v1/calibrations?limit=100' + (next ? '&cursor=' + next : ''));
+    all.push(...doc.items);
+    next = doc.next_cursor;
+    if (!next) break;
+  }
+  calibrations = all;
+  const body = $('cal_list').tBodies[0];
+  body.textContent = '';
+  for (const cal of all) {
+    const tr = body.insertRow();
+    tr.dataset.name = cal.name;
+    const a = link('#', cal.name);
+    a.title = cal.description || 'show this calibration';
+    a.addEventListener('click', (ev) => { ev.preventDefault(); guarded(() => showCalibration(cal.name)); });
+    cell(tr, '').appendChild(a);
+    cell(tr, axesOf(cal).join(', '));
+    cell(tr, calRangeText(cal));
+    const n = resonanceCount(cal);
+    const td = cell(tr, String(n), n ? 'flagged' : '');
+    td.title = 'near a resonance (Hz): ' + axesOf(cal).map((ax) => `${ax} ${resonanceText(cal.axes[ax]) || 'none'}`).join('; ');
+    cell(tr, shortTime(cal.created_at)).title = cal.created_at;
+    if (shownCalibration === cal.name) tr.classList.add('selected');
+  }
+  $('cal_empty').hidden = all.length > 0;
+  fillCalibrationSelects();
+}
+
+function fillSelect(sel, first, names) {
+  const kept = sel.value;
+  sel.textContent = '';
+  for (const [value, text] of [first, ...names.map((n) => [n, n])]) {
+    const o = document.createElement('option');
+    o.value = value;
+    o.textContent = text;
+    sel.appendChild(o);
+  }
+  sel.value = [first[0], ...names].includes(kept) ? kept : first[0];
+}
+
+function fillCalibrationSelects() {
+  const names = calibrations.map((c) => c.name);
+  fillSelect($('new_calibration'), ['', 'none'], names);
+  const dflt = current && current.calibration;
+  fillSelect($('run_calibration'), ['', `campaign default (${dflt || 'none'})`], names);
+}
+
+// A CSV table of one axis -> sorted points, each with the line it came from. Throws with the file and
+// line number on the first malformed line.
+function parseCalibrationCsv(text, what) {
+  const lines = text.replace(/^\uFEFF/, '').split(/\r\n|\n|\r/);
+  let header = null, cols = null;
+  const points = [], seen = new Map();
+  lines.forEach((raw, i) => {
+    const line = raw.trim(), no = i + 1;
+    if (!line || line.startsWith('#')) return;
+    const fields = line.split(',').map((s) => s.trim());
+    if (!header) {
+      header = fields.map((s) => s.replace(/^"(.*)"$/, '$1').toLowerCase());
+      cols = CAL_HEADER.map((name) => header.indexOf(name));
+      const missing = CAL_HEADER.filter((_, k) => cols[k] < 0);
+      if (missing.length)
+        throw new Error(`${what}, line ${no}: the header line "${line}" lacks ${missing.join(', ')} (expected frequency_hz,magnitude,phase_deg)`);
+      return;
+    }
+    if (fields.length !== header.length)
+      throw new Error(`${what}, line ${no}: ${fields.length} fields where the header has ${header.length} ("${line}")`);
+    const v = cols.map((c, k) => {
+      const s = fields[c], x = s === '' ? NaN : Number(s);
+      if (!Number.isFinite(x)) throw new Error(`${what}, line ${no}: ${CAL_HEADER[k]} "${s}" is not a number`);
+      return x;
+    });
+    if (v[0] < 0) throw new Error(`${what}, line ${no}: frequency_hz ${String(v[0])} is negative`);
+    if (!(v[1] > 0)) throw new Error(`${what}, line ${no}: magnitude ${String(v[1])} must be > 0 (|F_out| / |F_in|)`);
+    if (seen.has(v[0])) throw new Error(`${what}, line ${no}: frequency ${String(v[0])} Hz again (first on line ${seen.get(v[0])})`);
+    seen.set(v[0], no);
+    points.push({line: no, point: {frequency_hz: v[0], magnitude: v[1], phase_deg: v[2]}});
+  });
+  if (!header) throw new Error(`${what}: empty file (expected a header line frequency_hz,magnitude,phase_deg and rows)`);
+  if (points.length < 2) throw new Error(`${what}: ${points.length} data line${points.length === 1 ? '' : 's'}; a table needs at least two frequencies`);
+  points.sort((a, b) => a.point.frequency_hz - b.point.frequency_hz);
+  return points;
+}
+
+async function readCalibrationFile(axis) {
+  const file = $('cal_file_' + axis).files[0];
+  if (!file) return null;
+  return parseCalibrationCsv(await file.text(), `${AXIS_NAME[axis]} table (${file.name})`);
+}
+
+// Shown next to a chosen file: its points and range, or what is wrong with it.
+async function describeCalibrationFile(axis) {
+  const info = $('cal_info_' + axis);
+  info.classList.remove('bad');
+  try {
+    const pts = await readCalibrationFile(axis);
+    info.textContent = pts ? `${pts.length} points, ${sig(pts[0].point.frequency_hz)}–${sig(pts[pts.length - 1].point.frequency_hz)} Hz` : '';
+  } catch (e) {
+    info.textContent = e.message;
+    info.classList.add('bad');
+  }
+}
+
+async function createCalibration() {
+  $('cal_name').classList.remove('invalid');
+  const body = {name: $('cal_name').value.trim()};
+  const description = $('cal_description').value.trim();
+  if (description) body.description = description;
+  const lines = {};
+  for (const axis of AXES) {
+    const pts = await readCalibrationFile(axis);
+    if (!pts) continue;
+    body[axis] = {points: pts.map((p) => p.point)};
+    lines[axis] = {file: $('cal_file_' + axis).files[0].name, lines: pts.map((p) => p.line)};
+  }
+  if (!AXES.some((a) => body[a])) throw new Error('choose a CSV table for at least one axis (Fx, Fy or Mz)');
+  let cal;
+  try {
+    cal = await call('POST', '/v1/calibrations', body);
+  } catch (e) {
+    const pointer = e.problem && e.problem.pointer;
+    if (pointer === '/name') $('cal_name').classList.add('invalid');
+    // A pointer into a table names the CSV line it came from (the points are sent sorted, as read).
+    const m = pointer && /^\/(fx|fy|mz)\/points\/(\d+)/.exec(pointer);
+    if (m && lines[m[1]] && lines[m[1]].lines[Number(m[2])] !== undefined)
+      e.message += ` [${lines[m[1]].file} line ${lines[m[1]].lines[Number(m[2])]}]`;
+    throw e;
+  }
+  $('cal_name').value = '';
+  $('cal_description').value = '';
+  for (const axis of AXES) { $('cal_file_' + axis).value = ''; $('cal_info_' + axis).textContent = ''; }
+  shownCalibration = cal.name;
+  await loadCalibrations();
+  renderCalibration(cal);
+}
+
+async function showCalibration(name) {
+  const cal = await call('GET', '/v1/calibrations/' + encodeURIComponent(name));
+  renderCalibration(cal);
+  $('cal_detail').scrollIntoView({block: 'nearest'});
+}
+
+function renderCalibration(cal) {
+  shownCal = cal;
+  shownCalibration = cal.name;
+  for (const tr of $('cal_list').tBodies[0].rows) tr.classList.toggle('selected', tr.dataset.name === cal.name);
+  $('cal_detail').hidden = false;
+  $('cal_title').textContent = 'Calibration ' + cal.name;
+  $('cal_meta').textContent = `stored ${cal.created_at} · id ${cal.id} · axes ${axesOf(cal).join(', ')}`;
+  $('cal_description_text').textContent = cal.description || '';
+  $('cal_description_text').hidden = !cal.description;
+  const t = $('cal_axes');
+  t.textContent = '';
+  const head = t.createTHead().insertRow();
+  for (const h of ['axis', 'source', 'points', 'range (Hz)', 'near resonance (Hz)']) headCell(head, h);
+  const body = t.createTBody();
+  for (const a of axesOf(cal)) {
+    const ax = cal.axes[a], tr = body.insertRow();
+    const nr = ax.near_resonance_hz || [];
+    if (nr.length) tr.className = 'resonance';
+    cell(tr, AXIS_NAME[a]);
+    cell(tr, ax.source);
+    cell(tr, String(ax.points.length));
+    cell(tr, `${sig(ax.min_hz)} – ${sig(ax.max_hz)}`);
+    cell(tr, nr.length ? '⚠ ' + resonanceText(ax) : 'none');
+  }
+  const sel = $('cal_axis');
+  const kept = sel.value;
+  sel.textContent = '';
+  for (const a of axesOf(cal)) {
+    const o = document.createElement('option');
+    o.value = a;
+    o.textContent = AXIS_NAME[a];
+    sel.appendChild(o);
+  }
+  if (axesOf(cal).includes(kept)) sel.value = kept;
+  drawBode($('cal_plot'), cal);
+  drawCalibrationTable();
+}
+
+function drawCalibrationTable() {
+  const t = $('cal_table');
+  t.textContent = '';
+  const ax = shownCal && shownCal.axes[$('cal_axis').value];
+  if (!ax) return;
+  const flagged = new Set(ax.near_resonance_hz || []);
+  const head = t.createTHead().insertRow();
+  for (const h of ['frequency (Hz)', '|H|', '|H| (dB)', '∠H (deg)', 'flag']) headCell(head, h);
+  const body = t.createTBody();
+  for (const p of ax.points) {
+    const tr = body.insertRow();
+    const near = flagged.has(p.frequency_hz);
+    if (near) tr.className = 'resonance';
+    cell(tr, sig(p.frequency_hz, 6));
+    cell(tr, sig(p.magnitude, 5));
+    cell(tr, fixed(20 * Math.log10(p.magnitude), 2));
+    cell(tr, fixed(p.phase_deg, 2));
+    cell(tr, near ? '⚠ near resonance' : '');
+  }
+}
+
+// Ticks at 1, 2 or 5 times a power of ten, about `count` of them across [lo, hi].
+function niceTicks(lo, hi, count = 5) {
+  const span = hi - lo;
+  if (!(span > 0)) return [lo];
+  const raw = span / count, p = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((k) => k * p).find((s) => s >= raw) || 10 * p;
+  const out = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+  return out;
+}
+
+// Bode-style plot: 20 log10 |H| and the phase of H against frequency (linear; tables start at 0 Hz),
+// one trace per axis, points near a resonance circled. With a campaign shown, its harmonic
+// frequencies n f_rev that enter z are marked.
+function drawBode(host, cal) {
+  host.textContent = '';
+  const axes = axesOf(cal);
+  const W = 720, panelH = 170, gap = 30, m = {l: 64, r: 14, t: 40, b: 38};
+  const H = m.t + 2 * panelH + gap + m.b, pw = W - m.l - m.r;
+  const svg = svgEl('svg', {viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': `Bode plot of calibration ${cal.name}`, class: 'chart bode'}, host);
+  svgEl('title', {}, svg).textContent = `Calibration ${cal.name}: |H| (dB) and phase (deg) against frequency (Hz), per axis`;
+  const pts = axes.flatMap((a) => cal.axes[a].points);
+  let f0 = Math.min(...pts.map((p) => p.frequency_hz)), f1 = Math.max(...pts.map((p) => p.frequency_hz));
+  if (!(f1 > f0)) f1 = f0 + 1;
+  const sx = (f) => m.l + pw * (f - f0) / (f1 - f0);
+  const db = (p) => 20 * Math.log10(p.magnitude);
+  const panels = [
+    {key: 'mag', top: m.t, value: db, label: '|H| (dB)', fmt: (v) => sig(v, 3)},
+    {key: 'phase', top: m.t + panelH + gap, value: (p) => p.phase_deg, label: 'phase (deg)', fmt: (v) => sig(v, 3)},
+  ];
+  const fTicks = niceTicks(f0, f1, 8);
+  const marks = [];
+  if (current && isNum(current.case?.operating_point?.rpm)) {
+    const fRev = current.case.operating_point.rpm / 60;
+    for (const n of [...vibrationOrders()].sort((a, b) => a - b)) if (n * fRev >= f0 && n * fRev <= f1) marks.push([n, n * fRev]);
+  }
+  for (const P of panels) {
+    const ph = panelH - 6;
+    const vals = pts.map(P.value);
+    let lo = Math.min(...vals), hi = Math.max(...vals);
+    if (!(hi - lo > 1e-9)) { lo -= 1; hi += 1; }
+    const pad = 0.08 * (hi - lo);
+    lo -= pad; hi += pad;
+    const sy = (v) => P.top + ph * (hi - v) / (hi - lo);
+    for (const v of niceTicks(lo, hi, 6)) {
+      svgEl('line', {x1: m.l, x2: m.l + pw, y1: sy(v), y2: sy(v), class: v === 0 ? 'zero' : 'grid'}, svg);
+      svgEl('text', {x: m.l - 6, y: sy(v) + 4, 'text-anchor': 'end', class: 'tick'}, svg).textContent = P.fmt(v);
+    }
+    for (const f of fTicks) svgEl('line', {x1: sx(f), x2: sx(f), y1: P.top, y2: P.top + ph, class: 'grid'}, svg);
+    for (const [n, f] of marks) {
+      svgEl('line', {x1: sx(f), x2: sx(f), y1: P.top, y2: P.top + ph, class: 'harmonic-mark'}, svg)
+        .appendChild(svgEl('title')).textContent = `${n}/Rev of the campaign shown: ${sig(f)} Hz`;
+      if (P.key === 'mag') svgEl('text', {x: sx(f), y: P.top - 3, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = `${n}/Rev`;
+    }
+    for (const a of axes) {
+      const ax = cal.axes[a], flagged = new Set(ax.near_resonance_hz || []);
+      svgEl('polyline', {points: ax.points.map((p) => `${sx(p.frequency_hz).toFixed(1)},${sy(P.value(p)).toFixed(1)}`).join(' '),
+                         class: `trace ${a}`, 'data-axis': a, 'data-panel': P.key}, svg);
+      if (ax.points.length <= 80)
+        for (const p of ax.points) svgEl('circle', {cx: sx(p.frequency_hz).toFixed(1), cy: sy(P.value(p)).toFixed(1), r: 2, class: `dot ${a}`}, svg);
+      for (const p of ax.points) {
+        if (!flagged.has(p.frequency_hz)) continue;
+        svgEl('circle', {cx: sx(p.frequency_hz).toFixed(1), cy: sy(P.value(p)).toFixed(1), r: 5, class: 'resonance', 'data-axis': a}, svg)
+          .appendChild(svgEl('title')).textContent =
+            `${AXIS_NAME[a]} near a resonance at ${sig(p.frequency_hz)} Hz: |H| ${sig(p.magnitude)} (${fixed(db(p), 1)} dB), phase ${fixed(p.phase_deg, 1)} deg`;
+      }
+    }
+    svgEl('text', {x: 12, y: P.top + ph / 2, 'text-anchor': 'middle', class: 'axis-label', transform: `rotate(-90 12 ${P.top + ph / 2})`}, svg)
+      .textContent = P.label;
+  }
+  const bottom = H - m.b;
+  for (const f of fTicks) svgEl('text', {x: sx(f), y: bottom + 14, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = sig(f);
+  svgEl('text', {x: m.l + pw / 2, y: H - 6, 'text-anchor': 'middle', class: 'axis-label'}, svg).textContent = 'frequency (Hz)';
+  let at = m.l + 4;
+  for (const a of axes) {
+    svgEl('line', {x1: at, x2: at + 14, y1: 10, y2: 10, class: `trace ${a}`}, svg);
+    svgEl('text', {x: at + 18, y: 14, class: 'tick'}, svg).textContent = AXIS_NAME[a];
+    at += 48;
+  }
+  if (resonanceCount(cal)) {
+    svgEl('circle', {cx: at + 6, cy: 10, r: 5, class: 'resonance key'}, svg);
+    svgEl('text', {x: at + 16, y: 14, class: 'tick'}, svg).textContent = 'near a resonance';
+  }
+}
+
+function closeCalibration() {
+  shownCal = null;
+  shownCalibration = null;
+  $('cal_detail').hidden = true;
+  for (const tr of $('cal_list').tBodies[0].rows) tr.classList.remove('selected');
+}
+
 // ---------- adding a run ----------
 
 // "3: 2, 0; 6: 0, 1" -> [{harmonic: 3, sine_deg: 2, cosine_deg: 0}, ...]
@@ -681,6 +1042,8 @@ async function addRun() {
   };
   const cam = $('run_cam').value.trim();
   if (cam) body.cam_id = cam;
+  const calibration = $('run_calibration').value;
+  if (calibration) body.reduction.calibration = calibration;
   await call('POST', current.links.runs, body);
   await show(current.id);
   await loadList(true);
@@ -695,9 +1058,14 @@ function init() {
   $('order_perturbation').addEventListener('click', () => guarded(orderPerturbation, $('order_perturbation')));
   $('z_run').addEventListener('change', () => { if (current) drawZPlot(); });
   $('harm_channel').addEventListener('change', drawHarmonics);
-  $('token').addEventListener('change', () => guarded(() => loadList(true)));
+  $('token').addEventListener('change', () => guarded(async () => { await loadList(true); await loadCalibrations(); }));
+  $('cal_create').addEventListener('click', () => guarded(createCalibration, $('cal_create')));
+  $('cal_close').addEventListener('click', closeCalibration);
+  $('cal_axis').addEventListener('change', drawCalibrationTable);
+  for (const axis of AXES) $('cal_file_' + axis).addEventListener('change', () => describeCalibrationFile(axis));
   guarded(async () => {
     await loadList(true);
+    await loadCalibrations();
     const hash = location.hash.slice(1);
     if (/^[0-9A-Z]{26}$/.test(hash)) await show(hash);
   });

@@ -293,3 +293,171 @@ test('the campaign page flags near-resonance harmonics, a poor fit, and shows pr
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+// Calibration tables as a rig researcher exports them: header line, one row per test frequency.
+function calibrationCsv(points) {
+  return 'frequency_hz,magnitude,phase_deg\n' + points.map((p) => `${p.frequency_hz},${p.magnitude},${p.phase_deg}`).join('\n') + '\n';
+}
+const smoothMag = (f) => 1 + 0.5 * (f / 200) ** 2;
+function smoothTable() {  // 0..500 Hz every 10 Hz, no resonance
+  const out = [];
+  for (let f = 0; f <= 500; f += 10) out.push({frequency_hz: f, magnitude: smoothMag(f), phase_deg: -30 * f / 200});
+  return out;
+}
+function resonantTable() {  // a single-degree-of-freedom mode at 180 Hz, 5 % damping, every 5 Hz to 500 Hz
+  const out = [];
+  for (let f = 0; f <= 500; f += 5) {
+    const r = f / 180, re = 1 - r * r, im = 0.1 * r, d = re * re + im * im;
+    out.push({frequency_hz: f, magnitude: 1 / Math.sqrt(d), phase_deg: Math.atan2(-im, re) * 180 / Math.PI});
+  }
+  return out;
+}
+
+test('the campaign page stores calibrations from CSV tables, plots them, and corrects runs with them', async () => {
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(svc.base + '/campaigns');
+  await page.waitForSelector('#cal_list');
+  const csvFile = (name, points) => ({name, mimeType: 'text/csv', buffer: Buffer.from(calibrationCsv(points))});
+  const listRow = (name) => page.$eval(`#cal_list tr[data-name="${name}"]`, (tr) => [...tr.cells].map((c) => c.textContent));
+  const bannerText = () => page.textContent('#banner');
+
+  // A smooth table for Fx and Fy, read in the browser, stored, listed and plotted.
+  await page.click('#cal_new_box summary');
+  await page.fill('#cal_name', 'rig-smooth');
+  await page.fill('#cal_description', 'balance re-mounted; shaker test');
+  await page.setInputFiles('#cal_file_fx', csvFile('fx.csv', smoothTable()));
+  await page.setInputFiles('#cal_file_fy', csvFile('fy.csv', smoothTable()));
+  await page.waitForFunction(() => /51 points, 0–500 Hz/.test(document.querySelector('#cal_info_fy').textContent));
+  await page.click('#cal_create');
+  await page.waitForSelector('#cal_list tr[data-name="rig-smooth"]', {timeout: 20000});
+  await page.waitForSelector('#cal_detail:not([hidden])');
+  assert.deepEqual((await listRow('rig-smooth')).slice(0, 4), ['rig-smooth', 'fx, fy', '0–500', '0']);
+  assert.match(await page.textContent('#cal_title'), /rig-smooth/);
+  assert.match(await page.textContent('#cal_description_text'), /shaker test/);
+  assert.equal(await page.$$eval('#cal_plot polyline[data-axis]', (p) => p.length), 4, 'magnitude and phase for Fx and Fy');
+  assert.equal(await page.$$eval('#cal_plot circle.resonance[data-axis]', (c) => c.length), 0, 'a smooth table: nothing near a resonance');
+  assert.equal(await page.$$eval('#cal_table tbody tr', (r) => r.length), 51);
+  const row = await page.$eval('#cal_table tbody tr:nth-child(21)', (r) => [...r.cells].map((c) => c.textContent));
+  assert.equal(row[0], '200');
+  assert.equal(Number(row[1]), 1.5);
+  assert.equal(Number(row[3]), -30);
+  assert.equal(await page.inputValue('#cal_name'), '', 'the form is cleared once stored');
+  const stored = await request(svc.base, 'GET', '/v1/calibrations/rig-smooth');
+  assert.equal(stored.status, 200);
+  assert.equal(stored.json.description, 'balance re-mounted; shaker test');
+  assert.deepEqual(stored.json.axes.fx.points.map((p) => p.magnitude), smoothTable().map((p) => p.magnitude));
+
+  // A malformed line: the banner names the file and line, and nothing is sent.
+  const lines = calibrationCsv(smoothTable()).split('\n');
+  lines[4] = '30,abc,-4.5';  // line 5 of the file
+  await page.fill('#cal_name', 'rig-broken');
+  await page.setInputFiles('#cal_file_fx', {name: 'broken.csv', mimeType: 'text/csv', buffer: Buffer.from(lines.join('\n'))});
+  await page.setInputFiles('#cal_file_fy', []);
+  await page.waitForSelector('#cal_info_fx.bad');
+  await page.click('#cal_create');
+  await page.waitForSelector('#banner:not([hidden])');
+  assert.match(await bannerText(), /broken\.csv\), line 5: magnitude "abc" is not a number/);
+  await page.setInputFiles('#cal_file_fx', {name: 'header.csv', mimeType: 'text/csv', buffer: Buffer.from('f,mag,phase\n0,1,0\n10,1,0\n')});
+  await page.click('#cal_create');
+  await page.waitForFunction(() => /line 1: the header line/.test(document.querySelector('#banner').textContent));
+  assert.equal((await request(svc.base, 'GET', '/v1/calibrations/rig-broken')).status, 404);
+
+  // A name taken: the service's 409 in the banner with its pointer; the stored one is unchanged.
+  await page.fill('#cal_name', 'rig-smooth');
+  await page.setInputFiles('#cal_file_fx', csvFile('fx.csv', resonantTable()));
+  await page.click('#cal_create');
+  await page.waitForFunction(() => /\(\/name\)$/.test(document.querySelector('#banner').textContent));
+  assert.match(await bannerText(), /'rig-smooth' is stored already.*\(\/name\)$/);
+  assert.ok(await page.$eval('#cal_name', (e) => e.classList.contains('invalid')));
+  assert.deepEqual((await request(svc.base, 'GET', '/v1/calibrations/rig-smooth')).json.axes, stored.json.axes);
+  // A name the service refuses: 422 with its pointer.
+  await page.fill('#cal_name', 'bad name');
+  await page.click('#cal_create');
+  await page.waitForFunction(() => /\(\/name\)$/.test(document.querySelector('#banner').textContent) &&
+                                   !document.querySelector('#cal_create').disabled);
+  assert.match(await bannerText(), /got "bad name" \(\/name\)$/);
+
+  // One with a resonance on Fy: flagged in the list, circled in the plot, flagged rows in the table.
+  await page.fill('#cal_name', 'rig-resonant');
+  await page.setInputFiles('#cal_file_fx', csvFile('fx.csv', smoothTable()));
+  await page.setInputFiles('#cal_file_fy', csvFile('fy-mode.csv', resonantTable()));
+  await page.click('#cal_create');
+  await page.waitForSelector('#cal_list tr[data-name="rig-resonant"]', {timeout: 20000});
+  assert.equal(await bannerText(), '');
+  const flags = Number((await listRow('rig-resonant'))[3]);
+  assert.ok(flags > 0, 'resonance flags counted');
+  await page.waitForFunction(() => /rig-resonant/.test(document.querySelector('#cal_title').textContent));
+  assert.equal(await page.$$eval('#cal_plot circle.resonance[data-axis="fy"]', (c) => c.length), 2 * flags, 'on both panels');
+  assert.equal(await page.$$eval('#cal_plot circle.resonance[data-axis="fx"]', (c) => c.length), 0);
+  await page.selectOption('#cal_axis', 'fy');
+  assert.equal(await page.$$eval('#cal_table tbody tr.resonance', (r) => r.length), flags);
+  assert.equal(await page.$$eval('#cal_table tbody tr', (r) => r.length), 101);
+  // Back to the first from the list.
+  await page.click('#cal_list tr[data-name="rig-smooth"] a');
+  await page.waitForFunction(() => /rig-smooth/.test(document.querySelector('#cal_title').textContent));
+  assert.equal(await page.$$eval('#cal_plot circle.resonance[data-axis]', (c) => c.length), 0);
+
+  // A campaign with the smooth calibration as its default, created from the form.
+  assert.deepEqual(await page.$$eval('#new_calibration option', (o) => o.map((x) => x.value)), ['', 'rig-resonant', 'rig-smooth']);
+  await page.fill('#new_name', 'calibrated campaign');
+  await page.selectOption('#new_calibration', 'rig-smooth');
+  await page.click('#create');
+  await page.waitForSelector('#detail:not([hidden])');
+  await page.waitForFunction(() => /calibrated campaign/.test(document.querySelector('#campaign_title').textContent));
+  assert.match(await page.textContent('#campaign_calibration'), /^Calibration rig-smooth/);
+  const id = (await page.textContent('#campaign_case')).match(/^[0-9A-Z]{26}/)[0];
+  assert.equal((await request(svc.base, 'GET', '/v1/campaigns/' + id)).json.calibration, 'rig-smooth');
+  assert.deepEqual(await page.$$eval('#run_calibration option', (o) => o.map((x) => [x.value, x.textContent])),
+                   [['', 'campaign default (rig-smooth)'], ['rig-resonant', 'rig-resonant'], ['rig-smooth', 'rig-smooth']]);
+
+  // A run from a CSV record with the campaign default: corrected by |H| of rig-smooth.
+  await page.click('#add_run_box summary');
+  await page.selectOption('#run_kind', 'baseline');
+  await page.fill('#run_hhc', '');
+  await page.setInputFiles('#run_file', {name: 'run.csv', mimeType: 'text/csv', buffer: Buffer.from(recordCsv())});
+  await page.click('#add_run');
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 1, null, {timeout: 20000});
+  await page.click('#runs tbody tr:nth-child(1)');
+  await page.waitForSelector('#corrected_box:not([hidden])', {timeout: 20000});
+  const summary = await page.textContent('#reduction_summary');
+  assert.match(summary, /calibration\s*rig-smooth · corrects fx, fy/);
+  assert.match(summary, /corrected harmonics/);
+  const corrected = () => page.$$eval('#corrected tbody tr', (rows) => rows.map((r) => ({
+    n: Number(r.cells[0].textContent), amplitude: Number(r.cells[2].textContent.split(' ± ')[0]),
+    h: Number(r.cells[4].textContent), flagged: r.classList.contains('resonance'),
+  })));
+  let rows = await corrected();
+  assert.equal(rows.length, 16);
+  const fx4 = rows.find((r) => r.n === 4);
+  assert.ok(Math.abs(fx4.h - smoothMag(40)) < 1e-3, `|H(40 Hz)| ${fx4.h}`);
+  assert.ok(Math.abs(fx4.amplitude - 0.05 / smoothMag(40)) < 1e-3, `corrected Fx 4/Rev ${fx4.amplitude}`);
+  assert.ok(rows.every((r) => !r.flagged));
+
+  // A second run naming the resonant calibration itself: its Fy 16/Rev (160 Hz) is flagged.
+  if (!(await page.$eval('#add_run_box', (d) => d.open))) await page.click('#add_run_box summary');
+  await page.selectOption('#run_kind', 'other');
+  await page.selectOption('#run_calibration', 'rig-resonant');
+  await page.setInputFiles('#run_file', {name: 'run2.csv', mimeType: 'text/csv', buffer: Buffer.from(recordCsv())});
+  await page.click('#add_run');
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 2, null, {timeout: 20000});
+  await page.click('#runs tbody tr:nth-child(2)');
+  await page.waitForFunction(() => /rig-resonant/.test(document.querySelector('#reduction_summary').textContent), null, {timeout: 20000});
+  await page.selectOption('#harm_channel', 'fy');
+  rows = await corrected();
+  assert.ok(rows.find((r) => r.n === 16).flagged, '160 Hz lies near the 180 Hz mode');
+  assert.ok(!rows.find((r) => r.n === 4).flagged);
+  const runs = (await request(svc.base, 'GET', '/v1/campaigns/' + id)).json.runs;
+  const detail = async (r) => (await request(svc.base, 'GET', `/v1/campaigns/${id}/runs/${r.id}`)).json.reduction.calibration;
+  assert.deepEqual(await detail(runs[0]), {name: 'rig-smooth', axes: ['fx', 'fy']});
+  assert.deepEqual(await detail(runs[1]), {name: 'rig-resonant', axes: ['fx', 'fy']});
+
+  // The campaign's harmonic frequencies are marked on the calibration's plot.
+  await page.click('#campaign_calibration a');
+  await page.waitForFunction(() => document.querySelectorAll('#cal_plot .harmonic-mark').length > 0);
+  assert.equal(await bannerText(), '');
+  assert.deepEqual(errors, []);
+  await page.screenshot({path: tempDir('cyclo-shot-') + '/calibrations.png', fullPage: true});
+  await page.close();
+});
