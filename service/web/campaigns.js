@@ -1,7 +1,8 @@
 // The campaign page: stored campaigns, their runs (measured vs model, per z component and as the 4/Rev
 // magnitude), one run's reduced record, the perturbation cams, the identified matrix next to the model's,
 // the single step's predicted z, and the next cam; the rig's stored calibrations (Bode plot and table, new
-// ones from CSV tables). No libraries; everything here is served by cyclo-service.
+// ones from CSV tables). Runs are added from a record (with optional tare records before and after) and
+// deleted when posted by mistake. No libraries; everything here is served by cyclo-service.
 'use strict';
 
 // $, SVG_NS, ProblemError and call() come from common.js.
@@ -469,8 +470,17 @@ function showReduction(doc) {
   if (red.air) summaryRow(t, 'air density', `${sig(red.air.density_kg_m3)} kg/m³ (${red.air.source})`);
   const ta = red.tare;
   if (ta) {
-    summaryRow(t, 'tare', ta.applied ? `applied: Fx ${sig(ta.fx_n)} N, Fy ${sig(ta.fy_n)} N, Mz ${sig(ta.mz_n_m)} N m` : 'none applied (no tare records)');
-    summaryRow(t, 'tare drift (after − before)', `Fx ${sig(ta.drift_fx_n)} N, Fy ${sig(ta.drift_fy_n)} N, Mz ${sig(ta.drift_mz_n_m)} N m`);
+    // The offsets subtracted are the tare means interpolated in time to the middle of the record.
+    const tare = summaryRow(t, 'tare', ta.applied
+      ? `applied: Fx ${sig(ta.fx_n)} N, Fy ${sig(ta.fy_n)} N, Mz ${sig(ta.mz_n_m)} N m subtracted (at mid-record; interpolated in time between the tare records)`
+      : 'none applied (no tare records): the forces as measured');
+    tare.parentElement.dataset.row = 'tare';
+    tare.parentElement.classList.add(ta.applied ? 'tare-applied' : 'tare-none');
+    const drift = summaryRow(t, 'tare drift (after − before)', ta.applied
+      ? `Fx ${sig(ta.drift_fx_n)} N, Fy ${sig(ta.drift_fy_n)} N, Mz ${sig(ta.drift_mz_n_m)} N m` +
+        (ta.drift_fx_n === 0 && ta.drift_fy_n === 0 && ta.drift_mz_n_m === 0 ? ' (none: a single tare record, or two alike)' : '')
+      : '— (no tare records)');
+    drift.parentElement.dataset.row = 'tare-drift';
   }
   const mn = red.mean;
   if (mn) {
@@ -1019,7 +1029,45 @@ function closeCalibration() {
   for (const tr of $('cal_list').tBodies[0].rows) tr.classList.remove('selected');
 }
 
-// ---------- adding a run ----------
+// ---------- tare records ----------
+
+const TARE_HEADER = ['time', 'fx', 'fy', 'mz'];
+const TARE_NAME = {before: 'Tare before', after: 'Tare after'};
+
+// A tare file's CSV text and a line about it; throws naming the file when its header lacks a column
+// (the service checks the samples and points at /reduction/tare_before/... for the rest).
+async function readTareFile(which) {
+  const file = $(`tare_${which}_file`).files[0];
+  if (!file) return null;
+  const text = await file.text();
+  const lines = text.replace(/^\uFEFF/, '').split(/\r\n|\n|\r/).map((l) => l.trim());
+  const at = lines.findIndex((l) => l && !l.startsWith('#'));
+  const what = `${TARE_NAME[which]} (${file.name})`;
+  if (at < 0) throw new Error(`${what}: empty file (expected a header line time,fx,fy,mz and rows)`);
+  const header = lines[at].split(',').map((s) => s.trim().replace(/^"(.*)"$/, '$1').toLowerCase());
+  const missing = TARE_HEADER.filter((c) => !header.includes(c));
+  if (missing.length)
+    throw new Error(`${what}, line ${at + 1}: the header line "${lines[at]}" lacks ${missing.join(', ')} (expected time,fx,fy,mz)`);
+  const rows = lines.slice(at + 1).filter((l) => l && !l.startsWith('#'));
+  if (!rows.length) throw new Error(`${what}: no samples after the header line`);
+  const time = header.indexOf('time');
+  const t0 = Number(rows[0].split(',')[time]), t1 = Number(rows[rows.length - 1].split(',')[time]);
+  return {text, info: `${rows.length} sample${rows.length === 1 ? '' : 's'}, time ${sig(t0)} – ${sig(t1)} ${$('unit_time').value}`};
+}
+
+async function describeTareFile(which) {
+  const info = $(`tare_${which}_info`);
+  info.classList.remove('bad');
+  try {
+    const tare = await readTareFile(which);
+    info.textContent = tare ? tare.info : '';
+  } catch (e) {
+    info.textContent = e.message;
+    info.classList.add('bad');
+  }
+}
+
+// ---------- adding and deleting runs ----------
 
 // "3: 2, 0; 6: 0, 1" -> [{harmonic: 3, sine_deg: 2, cosine_deg: 0}, ...]
 function parseHhc(text) {
@@ -1034,12 +1082,16 @@ async function addRun() {
   if (!current) return;
   const file = $('run_file').files[0];
   if (!file) throw new Error('choose a record file (CSV) first');
+  const units = {time: $('unit_time').value, force: $('unit_force').value, torque: $('unit_torque').value};
   const body = {
     kind: $('run_kind').value,
     hhc: parseHhc($('run_hhc').value),
-    reduction: {record: {units: {time: $('unit_time').value, force: $('unit_force').value, torque: $('unit_torque').value},
-                         csv: await file.text()}},
+    reduction: {record: {units, csv: await file.text()}},
   };
+  for (const which of ['before', 'after']) {
+    const tare = await readTareFile(which);  // a tare record has no pulse or angle: units and samples only
+    if (tare) body.reduction['tare_' + which] = {units: {...units}, csv: tare.text};
+  }
   const cam = $('run_cam').value.trim();
   if (cam) body.cam_id = cam;
   const calibration = $('run_calibration').value;
@@ -1049,8 +1101,46 @@ async function addRun() {
   await loadList(true);
 }
 
+// The campaign list's run count for the campaign shown, in place (the pages loaded stay loaded).
+function updateListCount(c) {
+  const tr = [...$('campaign_list').tBodies[0].rows].find((row) => row.dataset.id === c.id);
+  if (tr) tr.cells[2].textContent = String(c.runs.length);
+}
+
+// Removes the selected run after a confirm() naming it; then the campaign is shown afresh (runs, z, the
+// charts; an identification shown is dropped, it may have used the run).
+async function deleteRun() {
+  if (!current || !selectedRun) return;
+  const r = current.runs.find((x) => x.id === selectedRun);
+  if (!r) return;
+  const i = current.runs.indexOf(r);
+  const what = `run ${runName(r, i)}, id ${r.id}`;
+  if (!confirm(`Delete ${what} from campaign "${current.name}"?\n\n` +
+               'It is gone from the campaign and from its identification; the cams it names stay stored.')) return;
+  const campaignId = current.id;
+  try {
+    await call('DELETE', `${current.links.runs}/${r.id}`);
+  } catch (e) {
+    // Removed already (another page, another user): show what is stored now, then say so.
+    if (e.problem && e.problem.status === 404 && current && current.id === campaignId) {
+      await show(campaignId).catch(() => {});
+      updateListCount(current);
+    }
+    throw e;
+  }
+  ++detailSeq;  // a run detail still on its way is for the run just removed
+  selectedRun = null;
+  runDetail = null;
+  $('run_detail').hidden = true;
+  await show(campaignId);
+  updateListCount(current);
+}
+
 function init() {
   $('add_run').addEventListener('click', () => guarded(addRun, $('add_run')));
+  $('run_delete').addEventListener('click', () => guarded(deleteRun, $('run_delete'), $('add_run')));
+  for (const which of ['before', 'after']) $(`tare_${which}_file`).addEventListener('change', () => describeTareFile(which));
+  $('unit_time').addEventListener('change', () => { for (const which of ['before', 'after']) describeTareFile(which); });
   $('more').addEventListener('click', () => guarded(() => loadList(false), $('more')));
   $('create').addEventListener('click', () => guarded(create, $('create')));
   $('identify').addEventListener('click', () => guarded(() => identify(false), $('identify'), $('order_next')));

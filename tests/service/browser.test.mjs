@@ -461,3 +461,157 @@ test('the campaign page stores calibrations from CSV tables, plots them, and cor
   await page.screenshot({path: tempDir('cyclo-shot-') + '/calibrations.png', fullPage: true});
   await page.close();
 });
+
+// Tare records as the rig writes them: header time,fx,fy,mz, constant offsets, 201 samples over 0.5 s
+// starting at t0 (mean time t0 + 0.25 s).
+function tareCsv(t0, fx, fy, mz) {
+  const rows = ['time,fx,fy,mz'];
+  for (let i = 0; i <= 200; ++i) rows.push(`${(t0 + 0.0025 * i).toFixed(4)},${fx},${fy},${mz}`);
+  return rows.join('\n') + '\n';
+}
+
+test('the campaign page adds a run with tare records before and after, and deletes runs posted by mistake', async () => {
+  const post = async (url, body) => {
+    const r = await request(svc.base, 'POST', url, {body});
+    assert.ok(r.status < 300, r.text);
+    return r.json;
+  };
+  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+  const c = await post('/v1/campaigns', {name: 'tare campaign', case: CASE});
+  const vib = (await post('/v1/performance', {...CASE, hhc: []})).vibration;
+  const first = await post(`/v1/campaigns/${c.id}/runs`, {kind: 'baseline', hhc: [], vibration: {z: vib.z}});
+  const second = await post(`/v1/campaigns/${c.id}/runs`, {kind: 'baseline', hhc: [], vibration: {z: vib.z}});
+
+  // Tares before (mean time -0.75 s) and after (1.75 s) the record; the record's complete revolutions run
+  // from 0.1 s to 0.9 s (mid 0.5 s), so the offsets interpolated to mid-record are the mean of the two.
+  const TB = {t0: -1.0, fx: 0.02, fy: 0.01, mz: 0.002};
+  const TA = {t0: 1.5, fx: 0.03, fy: 0.01, mz: 0.001};
+  const tareAt = (t, ch) => TB[ch] + (TA[ch] - TB[ch]) * (t - (TB.t0 + 0.25)) / ((TA.t0 + 0.25) - (TB.t0 + 0.25));
+  // The record is the one of the other tests with the drifting offsets added to each channel.
+  const rows = ['time,fx,fy,mz,pulse'];
+  for (let i = 0; i < 2000; ++i) {
+    const t = i / 2000, psi = 2 * Math.PI * 10 * t;
+    rows.push(`${t},${-0.1 - 0.05 * Math.cos(4 * psi) + tareAt(t, 'fx')},${0.56 - 0.06 * Math.sin(4 * psi) + tareAt(t, 'fy')},` +
+              `${0.047 + tareAt(t, 'mz')},${(psi % (2 * Math.PI)) < 0.2 ? 1 : 0}`);
+  }
+  const csv = (name, text) => ({name, mimeType: 'text/csv', buffer: Buffer.from(text)});
+
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(svc.base + '/campaigns#' + c.id);
+  await page.waitForSelector('#detail:not([hidden])');
+  await page.waitForFunction(() => /tare campaign/.test(document.querySelector('#campaign_title').textContent));
+  assert.equal(await page.$$eval('#runs tbody tr', (r) => r.length), 2);
+  const listCount = () => page.textContent(`#campaign_list tr[data-id="${c.id}"] td:nth-child(3)`);
+  assert.equal(await listCount(), '2');
+
+  // A tare file without an mz column: the banner names the file and the line, and nothing is posted.
+  await page.click('#add_run_box summary');
+  await page.selectOption('#run_kind', 'other');
+  await page.fill('#run_hhc', '');
+  await page.setInputFiles('#run_file', csv('run.csv', rows.join('\n') + '\n'));
+  await page.setInputFiles('#tare_before_file', csv('bad-tare.csv', 'time,fx,fy\n0,0,0\n'));
+  await page.waitForSelector('#tare_before_info.bad');
+  await page.click('#add_run');
+  await page.waitForFunction(() => /bad-tare\.csv\), line 1: .*lacks mz/.test(document.querySelector('#banner').textContent));
+  assert.equal((await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json.runs.length, 2, 'nothing posted');
+
+  // The two tares: read in the browser, sent as reduction.tare_before / tare_after.
+  await page.setInputFiles('#tare_before_file', csv('tare-before.csv', tareCsv(TB.t0, TB.fx, TB.fy, TB.mz)));
+  await page.setInputFiles('#tare_after_file', csv('tare-after.csv', tareCsv(TA.t0, TA.fx, TA.fy, TA.mz)));
+  await page.waitForFunction(() => /201 samples/.test(document.querySelector('#tare_after_info').textContent));
+  assert.match(await page.textContent('#tare_before_info'), /201 samples, time -1 – -0\.5 s/);
+  await page.click('#add_run');
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 3, null, {timeout: 20000});
+  assert.equal(await page.textContent('#banner'), '');
+  assert.equal(await listCount(), '3');
+  const stored = (await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json.runs;
+  const tared = stored[2];
+  assert.equal(tared.kind, 'other');
+  assert.ok(tared.reduced);
+
+  // Its details show the tare applied, the offsets at mid-record, and the drift after - before.
+  await page.click(`#runs tbody tr[data-id="${tared.id}"]`);
+  await page.waitForSelector('#run_reduction:not([hidden])', {timeout: 20000});
+  const rowText = (key) => page.textContent(`#reduction_summary tr[data-row="${key}"] td`);
+  const figure = (text, ch, unit) => {
+    const m = text.match(new RegExp(`${ch} (\\S+) ${unit}`));
+    assert.ok(m, `${ch} in "${text}"`);
+    return Number(m[1]);
+  };
+  const TOL = 1e-4;  // the page shows 4 significant figures
+  assert.ok(await page.$eval('#reduction_summary tr[data-row="tare"]', (tr) => tr.classList.contains('tare-applied')));
+  const tare = await rowText('tare');
+  assert.match(tare, /^applied: /);
+  assert.ok(Math.abs(figure(tare, 'Fx', 'N') - 0.025) < TOL, `Fx tare offset at mid-record: ${tare}`);
+  assert.ok(Math.abs(figure(tare, 'Fy', 'N') - 0.01) < TOL, tare);
+  assert.ok(Math.abs(figure(tare, 'Mz', 'N m') - 0.0015) < TOL, tare);
+  const drift = await rowText('tare-drift');
+  assert.ok(Math.abs(figure(drift, 'Fx', 'N') - 0.01) < TOL, `Fx drift 0.03 - 0.02 N: ${drift}`);
+  assert.ok(Math.abs(figure(drift, 'Fy', 'N')) < TOL, drift);
+  assert.ok(Math.abs(figure(drift, 'Mz', 'N m') + 0.001) < TOL, drift);
+  // The mean Fx is the record's -0.1 N with the offsets taken off (as measured it is -0.075 N on average).
+  const summary = await page.textContent('#reduction_summary');
+  const mean = summary.match(/mean\s*(Fx .*? N m)/);
+  assert.ok(mean, summary);
+  assert.ok(Math.abs(figure(mean[1], 'Fx', 'N') + 0.1) < 1e-3, `offset-corrected mean Fx: ${mean[1]}`);
+  assert.ok(Math.abs(figure(mean[1], 'Fy', 'N') - 0.56) < 1e-3, mean[1]);
+  assert.ok(Math.abs(figure(mean[1], 'Mz', 'N m') - 0.047) < 1e-3, mean[1]);
+  const detail = (await request(svc.base, 'GET', `/v1/campaigns/${c.id}/runs/${tared.id}`)).json.reduction.tare;
+  assert.equal(detail.applied, true);
+  assert.ok(Math.abs(detail.drift_fx_n - 0.01) < 1e-9);
+
+  // A run without tares says so.
+  await page.setInputFiles('#tare_before_file', []);
+  await page.setInputFiles('#tare_after_file', []);
+  await page.setInputFiles('#run_file', csv('run2.csv', recordCsv()));
+  await page.click('#add_run');
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 4, null, {timeout: 20000});
+  await page.click('#runs tbody tr:last-child');
+  await page.waitForFunction(() => /none applied/.test(document.querySelector('#reduction_summary')?.textContent), null, {timeout: 20000});
+  assert.match(await rowText('tare-drift'), /no tare records/);
+
+  // Deleting the second baseline: the confirm names the run; dismissed, nothing happens.
+  const dialogs = [];
+  await page.click(`#runs tbody tr[data-id="${second.id}"]`);
+  await page.waitForSelector('#run_no_record:not([hidden])');
+  page.once('dialog', (d) => { dialogs.push(d.message()); d.dismiss(); });
+  await page.click('#run_delete');
+  await page.waitForFunction(() => !document.querySelector('#run_delete').disabled);
+  assert.equal(dialogs.length, 1);
+  assert.match(dialogs[0], new RegExp(`run 2 baseline, id ${second.id}`));
+  assert.equal(await page.$$eval('#runs tbody tr', (r) => r.length), 4);
+  assert.equal((await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json.runs.length, 4);
+
+  // Accepted: the row, its z columns and its details go; the stored campaign and the list's count follow.
+  page.once('dialog', (d) => { dialogs.push(d.message()); d.accept(); });
+  await page.click('#run_delete');
+  await page.waitForFunction((id) => !document.querySelector(`#runs tbody tr[data-id="${id}"]`), second.id, {timeout: 20000});
+  assert.equal(dialogs.length, 2);
+  const after = (await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json;
+  assert.equal(after.runs.length, 3);
+  assert.ok(!after.runs.some((r) => r.id === second.id), 'GET no longer lists the run');
+  assert.deepEqual(after.runs.slice(0, 2).map((r) => r.id), [first.id, tared.id]);
+  assert.deepEqual(await page.$$eval('#runs tbody tr', (r) => r.map((tr) => tr.dataset.id)), after.runs.map((r) => r.id));
+  assert.equal(await page.isHidden('#run_detail'), true);
+  assert.deepEqual(await page.$$eval('#components tbody tr', (r) => [...new Set(r.map((tr) => tr.cells.length))]), [1 + 2 * 3]);
+  assert.equal(await page.$$eval('#z_run option', (o) => o.length), 3);
+  assert.equal(await listCount(), '3');
+  assert.equal(await page.textContent('#banner'), '');
+  assert.equal((await request(svc.base, 'GET', `/v1/campaigns/${c.id}/runs/${second.id}`)).status, 404);
+
+  // A run removed elsewhere meanwhile: the 404 lands in the banner and the table shows what is stored.
+  await page.click(`#runs tbody tr[data-id="${first.id}"]`);
+  await page.waitForSelector('#run_no_record:not([hidden])');
+  assert.equal((await request(svc.base, 'DELETE', `/v1/campaigns/${c.id}/runs/${first.id}`)).status, 204);
+  page.once('dialog', (d) => d.accept());
+  await page.click('#run_delete');
+  await page.waitForSelector('#banner:not([hidden])');
+  await page.waitForFunction((id) => !document.querySelector(`#runs tbody tr[data-id="${id}"]`), first.id);
+  assert.equal(await page.$$eval('#runs tbody tr', (r) => r.length), 2);
+  assert.equal(await listCount(), '2');
+  assert.deepEqual(errors, []);
+  await page.screenshot({path: tempDir('cyclo-shot-') + '/tare-delete.png', fullPage: true});
+  await page.close();
+});
