@@ -93,6 +93,33 @@ TEST(Calibration, BadTablesAreRejected) {
   EXPECT_THROW(TransferFunction({{10, 1, 0}, {20, -1, 0}}), RecordError);
 }
 
+TEST(Calibration, BadShakerRecordsNameTheTestAndChannel) {
+  auto record = [](double f, double input_amplitude) {
+    ShakerRecord r{f, {}, {}, {}};
+    for (int i = 0; i < 400; ++i) {
+      const double t = i / 2000.0;
+      r.time_s.push_back(t);
+      r.input_n.push_back(input_amplitude * std::sin(2 * kPi * f * t));
+      r.output_n.push_back(1.1 * std::sin(2 * kPi * f * t));
+    }
+    return r;
+  };
+  auto field_of = [](const std::vector<ShakerRecord>& recs) {
+    try {
+      TransferFunction::from_shaker(recs);
+    } catch (const RecordError& e) {
+      return e.field;
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(field_of({record(20, 1), record(40, 1)}), "no error");
+  EXPECT_EQ(field_of({record(20, 1), record(20, 1)}), "records/1/frequency_hz");   // the same test twice
+  EXPECT_EQ(field_of({record(20, 1), record(40, 0)}), "records/1/input_n");        // shaker not running
+  auto short_input = record(40, 1);
+  short_input.input_n.pop_back();
+  EXPECT_EQ(field_of({record(20, 1), short_input}), "records/1/input_n");
+}
+
 }  // namespace
 }  // namespace cyclo::rig
 

@@ -15,6 +15,7 @@ constexpr double kPi = std::numbers::pi;
 // roughly 0.77 to 1.75 of its natural frequency, and its phase slope peaks at 1/zeta rad.
 constexpr double kResonanceMagnitudeSlope = 3.0;
 constexpr double kResonancePhaseSlopeRad = 2.0;
+constexpr double kMinExcitation = 1e-6;
 
 std::string num(double x) {
   char b[64];
@@ -83,19 +84,29 @@ TransferFunction TransferFunction::from_shaker(const std::vector<ShakerRecord>& 
     const auto& r = records[k];
     const std::string base = "records/" + std::to_string(k) + "/";
     if (!(r.frequency_hz > 0)) throw RecordError(base + "frequency_hz", "a frequency > 0", num(r.frequency_hz));
+    for (std::size_t j = 0; j < k; ++j)
+      if (records[j].frequency_hz == r.frequency_hz)
+        throw RecordError(base + "frequency_hz", "distinct test frequencies", num(r.frequency_hz) + " Hz, as test " + std::to_string(j));
     if (r.time_s.size() < 8) throw RecordError(base + "time_s", "at least 8 samples", std::to_string(r.time_s.size()));
     for (std::size_t i = 1; i < r.time_s.size(); ++i)
       if (!(r.time_s[i] > r.time_s[i - 1]))
         throw RecordError(base + "time_s/" + std::to_string(i), "strictly increasing time", num(r.time_s[i]));
-    if (r.input_n.size() != r.time_s.size()) throw RecordError(base + "input_n", "as many samples as time_s", std::to_string(r.input_n.size()));
-    if (r.output_n.size() != r.time_s.size()) throw RecordError(base + "output_n", "as many samples as time_s", std::to_string(r.output_n.size()));
+    const std::string same = "as many samples as the time channel (" + std::to_string(r.time_s.size()) + ")";
+    if (r.input_n.size() != r.time_s.size()) throw RecordError(base + "input_n", same, std::to_string(r.input_n.size()));
+    if (r.output_n.size() != r.time_s.size()) throw RecordError(base + "output_n", same, std::to_string(r.output_n.size()));
     for (std::size_t i = 0; i < r.time_s.size(); ++i) {
       if (!std::isfinite(r.input_n[i])) throw RecordError(base + "input_n/" + std::to_string(i), "a finite number", "NaN");
       if (!std::isfinite(r.output_n[i])) throw RecordError(base + "output_n/" + std::to_string(i), "a finite number", "NaN");
     }
     const auto in = single_frequency(r.time_s, r.input_n, r.frequency_hz, base + "input_n");
     const auto out = single_frequency(r.time_s, r.output_n, r.frequency_hz, base + "output_n");
-    if (std::abs(in) == 0) throw RecordError(base + "input_n", "a non-zero excitation at the test frequency", "zero");
+    // Excitation: the input's amplitude at f against its largest sample. Below 1e-6 of it (round-off, or a
+    // shaker that was not running) the ratio would be noise over noise.
+    double peak = 0;
+    for (double v : r.input_n) peak = std::max(peak, std::abs(v));
+    if (!(std::abs(in) > kMinExcitation * peak))
+      throw RecordError(base + "input_n", "an excitation at the test frequency (amplitude > 1e-6 of the largest sample)",
+                        num(std::abs(in)) + " N at " + num(r.frequency_hz) + " Hz");
     const auto h = out / in;
     pts.push_back({r.frequency_hz, std::abs(h), std::arg(h)});
   }

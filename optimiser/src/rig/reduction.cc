@@ -33,7 +33,7 @@ void check_time(const std::vector<double>& t, const std::string& prefix) {
 
 void check_lengths(std::size_t n, const std::vector<double>& v, const std::string& name) {
   if (v.size() != n)
-    throw RecordError(name, std::to_string(n) + " samples (as time_s)", std::to_string(v.size()) + " samples");
+    throw RecordError(name, std::to_string(n) + " samples (as the time channel)", std::to_string(v.size()) + " samples");
 }
 
 // Linear interpolation of y(t) at tq, t strictly increasing, tq within [t0, tN]; `hint` walks forward.
@@ -104,7 +104,7 @@ Reduction reduce(const Record& r, const ReductionOptions& o, const TareRecord* b
   check_finite(r.mz_n_m, "mz_n_m");
   const bool has_pulse = !r.pulse.empty(), has_angle = !r.angle_rad.empty();
   if (has_pulse == has_angle)
-    throw RecordError(has_pulse ? "angle_rad" : "pulse", "exactly one of pulse or angle_rad",
+    throw RecordError(has_pulse ? "angle_rad" : "pulse", "exactly one of pulse or angle",
                       has_pulse ? "both" : "neither");
 
   // Revolution boundaries (times at which the rotor passes psi = pulse_azimuth), and for the encoder the
