@@ -605,6 +605,38 @@ paths:
         '413': {$ref: '#/components/responses/PayloadTooLarge'}
         '422': {$ref: '#/components/responses/Unprocessable'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/campaigns/{id}/confirmation-cams:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    post:
+      operationId: orderConfirmationCams
+      summary: Order cams at several amplitudes of one harmonic at constant phase, around the optimum
+      description: |
+        The thesis's confirmation of an experimental optimum (8.4.4): "cams at varying HHC input amplitude at
+        constant phase on either side of the calculated optimum amplitude". For each amplitude A, the
+        campaign's case with hhc [{harmonic, amplitude_deg: A, phase_deg}] (phase_deg is the single step's).
+        Their runs, added as kind other or optimum, show measured J against amplitude next to the model's.
+        Generated and checked first, stored in one transaction (a failing check stores none).
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/ConfirmationCamsRequest'}
+            example: {harmonic: 3, phase_deg: 9.12, amplitudes_deg: [1.2, 1.7, 2.2, 2.7, 3.2], cam: {bearing_od_mm: 10}}
+      responses:
+        '201':
+          description: Stored; the cams in the order of amplitudes_deg.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ConfirmationCams'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/campaigns/{id}/runs/{run_id}:
     parameters:
       - {$ref: '#/components/parameters/CampaignId'}
@@ -1942,13 +1974,14 @@ components:
           description: A stored calibration the runs' reductions use unless a run's reduction gives its own.
     CampaignLinks:
       type: object
-      required: [self, runs, identification, perturbation_cams]
+      required: [self, runs, identification, perturbation_cams, confirmation_cams]
       additionalProperties: false
       properties:
         self: {type: string}
         runs: {type: string}
         identification: {type: string}
         perturbation_cams: {type: string}
+        confirmation_cams: {type: string}
     Campaign:
       type: object
       required: [id, created_at, name, case, harmonics, calibration, run_count, links]
@@ -2066,6 +2099,33 @@ components:
             required: [component, amplitude_deg, hhc, cam]
             properties:
               component: {type: string, enum: [sine, cosine]}
+              amplitude_deg: {type: number}
+              hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+              cam: {$ref: '#/components/schemas/Cam'}
+    ConfirmationCamsRequest:
+      type: object
+      additionalProperties: false
+      required: [harmonic, phase_deg, amplitudes_deg]
+      properties:
+        harmonic: {type: integer, minimum: 1, maximum: 64, description: One of the campaign's harmonics.}
+        phase_deg: {type: number, minimum: -3600, maximum: 3600, description: 'The constant phase, theta_n = A sin(n (psi + phase)).'}
+        amplitudes_deg: {type: array, minItems: 1, maxItems: 8, items: {type: number, exclusiveMinimum: 0, maximum: 30}}
+        cam: {$ref: '#/components/schemas/CamOptions'}
+    ConfirmationCams:
+      type: object
+      additionalProperties: false
+      required: [campaign_id, harmonic, phase_deg, items]
+      properties:
+        campaign_id: {type: string}
+        harmonic: {type: integer}
+        phase_deg: {type: number}
+        items:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            required: [amplitude_deg, hhc, cam]
+            properties:
               amplitude_deg: {type: number}
               hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
               cam: {$ref: '#/components/schemas/Cam'}

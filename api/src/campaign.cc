@@ -175,14 +175,20 @@ json single_step_cam_request(const json& case_request, const json& identificatio
   return request;
 }
 
-std::vector<PerturbationCam> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
-                                                       const Limits& limits) {
+namespace {
+
+// A cam set's request: {harmonic, amplitudes_deg, cam?} plus what `extra` reads; `input(n, A)` makes the
+// hhc entries of one amplitude, each with its component label.
+template <class Extra, class Input>
+std::vector<CamSetItem> cam_set(const json& case_request, const json& harmonics, const json& body, const Limits& limits,
+                                Extra&& extra, Input&& input) {
   Reader root(body);
   if (!root.has("harmonic")) throw FieldError(code::kMissingField, "/harmonic", "one of the campaign's harmonics " + harmonics.dump(), "absent");
   const int n = root.integer("harmonic", 0, {.min = 1, .max = double(limits.max_harmonic)});
   bool known = false;
   for (const auto& h : harmonics) known = known || h.get<int>() == n;
   if (!known) throw FieldError(code::kInvalidValue, "/harmonic", "one of the campaign's harmonics " + harmonics.dump(), std::to_string(n));
+  extra(root);
   if (!root.has("amplitudes_deg")) throw FieldError(code::kMissingField, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "absent");
   const json& a = root.array("amplitudes_deg", 8);
   if (a.empty()) throw FieldError(code::kOutOfRange, "/amplitudes_deg", "1 to 8 amplitudes in degrees", "[]");
@@ -193,19 +199,44 @@ std::vector<PerturbationCam> perturbation_cam_requests(const json& case_request,
   const json* cam = root.raw("cam");
   if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", cam->dump().substr(0, 64));
   root.finish();
-  std::vector<PerturbationCam> out;
+  std::vector<CamSetItem> out;
   for (double amp : amplitudes) {
-    for (const char* comp : {"sine", "cosine"}) {
-      json h = {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", 0.0}};
-      h[std::string(comp) + "_deg"] = amp;
-      PerturbationCam p{comp, amp, json(), case_with(case_request, json::array({h}))};
-      const PerformanceRequest perf = decode_performance_request(p.cam_request, limits);
-      p.hhc = json::array({encode_hhc_input(perf.rotor_case.harmonics.front())});
-      p.cam_request["cam"] = cam ? *cam : json::object();
-      out.push_back(std::move(p));
+    for (auto& [component, h] : input(n, amp)) {
+      CamSetItem item{component, amp, json(), case_with(case_request, json::array({h}))};
+      const PerformanceRequest perf = decode_performance_request(item.cam_request, limits);
+      item.hhc = json::array({encode_hhc_input(perf.rotor_case.harmonics.front())});
+      item.cam_request["cam"] = cam ? *cam : json::object();
+      out.push_back(std::move(item));
     }
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<CamSetItem> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                  const Limits& limits) {
+  return cam_set(case_request, harmonics, body, limits, [](Reader&) {}, [](int n, double amp) {
+    return std::vector<std::pair<std::string, json>>{
+        {"sine", {{"harmonic", n}, {"sine_deg", amp}, {"cosine_deg", 0.0}}},
+        {"cosine", {{"harmonic", n}, {"sine_deg", 0.0}, {"cosine_deg", amp}}}};
+  });
+}
+
+std::vector<CamSetItem> confirmation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                  const Limits& limits) {
+  double phase_deg = 0;
+  return cam_set(
+      case_request, harmonics, body, limits,
+      [&](Reader& root) {
+        if (!root.has("phase_deg"))
+          throw FieldError(code::kMissingField, "/phase_deg", "the optimum's phase in degrees (the single step's phase_deg)", "absent");
+        phase_deg = root.number("phase_deg", 0.0, {.min = -3600, .max = 3600});
+      },
+      [&](int n, double amp) {
+        return std::vector<std::pair<std::string, json>>{
+            {"", {{"harmonic", n}, {"amplitude_deg", amp}, {"phase_deg", phase_deg}}}};
+      });
 }
 
 }  // namespace cyclo::api

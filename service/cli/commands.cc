@@ -98,25 +98,36 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   return out;
 }
 
-/// `cyclo perturbation-cams`: the sine and cosine cams of one harmonic at each amplitude, one directory each.
-api::json run_perturbation_cams_command(const api::json& req, const Options& opt) {
+/// A set of cams on the case, one directory each: `cyclo perturbation-cams` (sine and cosine per amplitude,
+/// sine-3-2deg/ ...) and `cyclo confirmation-cams` (one per amplitude at the given phase, amplitude-3-2deg/ ...).
+api::json run_cam_set_command(const api::json& req, const Options& opt, const char* command, bool confirmation) {
   api::Reader root(req);
   const CampaignFile head = read_campaign_head(root);
   api::json set_body = api::json::object();
-  for (const char* k : {"harmonic", "amplitudes_deg", "cam"})
-    if (const api::json* v = root.raw(k)) set_body[k] = *v;
+  for (const char* k : {"harmonic", "phase_deg", "amplitudes_deg", "cam"})
+    if ((confirmation || std::string(k) != "phase_deg") && root.has(k)) set_body[k] = *root.raw(k);
   root.finish();
-  const auto set = api::perturbation_cam_requests(head.case_request, head.harmonics, set_body);
+  const auto set = confirmation ? api::confirmation_cam_requests(head.case_request, head.harmonics, set_body)
+                                : api::perturbation_cam_requests(head.case_request, head.harmonics, set_body);
   api::json items = api::json::array();
   for (const auto& p : set) {
     char name[64];
-    std::snprintf(name, sizeof name, "%s-%d-%gdeg", p.component.c_str(), set_body["harmonic"].get<int>(), p.amplitude_deg);
-    if (!opt.quiet) std::cerr << "cyclo perturbation-cams: " << name << "\n";
+    std::snprintf(name, sizeof name, "%s-%d-%gdeg", confirmation ? "amplitude" : p.component.c_str(),
+                  set_body["harmonic"].get<int>(), p.amplitude_deg);
+    if (!opt.quiet) std::cerr << "cyclo " << command << ": " << name << "\n";
     const api::json manifest = cut_cam(p.cam_request, std::filesystem::path(opt.out_dir) / name, opt);
-    items.push_back({{"component", p.component}, {"amplitude_deg", p.amplitude_deg}, {"hhc", p.hhc}, {"dir", name},
-                     {"checks_passed", manifest.value("passed", true)}});
+    api::json item = api::json::object();
+    if (!confirmation) item["component"] = p.component;
+    item["amplitude_deg"] = p.amplitude_deg;
+    item["hhc"] = p.hhc;
+    item["dir"] = name;
+    item["checks_passed"] = manifest.value("passed", true);
+    items.push_back(item);
   }
-  return {{"harmonic", set_body["harmonic"]}, {"items", items}};
+  api::json out = {{"harmonic", set_body["harmonic"]}};
+  if (confirmation) out["phase_deg"] = set_body["phase_deg"];
+  out["items"] = items;
+  return out;
 }
 
 }  // namespace
@@ -358,7 +369,22 @@ input at one harmonic on top of the case, each cut into its own directory of DIR
 The same set as POST /v1/campaigns/{id}/perturbation-cams. A cam failing its checks stops the set
 (its checks.json is left in its directory). Exit status: 0 ok, 2 bad input or a failed check,
 1 internal error.)",
-       true, run_perturbation_cams_command},
+       true, [](const api::json& req, const Options& opt) { return run_cam_set_command(req, opt, "perturbation-cams", false); }},
+      {"confirmation-cams", "cams at several amplitudes of one harmonic at constant phase, around the optimum",
+       R"(usage: cyclo confirmation-cams [FILE|-] --out DIR [--compact] [--quiet]
+
+The confirmation of an experimental optimum (thesis 8.4.4): cams at varying HHC amplitude at the
+constant phase of the single step, on either side of its amplitude, each cut into its own
+directory of DIR (amplitude-3-1.1deg/, amplitude-3-2.2deg/, ...; files as `cyclo cam` writes them).
+
+  {"case": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+   "harmonics": [3], "harmonic": 3, "phase_deg": 9.12, "amplitudes_deg": [1.1, 2.2, 3.3],
+   "cam": {"bearing_od_mm": 10}}
+
+The same set as POST /v1/campaigns/{id}/confirmation-cams; their runs go into `cyclo campaign` as
+kind other. A cam failing its checks stops the set. Exit status: 0 ok, 2 bad input or a failed
+check, 1 internal error.)",
+       true, [](const api::json& req, const Options& opt) { return run_cam_set_command(req, opt, "confirmation-cams", true); }},
   };
   return list;
 }

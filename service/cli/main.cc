@@ -20,7 +20,7 @@ void print_overview(std::ostream& o) {
        "cyclo predicts a hovering cycloidal rotor's performance and hub vibration, finds HHC pitch\n"
        "inputs that cancel it, and cuts the schedule into a face cam. Commands:\n\n";
   for (const auto& c : cyclo::cli::commands()) {
-    o << "  " << c.name << std::string(c.name.size() < 18 ? 18 - c.name.size() : 1, ' ') << c.summary << "\n";
+    o << "  " << c.name << std::string(c.name.size() < 19 ? 19 - c.name.size() : 1, ' ') << c.summary << "\n";
   }
   o << "\n'cyclo COMMAND --help' explains one command. Exit status: 0 ok, 2 bad input, 1 internal error.\n";
 }

@@ -679,7 +679,8 @@ void Service::Impl::add_campaign_routes() {
                  {{"self", base},
                   {"runs", base + "/runs"},
                   {"identification", base + "/identification"},
-                  {"perturbation_cams", base + "/perturbation-cams"}}}};
+                  {"perturbation_cams", base + "/perturbation-cams"},
+                  {"confirmation_cams", base + "/confirmation-cams"}}}};
   };
   const auto run_doc = [](const RunRecord& r, const json& model) {
     return json{{"id", r.id},
@@ -847,23 +848,34 @@ void Service::Impl::add_campaign_routes() {
         send_json(res, 200, out);
       });
 
-  add("POST", "/v1/campaigns/{id}/perturbation-cams", Access::kWrite,
-      [this, &limits, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        const json body = body_of(req);
-        const auto set = api::perturbation_cam_requests(c.request, c.harmonics, body, limits);
-        std::vector<json> requests;
-        for (const auto& p : set) requests.push_back(p.cam_request);
-        const auto ordered = order_cams(requests);
-        json items = json::array();
-        for (std::size_t i = 0; i < ordered.size(); ++i)
-          items.push_back({{"component", set[i].component},
-                           {"amplitude_deg", set[i].amplitude_deg},
-                           {"hhc", set[i].hhc},
-                           {"cam", cam_doc(ordered[i])}});
-        const int n = body.at("harmonic").get<int>();
-        send_json(res, 201, {{"campaign_id", c.id}, {"harmonic", n}, {"items", items}});
-      });
+  // A set of cams (perturbations, or confirmations around the optimum): all generated and checked, then
+  // stored in one transaction; items in the set's order.
+  using SetReader = std::vector<api::CamSetItem> (*)(const json&, const json&, const json&, const api::Limits&);
+  const auto add_cam_set = [this, &limits, find_campaign, order_cams](const std::string& path, SetReader read, bool components) {
+    add("POST", path, Access::kWrite, [this, &limits, find_campaign, order_cams, read, components](const auto& req, auto& res, const auto& m) {
+      const CampaignRecord c = find_campaign(m);
+      const json body = body_of(req);
+      const auto set = read(c.request, c.harmonics, body, limits);
+      std::vector<json> requests;
+      for (const auto& p : set) requests.push_back(p.cam_request);
+      const auto ordered = order_cams(requests);
+      json items = json::array();
+      for (std::size_t i = 0; i < ordered.size(); ++i) {
+        json item = json::object();
+        if (components) item["component"] = set[i].component;
+        item["amplitude_deg"] = set[i].amplitude_deg;
+        item["hhc"] = set[i].hhc;
+        item["cam"] = cam_doc(ordered[i]);
+        items.push_back(item);
+      }
+      json out = {{"campaign_id", c.id}, {"harmonic", body.at("harmonic")}};
+      if (!components) out["phase_deg"] = body.at("phase_deg");
+      out["items"] = items;
+      send_json(res, 201, out);
+    });
+  };
+  add_cam_set("/v1/campaigns/{id}/perturbation-cams", &api::perturbation_cam_requests, true);
+  add_cam_set("/v1/campaigns/{id}/confirmation-cams", &api::confirmation_cam_requests, false);
 }
 
 }  // namespace cyclo::service

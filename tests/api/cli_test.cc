@@ -160,6 +160,16 @@ TEST(Cli, PerturbationCamsCutSineAndCosineAtEachAmplitude) {
   EXPECT_EQ(out["items"][1]["component"], "cosine");
   EXPECT_DOUBLE_EQ(out["items"][1]["hhc"][0]["cosine_deg"].get<double>(), 2.0);
   for (const auto& item : out["items"]) EXPECT_TRUE(std::ifstream(dir + "/" + item["dir"].get<std::string>() + "/cam.stl").good());
+  // Confirmation cams: one per amplitude at the constant phase.
+  const CliRun conf = run("confirmation-cams --compact --quiet --out " + dir,
+                          R"({"case": {}, "harmonic": 3, "phase_deg": 9.12, "amplitudes_deg": [1.1, 2.2]})");
+  ASSERT_EQ(conf.status, 0) << conf.err;
+  const auto c = cyclo::api::parse_json(conf.out);
+  ASSERT_EQ(c["items"].size(), 2u);
+  constexpr double kRoundTripDeg = 1e-9;
+  EXPECT_NEAR(c["items"][1]["hhc"][0]["amplitude_deg"].get<double>(), 2.2, kRoundTripDeg);
+  EXPECT_NEAR(c["items"][1]["hhc"][0]["phase_deg"].get<double>(), 9.12, kRoundTripDeg);
+  EXPECT_TRUE(std::ifstream(dir + "/amplitude-3-2.2deg/cam.stl").good());
   const CliRun e = run("perturbation-cams --quiet --out " + dir,
                        R"({"case": {}, "harmonics": [3], "harmonic": 5, "amplitudes_deg": [2]})");
   EXPECT_EQ(e.status, 2);

@@ -170,6 +170,26 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   const step = o.json.identification.single_step.inputs.map((h) => ({harmonic: h.harmonic, sine_deg: h.sine_deg, cosine_deg: h.cosine_deg}));
   const opt = await addRun(c.id, {kind: 'optimum', hhc: step, cam_id: o.json.cam.id, vibration: await modelZ(step)});
   assert.ok(opt.json.measured.j < 0.5 * b.json.measured.j, 'the single step reduces J');
+
+  // Confirmation (8.4.4): cams at constant phase on either side of the optimum amplitude; their runs bracket it.
+  const [{harmonic, amplitude_deg: a, phase_deg: phase}] = o.json.identification.single_step.inputs;
+  const amplitudes = [0.5, 1, 1.5].map((f) => Number((f * a).toFixed(3)));
+  const cc = await call('POST', `/v1/campaigns/${c.id}/confirmation-cams`,
+                        {body: {harmonic, phase_deg: phase, amplitudes_deg: amplitudes, cam: {bearing_od_mm: 10}}});
+  assert.equal(cc.status, 201, cc.text);
+  assertContract('POST', '/v1/campaigns/{id}/confirmation-cams', cc);
+  assert.equal(cc.json.items.length, 3);
+  const js = [];
+  for (const [k, item] of cc.json.items.entries()) {
+    assert.ok(Math.abs(item.hhc[0].amplitude_deg - amplitudes[k]) < 1e-9 && Math.abs(item.hhc[0].phase_deg - phase) < 1e-9, JSON.stringify(item.hhc));
+    const hhc = [{harmonic, amplitude_deg: amplitudes[k], phase_deg: phase}];
+    js.push((await addRun(c.id, {kind: 'other', hhc, cam_id: item.cam.id, vibration: await modelZ(hhc)})).json.measured.j);
+  }
+  assert.ok(js[1] < js[0] && js[1] < js[2], `J at 0.5, 1, 1.5 of the optimum amplitude: ${js}`);
+  const noPhase = await call('POST', `/v1/campaigns/${c.id}/confirmation-cams`, {body: {harmonic, amplitudes_deg: [1]}});
+  assert.equal(noPhase.status, 422);
+  assertContract('POST', '/v1/campaigns/{id}/confirmation-cams', noPhase);
+  assert.equal(noPhase.json.pointer, '/phase_deg');
 });
 
 test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {

@@ -68,16 +68,24 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
 /// The cam request that carries the single step: the case plus its inputs and the cam options.
 json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
 
-/// The perturbation cams of one harmonic (thesis 8.4.4): for each amplitude a sine and a cosine input,
-/// in that order. `body` is {harmonic, amplitudes_deg, cam?}; the harmonic must be one of `harmonics`.
-struct PerturbationCam {
-  std::string component;  ///< "sine" or "cosine"
+/// One cam of a set: a single-harmonic input on top of the case.
+struct CamSetItem {
+  std::string component;  ///< "sine" or "cosine" (perturbations), empty for a confirmation cam
   double amplitude_deg = 0;
   json hhc;               ///< the resolved input
   json cam_request;       ///< the case with the input and the cam options
 };
-std::vector<PerturbationCam> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
-                                                       const Limits& limits = {});
+
+/// The perturbation cams of one harmonic (thesis 8.4.4): for each amplitude a sine and a cosine input,
+/// in that order. `body` is {harmonic, amplitudes_deg, cam?}; the harmonic must be one of `harmonics`.
+std::vector<CamSetItem> perturbation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                  const Limits& limits = {});
+
+/// The confirmation cams around an optimum (thesis 8.4.4: "cams at varying HHC input amplitude at constant
+/// phase on either side of the calculated optimum amplitude"): one input A sin(n (psi + phase)) per amplitude.
+/// `body` is {harmonic, phase_deg, amplitudes_deg, cam?}.
+std::vector<CamSetItem> confirmation_cam_requests(const json& case_request, const json& harmonics, const json& body,
+                                                  const Limits& limits = {});
 
 /// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of the
 /// caller's document that f read as a whole document).
