@@ -1,6 +1,7 @@
 // The campaign page: stored campaigns, their runs (measured vs model, per z component and as the 4/Rev
 // magnitude), one run's reduced record, the perturbation cams, the identified matrix next to the model's,
-// the single step's predicted z, and the next cam; the rig's stored calibrations (Bode plot and table, new
+// the single step's predicted z, and the next cam; the confirmation cams around the optimum and their runs'
+// J against amplitude next to the model's; the rig's stored calibrations (Bode plot and table, new
 // ones from CSV tables). Runs are added from a record (with optional tare records before and after) and
 // deleted when posted by mistake. No libraries; everything here is served by cyclo-service.
 'use strict';
@@ -280,6 +281,7 @@ async function show(id) {
   $('detail').hidden = false;
   $('identification').hidden = true;
   $('next_cam').hidden = true;
+  singleStep = null;
   $('campaign_title').textContent = c.name;
   $('campaign_case').textContent = `${c.id} · harmonics ${c.harmonics.join(', ')} · ${campaignCaseText(c) || 'case'} · case ${JSON.stringify(c.case)}`;
   showCampaignCalibration(c);
@@ -289,18 +291,13 @@ async function show(id) {
     $('run_detail').hidden = true;
     $('perturbation_items').hidden = true;
     $('perturbation_items').tBodies[0].textContent = '';
+    $('confirmation_items').hidden = true;
+    $('confirmation_items').tBodies[0].textContent = '';
+    $('conf_source').textContent = '';
     $('run_calibration').value = '';  // a run's own calibration does not carry over to another campaign
   }
-  const harm = $('pert_harmonic');
-  const kept = harm.value;
-  harm.textContent = '';
-  for (const n of c.harmonics) {
-    const o = document.createElement('option');
-    o.value = String(n);
-    o.textContent = `${n}/Rev`;
-    harm.appendChild(o);
-  }
-  if (c.harmonics.map(String).includes(kept)) harm.value = kept;
+  fillHarmonicSelect($('pert_harmonic'), c.harmonics);
+  fillHarmonicSelect($('conf_harmonic'), c.harmonics);
 
   const body = $('runs').tBodies[0];
   body.textContent = '';
@@ -324,6 +321,7 @@ async function show(id) {
   fillZRunSelect();
   drawComponents();
   drawBars($('bars'), c.runs);
+  refreshConfirmation();  // not awaited: the model curve follows on its own
   if (selectedRun) await selectRun(selectedRun);
 }
 
@@ -566,14 +564,45 @@ function drawHarmonics() {
 
 // ---------- perturbation cams ----------
 
-function parseAmplitudes(text) {
+function parseAmplitudes(text, what = 'perturbation') {
   const parts = text.split(',').map((s) => s.trim()).filter(Boolean);
-  if (!parts.length) throw new Error('give at least one perturbation amplitude in degrees, e.g. "2, 4"');
+  if (!parts.length) throw new Error(`give at least one ${what} amplitude in degrees, e.g. "2, 4"`);
   return parts.map((s) => {
     const v = Number(s);
-    if (!Number.isFinite(v)) throw new Error(`perturbation amplitude "${s}" is not a number (degrees, comma-separated)`);
+    if (!Number.isFinite(v)) throw new Error(`${what} amplitude "${s}" is not a number (degrees, comma-separated)`);
     return v;
   });
+}
+
+// The options of a harmonic select: the campaign's harmonics, the choice kept when it is one of them.
+function fillHarmonicSelect(sel, harmonics) {
+  const kept = sel.value;
+  sel.textContent = '';
+  for (const n of harmonics) {
+    const o = document.createElement('option');
+    o.value = String(n);
+    o.textContent = `${n}/Rev`;
+    sel.appendChild(o);
+  }
+  if (harmonics.map(String).includes(kept)) sel.value = kept;
+}
+
+// The last cells of a row of ordered cams (perturbation and confirmation items): the cam id, its files
+// and a button that fills the add-run form with the cam and its inputs as a run of `kind`.
+function camCells(tr, item, kind) {
+  tr.dataset.cam = item.cam.id;
+  cell(tr, item.cam.id, 'mono');
+  const files = cell(tr, '', 'downloads');
+  files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
+               link(item.cam.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
+               link(item.cam.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
+  const use = document.createElement('button');
+  use.type = 'button';
+  use.className = 'small use';
+  use.textContent = 'Use for the next run';
+  use.title = 'fill the add-run form with this cam and its inputs';
+  use.addEventListener('click', () => prefillRun(item, kind));
+  cell(tr, '').appendChild(use);
 }
 
 async function orderPerturbation() {
@@ -588,33 +617,230 @@ async function orderPerturbation() {
   tb.textContent = '';
   for (const item of doc.items) {
     const tr = tb.insertRow();
-    tr.dataset.cam = item.cam.id;
     cell(tr, item.component);
     cell(tr, String(item.amplitude_deg));
     cell(tr, hhcText(item.hhc));
-    cell(tr, item.cam.id, 'mono');
-    const files = cell(tr, '', 'downloads');
-    files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
-                 link(item.cam.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
-                 link(item.cam.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
-    const use = document.createElement('button');
-    use.type = 'button';
-    use.className = 'small use';
-    use.textContent = 'Use for the next run';
-    use.title = 'fill the add-run form with this cam and its inputs';
-    use.addEventListener('click', () => prefillRun(item));
-    cell(tr, '').appendChild(use);
+    camCells(tr, item, 'perturbation');
   }
   $('perturbation_items').hidden = false;
 }
 
-function prefillRun(item) {
-  $('run_kind').value = 'perturbation';
+function prefillRun(item, kind) {
+  $('run_kind').value = kind;
   $('run_hhc').value = hhcField(item.hhc);
   $('run_cam').value = item.cam.id;
   $('add_run_box').open = true;
   $('add_run_box').scrollIntoView({block: 'nearest'});
   $('run_file').focus();
+}
+
+// ---------- confirmation cams (thesis 8.4.4) ----------
+
+// Cams at amplitudes on either side of the optimum at its phase; their runs' measured J against amplitude,
+// next to the model's J(A) at that phase.
+const CONFIRM_FACTORS = [0.5, 0.75, 1, 1.25, 1.5];  // of the single step's amplitude, for the prefill
+const CONFIRM_PHASE_TOL = 0.5;  // deg: a run's input phase this close to the chosen one lies on the line
+const CONFIRM_CURVE_POINTS = 13;
+const CONFIRM_CURVE_SPAN = 1.6; // the model curve runs to this multiple of the largest amplitude plotted
+const HHC_MAX_DEG = 30;         // the largest HHC input amplitude the service takes
+const AMP_EPS = 1e-9;           // an input smaller than this (deg) is no input
+
+let singleStep = null;    // {campaign, inputs} of the identification on screen
+let confSeq = 0;          // discards model curves computed for an earlier choice
+let confTimer = null;
+const modelJCache = new Map();
+
+// The distance of two phases of harmonic n (deg), modulo the period 360/n of theta = A sin(n (psi + phase)).
+function phaseGap(a, b, n) {
+  const p = 360 / n, d = (((a - b) % p) + p) % p;
+  return Math.min(d, p - d);
+}
+
+function confirmationPhase() {
+  const text = $('conf_phase').value.trim();
+  return text === '' ? NaN : Number(text);
+}
+
+// After an identification: the single step's input at the chosen harmonic (or its largest input), its
+// phase, and amplitudes at 0.5 ... 1.5 times its amplitude.
+function prefillConfirmation(inputs) {
+  const sel = $('conf_harmonic');
+  const usable = inputs.filter((h) => current.harmonics.includes(h.harmonic) && h.amplitude_deg > AMP_EPS);
+  const h = usable.find((x) => String(x.harmonic) === sel.value) ||
+            usable.reduce((best, x) => (!best || x.amplitude_deg > best.amplitude_deg ? x : best), null);
+  if (!h) { $('conf_source').textContent = 'The single step has no input at the campaign\'s harmonics: nothing to confirm.'; return; }
+  sel.value = String(h.harmonic);
+  $('conf_phase').value = String(h.phase_deg);
+  const all = [...new Set(CONFIRM_FACTORS.map((f) => Number((f * h.amplitude_deg).toFixed(2))))];
+  const amps = all.filter((a) => a > 0 && a <= HHC_MAX_DEG);
+  $('conf_amplitudes').value = amps.join(', ');
+  $('conf_source').textContent = `Prefilled from the single step: ${h.harmonic}/Rev, ${fixed(h.amplitude_deg)} deg at phase ${fixed(h.phase_deg)} deg; ` +
+    `amplitudes ${CONFIRM_FACTORS.join(', ')} × ${fixed(h.amplitude_deg)} deg` +
+    (amps.length < all.length ? ` (those above ${HHC_MAX_DEG} deg left out)` : '') + '.';
+}
+
+async function orderConfirmation() {
+  if (!current) return;
+  const phase = confirmationPhase();
+  if (!Number.isFinite(phase)) throw new Error('give the constant phase in degrees (an identification fills in the single step\'s)');
+  const body = {
+    harmonic: Number($('conf_harmonic').value),
+    phase_deg: phase,
+    amplitudes_deg: parseAmplitudes($('conf_amplitudes').value, 'confirmation'),
+    cam: {bearing_od_mm: Number($('conf_od').value)},
+  };
+  const campaignId = current.id;
+  const doc = await call('POST', current.links.confirmation_cams, body);
+  if (!current || current.id !== campaignId) return;  // another campaign is shown now
+  const tb = $('confirmation_items').tBodies[0];
+  tb.textContent = '';
+  for (const item of doc.items) {
+    const tr = tb.insertRow();
+    tr.dataset.amplitude = String(item.amplitude_deg);
+    cell(tr, String(item.amplitude_deg));
+    cell(tr, hhcText(item.hhc));
+    camCells(tr, item, 'other');
+  }
+  $('confirmation_items').hidden = false;
+}
+
+// What the plot shows for the chosen harmonic and phase: the baseline at amplitude 0 and every run whose
+// inputs are one input at that harmonic with its phase within CONFIRM_PHASE_TOL.
+function confirmationData() {
+  const n = Number($('conf_harmonic').value), phase = confirmationPhase();
+  const points = [];
+  if (current && n > 0) {
+    current.runs.forEach((r, i) => {
+      const inputs = (r.hhc || []).filter((h) => h.amplitude_deg > AMP_EPS);
+      let a = null;
+      if (r.kind === 'baseline') a = 0;
+      else if (Number.isFinite(phase) && inputs.length === 1 && inputs[0].harmonic === n &&
+               phaseGap(inputs[0].phase_deg, phase, n) <= CONFIRM_PHASE_TOL) a = inputs[0].amplitude_deg;
+      if (a !== null && isNum(r.measured.j)) points.push({run: r, index: i, amplitude: a, j: r.measured.j});
+    });
+  }
+  const shown = singleStep && current && singleStep.campaign === current.id && !$('identification').hidden;
+  const step = shown ? singleStep.inputs.find((h) => h.harmonic === n && h.amplitude_deg > AMP_EPS) || null : null;
+  let aMax = Math.max(0, ...points.map((p) => p.amplitude), step ? step.amplitude_deg : 0);
+  if (!(aMax > 0)) {  // nothing off zero yet: the amplitudes about to be ordered set the range
+    const typed = $('conf_amplitudes').value.split(',').map(Number).filter((v) => v > 0 && v <= HHC_MAX_DEG);
+    aMax = Math.max(0, ...typed);
+  }
+  return {n, phase, points, step, aMax};
+}
+
+async function modelJ(caseDoc, n, amplitude, phase) {
+  const key = JSON.stringify([caseDoc, n, amplitude, phase]);
+  if (modelJCache.has(key)) return modelJCache.get(key);
+  const hhc = amplitude > 0 ? [{harmonic: n, amplitude_deg: amplitude, phase_deg: phase}] : [];
+  const doc = await call('POST', '/v1/performance', {...caseDoc, hhc});
+  if (modelJCache.size > 2000) modelJCache.clear();
+  modelJCache.set(key, doc.vibration.j);
+  return doc.vibration.j;
+}
+
+// Redraws the plot: the points at once, then the model curve as it is computed (a newer redraw wins).
+async function drawConfirmation() {
+  const seq = ++confSeq;
+  if (!current) return;
+  const d = confirmationData();
+  const canCurve = Number.isFinite(d.phase) && d.aMax > 0;
+  drawConfirmationPlot($('conf_plot'), d, null);
+  $('conf_note').textContent = !Number.isFinite(d.phase) ? 'Give the phase (an identification fills in the single step\'s) for the runs on the line and the model curve.'
+    : canCurve ? 'Computing the model curve…' : 'No amplitude to plot yet: give the amplitudes or add runs.';
+  if (!canCurve) return;
+  const caseDoc = current.case || {};
+  const top = Math.min(HHC_MAX_DEG, CONFIRM_CURVE_SPAN * d.aMax);
+  const curve = [];
+  for (let k = 0; k < CONFIRM_CURVE_POINTS; ++k) {
+    const a = Number((top * k / (CONFIRM_CURVE_POINTS - 1)).toFixed(6));
+    let j;
+    try {
+      j = await modelJ(caseDoc, d.n, a, d.phase);
+    } catch (e) {
+      if (seq !== confSeq) return;
+      $('conf_note').textContent = 'The model curve could not be computed.';
+      throw e;
+    }
+    if (seq !== confSeq) return;
+    curve.push([a, j]);
+  }
+  drawConfirmationPlot($('conf_plot'), d, curve);
+  $('conf_note').textContent = `${d.points.length} run${d.points.length === 1 ? '' : 's'} at ${d.n}/Rev, phase ${fixed(d.phase)} ± ${CONFIRM_PHASE_TOL} deg` +
+    ' (the baseline at amplitude 0); the curve is the model\'s J at that phase.';
+}
+
+// Called after anything the plot depends on changed; problems go to the banner.
+function refreshConfirmation() {
+  clearTimeout(confTimer);
+  confTimer = null;
+  return guarded(drawConfirmation);
+}
+
+// For typing in the phase and amplitude fields: one redraw once the typing pauses.
+function refreshConfirmationSoon() {
+  clearTimeout(confTimer);
+  confTimer = setTimeout(refreshConfirmation, 300);
+}
+
+const KIND_CLASS = {baseline: 'baseline', optimum: 'optimum', perturbation: 'perturbation', other: 'other'};
+
+function drawConfirmationPlot(host, d, curve) {
+  host.textContent = '';
+  const W = 720, H = 300, m = {l: 78, r: 16, t: 28, b: 44}, pw = W - m.l - m.r, ph = H - m.t - m.b;
+  const title = `Measured J against HHC amplitude at ${d.n}/Rev, phase ${isNum(d.phase) ? fixed(d.phase) : '—'} deg, and the model's J(A)`;
+  const svg = svgEl('svg', {viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': title, class: 'chart confirmation'}, host);
+  svgEl('title', {}, svg).textContent = title;
+  const curveTop = curve && curve.length ? curve[curve.length - 1][0] : 0;
+  let x1 = Math.max(d.aMax, curveTop, ...d.points.map((p) => p.amplitude));
+  if (!(x1 > 0)) x1 = 1;
+  const js = d.points.map((p) => p.j).concat(curve ? curve.map((c) => c[1]) : []).filter(isNum);
+  let y1 = Math.max(0, ...js) * 1.1;
+  if (!(y1 > 0)) y1 = 1e-12;
+  const sx = (a) => m.l + pw * a / x1, sy = (j) => m.t + ph * (1 - j / y1);
+  for (const v of niceTicks(0, y1, 5)) {
+    if (v > y1) continue;
+    svgEl('line', {x1: m.l, x2: m.l + pw, y1: sy(v), y2: sy(v), class: v === 0 ? 'zero' : 'grid'}, svg);
+    svgEl('text', {x: m.l - 6, y: sy(v) + 4, 'text-anchor': 'end', class: 'tick'}, svg).textContent = v === 0 ? '0' : v.toExponential(1);
+  }
+  for (const v of niceTicks(0, x1, 8)) {
+    if (v > x1) continue;
+    svgEl('line', {x1: sx(v), x2: sx(v), y1: m.t, y2: m.t + ph, class: 'grid'}, svg);
+    svgEl('text', {x: sx(v), y: m.t + ph + 14, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = sig(v, 3);
+  }
+  if (d.step) {
+    const x = sx(d.step.amplitude_deg);
+    const off = isNum(d.phase) ? phaseGap(d.step.phase_deg, d.phase, d.n) : NaN;
+    svgEl('line', {x1: x, x2: x, y1: m.t, y2: m.t + ph, class: 'conf-step', 'data-amplitude': d.step.amplitude_deg}, svg)
+      .appendChild(svgEl('title')).textContent = `single step: ${fixed(d.step.amplitude_deg)} deg at phase ${fixed(d.step.phase_deg)} deg` +
+        (off > CONFIRM_PHASE_TOL ? ` (${fixed(off, 1)} deg off the phase plotted)` : '');
+    svgEl('text', {x: x + 4, y: m.t + 10, class: 'tick'}, svg).textContent = `single step ${fixed(d.step.amplitude_deg)} deg`;
+  }
+  if (curve && curve.length) {
+    svgEl('polyline', {points: curve.map(([a, j]) => `${sx(a).toFixed(1)},${sy(j).toFixed(1)}`).join(' '),
+                       class: 'conf-model', 'data-count': curve.length}, svg)
+      .appendChild(svgEl('title')).textContent = `model J(A) at phase ${fixed(d.phase)} deg`;
+  }
+  for (const p of d.points) {
+    svgEl('circle', {cx: sx(p.amplitude).toFixed(1), cy: sy(p.j).toFixed(1), r: 4.5,
+                     class: `conf-point ${KIND_CLASS[p.run.kind] || 'other'}`,
+                     'data-run': p.run.id, 'data-amplitude': p.amplitude, 'data-j': p.j}, svg)
+      .appendChild(svgEl('title')).textContent =
+        `run ${runName(p.run, p.index)}: amplitude ${fixed(p.amplitude)} deg, measured J ${expo(p.j)}, model J ${expo(p.run.model.j)}`;
+  }
+  if (!d.points.length) svgEl('text', {x: m.l + pw / 2, y: m.t + ph / 2, 'text-anchor': 'middle', class: 'tick'}, svg).textContent = 'no runs on this line yet';
+  let at = m.l + 4;
+  for (const [cls, text] of [['baseline', 'baseline'], ['other', 'confirmation run'], ['optimum', 'optimum run']]) {
+    svgEl('circle', {cx: at + 5, cy: 11, r: 4.5, class: `conf-point ${cls} key`}, svg);
+    svgEl('text', {x: at + 14, y: 15, class: 'tick'}, svg).textContent = text;
+    at += 24 + 6.5 * text.length;
+  }
+  svgEl('line', {x1: at, x2: at + 16, y1: 11, y2: 11, class: 'conf-model key'}, svg);
+  svgEl('text', {x: at + 20, y: 15, class: 'tick'}, svg).textContent = 'model';
+  svgEl('text', {x: m.l + pw / 2, y: H - 6, 'text-anchor': 'middle', class: 'axis-label'}, svg)
+    .textContent = `HHC input amplitude A at ${d.n}/Rev (deg)`;
+  svgEl('text', {x: 14, y: m.t + ph / 2, 'text-anchor': 'middle', class: 'axis-label', transform: `rotate(-90 14 ${m.t + ph / 2})`}, svg)
+    .textContent = 'J = zᵀz (non-dimensional)';
 }
 
 // ---------- identification ----------
@@ -623,6 +849,9 @@ function showIdentification(doc) {
   const id = doc.identification;
   $('identification').hidden = false;
   const s = id.single_step;
+  singleStep = {campaign: current.id, inputs: s.inputs};
+  prefillConfirmation(s.inputs);
+  refreshConfirmation();
   const baseRun = current.runs.find((r) => r.id === doc.baseline_run);
   const zBase = baseRun ? baseRun.measured.z : null;
   const baseRms = zBase && zBase.length ? norm(zBase) / Math.sqrt(zBase.length) : NaN;
@@ -1146,6 +1375,9 @@ function init() {
   $('identify').addEventListener('click', () => guarded(() => identify(false), $('identify'), $('order_next')));
   $('order_next').addEventListener('click', () => guarded(() => identify(true), $('identify'), $('order_next')));
   $('order_perturbation').addEventListener('click', () => guarded(orderPerturbation, $('order_perturbation')));
+  $('order_confirmation').addEventListener('click', () => guarded(orderConfirmation, $('order_confirmation')));
+  $('conf_harmonic').addEventListener('change', refreshConfirmation);
+  for (const f of ['conf_phase', 'conf_amplitudes']) $(f).addEventListener('input', refreshConfirmationSoon);
   $('z_run').addEventListener('change', () => { if (current) drawZPlot(); });
   $('harm_channel').addEventListener('change', drawHarmonics);
   $('token').addEventListener('change', () => guarded(async () => { await loadList(true); await loadCalibrations(); }));

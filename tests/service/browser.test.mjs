@@ -615,3 +615,135 @@ test('the campaign page adds a run with tare records before and after, and delet
   await page.screenshot({path: tempDir('cyclo-shot-') + '/tare-delete.png', fullPage: true});
   await page.close();
 });
+
+test('the campaign page orders confirmation cams around the optimum and plots J against amplitude', async () => {
+  const post = async (url, body) => {
+    const r = await request(svc.base, 'POST', url, {body});
+    assert.ok(r.status < 300, r.text);
+    return r.json;
+  };
+  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+  const modelZ = async (hhc) => (await post('/v1/performance', {...CASE, hhc})).vibration.z;
+  const c = await post('/v1/campaigns', {name: 'confirmation campaign', case: CASE});
+  for (const [kind, hhc] of [['baseline', []], ['perturbation', [{harmonic: 3, sine_deg: 3}]], ['perturbation', [{harmonic: 3, cosine_deg: 3}]]])
+    await post(`/v1/campaigns/${c.id}/runs`, {kind, hhc, vibration: {z: await modelZ(hhc)}});
+
+  const page = await browser.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(svc.base + '/campaigns#' + c.id);
+  await page.waitForSelector('#detail:not([hidden])');
+  await page.waitForFunction(() => /confirmation campaign/.test(document.querySelector('#campaign_title').textContent));
+  assert.deepEqual(await page.$$eval('#conf_harmonic option', (o) => o.map((x) => x.value)), ['3']);
+  const points = () => page.$$eval('#conf_plot circle.conf-point:not(.key)', (cs) => cs.map((c) => ({
+    run: c.dataset.run, amplitude: Number(c.dataset.amplitude), j: Number(c.dataset.j),
+  })));
+  // Before an identification there is no phase: only the baseline, at amplitude 0, and no curve.
+  await page.waitForSelector('#conf_plot svg');
+  assert.deepEqual((await points()).map((p) => p.amplitude), [0]);
+  assert.equal(await page.$$eval('#conf_plot polyline.conf-model', (p) => p.length), 0);
+
+  // Identify through the page: the confirmation form takes the single step's phase and 0.5 ... 1.5 times its amplitude.
+  await page.click('#identify');
+  await page.waitForSelector('#identification:not([hidden])');
+  const ident = await post(`/v1/campaigns/${c.id}/identification`, {});
+  const [step] = ident.identification.single_step.inputs;
+  assert.equal(step.harmonic, 3);
+  assert.ok(step.amplitude_deg > 0.5 && 1.5 * step.amplitude_deg <= 30, `single step ${step.amplitude_deg} deg`);
+  const amplitudes = [0.5, 0.75, 1, 1.25, 1.5].map((f) => Number((f * step.amplitude_deg).toFixed(2)));
+  assert.equal(await page.inputValue('#conf_harmonic'), '3');
+  assert.ok(Math.abs(Number(await page.inputValue('#conf_phase')) - step.phase_deg) < 1e-9, await page.inputValue('#conf_phase'));
+  assert.deepEqual((await page.inputValue('#conf_amplitudes')).split(',').map(Number), amplitudes);
+  assert.match(await page.textContent('#conf_source'), /single step/);
+  // The single-step amplitude is marked, and the model curve runs to 1.6 times it.
+  await page.waitForSelector('#conf_plot polyline.conf-model');
+  assert.ok(Math.abs(Number(await page.getAttribute('#conf_plot line.conf-step', 'data-amplitude')) - step.amplitude_deg) < 1e-9);
+
+  // Order the confirmation cams through the page; the button holds while the request is out.
+  assert.ok(await page.evaluate(() => { $('order_confirmation').click(); return $('order_confirmation').disabled; }));
+  await page.waitForSelector('#confirmation_items:not([hidden])', {timeout: 120000});
+  await page.waitForFunction(() => !document.querySelector('#order_confirmation').disabled);
+  assert.equal(await page.textContent('#banner'), '');
+  const items = await page.$$eval('#confirmation_items tbody tr', (rows) => rows.map((r) => ({
+    cam: r.dataset.cam, amplitude: Number(r.cells[0].textContent),
+    stl: r.querySelector('a.stl')?.getAttribute('href'), preview: r.querySelector('a.preview')?.getAttribute('href'),
+  })));
+  assert.equal(items.length, 5);
+  assert.deepEqual(items.map((i) => i.amplitude), amplitudes);
+  for (const i of items) {
+    assert.equal(i.stl, `/v1/cams/${i.cam}/cam.stl`);
+    assert.equal(i.preview, `/v1/cams/${i.cam}/preview.svg`);
+  }
+  const stl = await request(svc.base, 'GET', items[2].stl);
+  assert.equal(stl.status, 200);
+  await checkStl(stl.bytes);
+
+  // "Use for the next run": kind other, the item's inputs as sine, cosine, its cam.
+  await page.click('#confirmation_items tbody tr:nth-child(4) button.use');
+  assert.equal(await page.inputValue('#run_kind'), 'other');
+  assert.equal(await page.inputValue('#run_cam'), items[3].cam);
+  assert.ok(await page.$eval('#add_run_box', (d) => d.open));
+  const m = (await page.inputValue('#run_hhc')).match(/^3: (\S+), (\S+)$/);
+  assert.ok(m, await page.inputValue('#run_hhc'));
+  const [sine, cosine] = [Number(m[1]), Number(m[2])];
+  assert.ok(Math.abs(Math.hypot(sine, cosine) - amplitudes[3]) < 1e-6, `${sine}, ${cosine}`);
+  // theta = A sin(n (psi + phase)): sine A cos(n phase), cosine A sin(n phase).
+  assert.ok(Math.abs(sine - amplitudes[3] * Math.cos(3 * step.phase_deg * Math.PI / 180)) < 1e-6, `${sine}`);
+
+  // Runs at three of the amplitudes (the model's z); the campaign shown afresh, identified again.
+  const posted = [];
+  for (const k of [0, 2, 4]) {
+    const hhc = [{harmonic: 3, amplitude_deg: amplitudes[k], phase_deg: step.phase_deg}];
+    const r = await post(`/v1/campaigns/${c.id}/runs`, {kind: 'other', hhc, cam_id: items[k].cam, vibration: {z: await modelZ(hhc)}});
+    posted.push({id: r.id, amplitude: amplitudes[k], j: r.measured.j});
+  }
+  const stored = (await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json;
+  // The perturbation runs lie on the line too when their phase (0 for sine, 30 deg for cosine) is the step's.
+  const gap = (a, b) => { const d = (((a - b) % 120) + 120) % 120; return Math.min(d, 120 - d); };
+  const onLine = stored.runs.filter((r) => r.kind === 'perturbation' && gap(r.hhc[0].phase_deg, step.phase_deg) <= 0.5).length;
+  await page.click(`#campaign_list tr[data-id="${c.id}"] a`);
+  await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 6, null, {timeout: 20000});
+  await page.click('#identify');
+  await page.waitForSelector('#identification:not([hidden])');
+  await page.waitForFunction((n) => document.querySelectorAll('#conf_plot circle.conf-point:not(.key)').length === n
+                                   && document.querySelector('#conf_plot line.conf-step')
+                                   && document.querySelector('#conf_plot polyline.conf-model'), 1 + 3 + onLine, {timeout: 20000});
+  const shown = await points();
+  assert.equal(shown.length, 1 + 3 + onLine, 'the baseline and the three confirmation runs');
+  assert.deepEqual(shown.find((p) => p.amplitude === 0).run, stored.runs.find((r) => r.kind === 'baseline').id);
+  for (const p of posted) {
+    const q = shown.find((s) => s.run === p.id);
+    assert.ok(q, `run at ${p.amplitude} deg plotted`);
+    assert.equal(q.amplitude, p.amplitude);
+    assert.ok(Math.abs(q.j - p.j) <= 1e-12 * p.j, `measured J ${q.j} vs ${p.j}`);
+  }
+  assert.ok(posted[1].j < posted[0].j && posted[1].j < posted[2].j, `J at 0.5, 1, 1.5 of the optimum: ${posted.map((p) => p.j)}`);
+  // The model curve: 13 amplitudes from 0 to 1.6 times the largest amplitude plotted.
+  const curve = await page.$eval('#conf_plot polyline.conf-model', (p) => ({
+    count: Number(p.dataset.count), xs: p.getAttribute('points').trim().split(/\s+/).map((xy) => Number(xy.split(',')[0])),
+  }));
+  assert.equal(curve.count, 13);
+  assert.equal(curve.xs.length, 13);
+  for (let k = 1; k < 13; ++k) assert.ok(curve.xs[k] > curve.xs[k - 1]);
+  const axis = await page.$$eval('#conf_plot text.axis-label', (t) => t.map((x) => x.textContent));
+  assert.ok(axis.some((t) => /amplitude.*\(deg\)/.test(t)), axis.join(' | '));
+  assert.ok(axis.some((t) => /J.*non-dimensional/.test(t)), axis.join(' | '));
+
+  // Another phase: the confirmation runs are off the line, the baseline stays; back again, they return.
+  await page.fill('#conf_phase', String(step.phase_deg + 20));
+  await page.waitForFunction(() => [...document.querySelectorAll('#conf_plot circle.conf-point:not(.key)')]
+    .every((c) => !c.classList.contains('other')));
+  assert.ok((await points()).some((p) => p.amplitude === 0));
+  await page.fill('#conf_phase', String(step.phase_deg));
+  await page.waitForFunction((n) => document.querySelectorAll('#conf_plot circle.conf-point:not(.key)').length === n
+                                   && document.querySelector('#conf_plot polyline.conf-model'), 1 + 3 + onLine);
+
+  // A problem lands in the banner: an amplitude out of range names its index.
+  await page.fill('#conf_amplitudes', '1, 45');
+  await page.click('#order_confirmation');
+  await page.waitForFunction(() => /amplitudes_deg\/1/.test(document.querySelector('#banner').textContent));
+  assert.equal(await page.isDisabled('#order_confirmation'), false);
+  assert.deepEqual(errors, []);
+  await page.screenshot({path: tempDir('cyclo-shot-') + '/confirmation.png', fullPage: true});
+  await page.close();
+});
