@@ -9,6 +9,14 @@ import {startService, tempDir, request} from './lib/harness.mjs';
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 let svc, browser;
 
+// The campaign tests' shared pieces: a POST that must succeed, and the default case.
+const post = async (url, body) => {
+  const r = await request(svc.base, 'POST', url, {body});
+  assert.ok(r.status < 300, r.text);
+  return r.json;
+};
+const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+
 before(async () => {
   svc = await startService();
   browser = await chromium.launch({
@@ -103,12 +111,6 @@ async function checkStl(bytes) {
 }
 
 test('the campaign page lists a campaign, shows its runs and matrices, and orders the next cam', async () => {
-  const post = async (url, body) => {
-    const r = await request(svc.base, 'POST', url, {body});
-    assert.ok(r.status < 300, r.text);
-    return r.json;
-  };
-  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
   const c = await post('/v1/campaigns', {name: 'browser campaign', case: CASE});
   let labels;
   for (const [kind, hhc] of [['baseline', []], ['perturbation', [{harmonic: 3, sine_deg: 3}]], ['perturbation', [{harmonic: 3, cosine_deg: 3}]]]) {
@@ -230,12 +232,6 @@ test('the campaign page lists a campaign, shows its runs and matrices, and order
 });
 
 test('the campaign page flags near-resonance harmonics, a poor fit, and shows problems with their pointers', async () => {
-  const post = async (url, body) => {
-    const r = await request(svc.base, 'POST', url, {body});
-    assert.ok(r.status < 300, r.text);
-    return r.json;
-  };
-  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
   const c = await post('/v1/campaigns', {name: 'resonance campaign', case: CASE});
   // A single-degree-of-freedom rig, 180 Hz mode, 5 % damping: 16/Rev at 600 RPM (160 Hz) lies near it.
   const points = [];
@@ -471,12 +467,6 @@ function tareCsv(t0, fx, fy, mz) {
 }
 
 test('the campaign page adds a run with tare records before and after, and deletes runs posted by mistake', async () => {
-  const post = async (url, body) => {
-    const r = await request(svc.base, 'POST', url, {body});
-    assert.ok(r.status < 300, r.text);
-    return r.json;
-  };
-  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
   const c = await post('/v1/campaigns', {name: 'tare campaign', case: CASE});
   const vib = (await post('/v1/performance', {...CASE, hhc: []})).vibration;
   const first = await post(`/v1/campaigns/${c.id}/runs`, {kind: 'baseline', hhc: [], vibration: {z: vib.z}});
@@ -617,12 +607,6 @@ test('the campaign page adds a run with tare records before and after, and delet
 });
 
 test('the campaign page orders confirmation cams around the optimum and plots J against amplitude', async () => {
-  const post = async (url, body) => {
-    const r = await request(svc.base, 'POST', url, {body});
-    assert.ok(r.status < 300, r.text);
-    return r.json;
-  };
-  const CASE = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
   const modelZ = async (hhc) => (await post('/v1/performance', {...CASE, hhc})).vibration.z;
   const c = await post('/v1/campaigns', {name: 'confirmation campaign', case: CASE});
   for (const [kind, hhc] of [['baseline', []], ['perturbation', [{harmonic: 3, sine_deg: 3}]], ['perturbation', [{harmonic: 3, cosine_deg: 3}]]])
