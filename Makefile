@@ -26,6 +26,7 @@ bench: build
 	$(BUILD_DIR)/bin/cyclo-bench
 	$(BUILD_DIR)/bin/cyclo-bench-hhc
 	$(BUILD_DIR)/bin/cyclo-bench-cam
+	$(BUILD_DIR)/bin/cyclo-bench-rig
 
 clean:
 	rm -rf $(BUILD_DIR)
