@@ -1326,6 +1326,9 @@ async function addRun() {
   const calibration = $('run_calibration').value;
   if (calibration) body.reduction.calibration = calibration;
   await call('POST', current.links.runs, body);
+  // Each run states its own record, tares and cam: none carries over to the next run by accident.
+  for (const id of ['run_file', 'tare_before_file', 'tare_after_file', 'run_cam']) $(id).value = '';
+  for (const id of ['tare_before_info', 'tare_after_info']) $(id).textContent = '';
   await show(current.id);
   await loadList(true);
 }

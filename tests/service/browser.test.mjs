@@ -552,9 +552,11 @@ test('the campaign page adds a run with tare records before and after, and delet
   assert.equal(detail.applied, true);
   assert.ok(Math.abs(detail.drift_fx_n - 0.01) < 1e-9);
 
+  // Nothing of that run carries over to the next: its record and tares are cleared from the form.
+  for (const id of ['#run_file', '#tare_before_file', '#tare_after_file'])
+    assert.equal(await page.$eval(id, (e) => e.files.length), 0, id);
+  assert.equal(await page.textContent('#tare_before_info'), '');
   // A run without tares says so.
-  await page.setInputFiles('#tare_before_file', []);
-  await page.setInputFiles('#tare_after_file', []);
   await page.setInputFiles('#run_file', csv('run2.csv', recordCsv()));
   await page.click('#add_run');
   await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 4, null, {timeout: 20000});
