@@ -49,6 +49,8 @@ add_library(cyclo_rotor
   src/separation.cc
   # built-in models (src/builtin_models.h)
   src/aerodynamics/attached.cc
+  src/aerodynamics/dynamic_stall.cc
+  src/aerodynamics/quasi_steady_table.cc
   src/inflow/uniform.cc
 )
 add_library(cyclo::rotor ALIAS cyclo_rotor)

@@ -8,7 +8,7 @@ cyclo_test(rotor_loads_tests
 # Aerofoil tables and dynamic stall (MODEL 11.1, 11.2). Golden data: tests/data/ua/ (OpenFAST v4.0.5's
 # UnsteadyAero driver, see its README.md).
 cyclo_test(rotor_stall_tests
-  SOURCES aerofoil_test.cc separation_test.cc dynamic_stall_test.cc
+  SOURCES aerofoil_test.cc separation_test.cc dynamic_stall_test.cc table_model_test.cc
   LIBS cyclo::rotor)
 target_compile_definitions(rotor_stall_tests PRIVATE CYCLO_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 

@@ -480,14 +480,14 @@ ReynoldsBracket<T> AerofoilLookup::bracket(const T& reynolds) const {
 }
 
 template <typename T>
-SectionCoefficients<T> AerofoilLookup::lookup_table(const T& alpha_rad, std::size_t table) const {
+TableCoefficients<T> AerofoilLookup::lookup_table(const T& alpha_rad, std::size_t table) const {
   const AerofoilPolar& p = a_.polars[table];
   const std::vector<double>& x = alpha_rad_[table];
   const T a = wrap_angle(alpha_rad);
   const std::size_t i = segment(table, value(a));
   const double h = x[i + 1] - x[i];
   const T da = a - x[i];
-  SectionCoefficients<T> c;
+  TableCoefficients<T> c;
   const double scl = (p.cl[i + 1] - p.cl[i]) / h, scd = (p.cd[i + 1] - p.cd[i]) / h,
                scm = (p.cm[i + 1] - p.cm[i]) / h;
   c.cl = p.cl[i] + scl * da;
@@ -500,16 +500,16 @@ SectionCoefficients<T> AerofoilLookup::lookup_table(const T& alpha_rad, std::siz
 }
 
 template <typename T>
-SectionCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const ReynoldsBracket<T>& re) const {
+TableCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const ReynoldsBracket<T>& re) const {
   if (re.lower == re.upper) {
-    SectionCoefficients<T> c = lookup_table(alpha_rad, re.lower);
+    TableCoefficients<T> c = lookup_table(alpha_rad, re.lower);
     c.reynolds_clamped = re.clamped;
     return c;
   }
-  const SectionCoefficients<T> lo = lookup_table(alpha_rad, re.lower);
-  const SectionCoefficients<T> hi = lookup_table(alpha_rad, re.upper);
+  const TableCoefficients<T> lo = lookup_table(alpha_rad, re.lower);
+  const TableCoefficients<T> hi = lookup_table(alpha_rad, re.upper);
   const T w = re.weight, u = 1.0 - re.weight;
-  SectionCoefficients<T> c;
+  TableCoefficients<T> c;
   c.cl = u * lo.cl + w * hi.cl;
   c.cd = u * lo.cd + w * hi.cd;
   c.cm = u * lo.cm + w * hi.cm;
@@ -521,7 +521,7 @@ SectionCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const Reynolds
 }
 
 template <typename T>
-SectionCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const T& reynolds) const {
+TableCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const T& reynolds) const {
   return lookup(alpha_rad, bracket(reynolds));
 }
 
@@ -529,9 +529,9 @@ SectionCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const T& reyno
   template T wrap_angle<T>(const T&);                                                                  \
   template T interpolate_clamped<T>(const std::vector<double>&, const std::vector<double>&, const T&, T*); \
   template ReynoldsBracket<T> AerofoilLookup::bracket<T>(const T&) const;                              \
-  template SectionCoefficients<T> AerofoilLookup::lookup_table<T>(const T&, std::size_t) const;        \
-  template SectionCoefficients<T> AerofoilLookup::lookup<T>(const T&, const ReynoldsBracket<T>&) const; \
-  template SectionCoefficients<T> AerofoilLookup::lookup<T>(const T&, const T&) const;
+  template TableCoefficients<T> AerofoilLookup::lookup_table<T>(const T&, std::size_t) const;        \
+  template TableCoefficients<T> AerofoilLookup::lookup<T>(const T&, const ReynoldsBracket<T>&) const; \
+  template TableCoefficients<T> AerofoilLookup::lookup<T>(const T&, const T&) const;
 CYCLO_INSTANTIATE_AEROFOIL(double)
 CYCLO_INSTANTIATE_AEROFOIL(Jet<2>)
 CYCLO_INSTANTIATE_AEROFOIL(Jet<4>)

@@ -74,6 +74,9 @@ void BladeElementRotor<T>::evaluate(const RotorAeroInput<T>& in, RotorForces<T>*
     out->statistics.revolutions = std::max(out->statistics.revolutions, sc.statistics.revolutions);
     out->statistics.periodicity_residual =
         std::max(out->statistics.periodicity_residual, sc.statistics.periodicity_residual);
+    out->statistics.converged = out->statistics.converged && sc.statistics.converged;
+    out->statistics.reynolds_clamped_samples += sc.statistics.reynolds_clamped_samples;
+    if (q == 0) out->statistics.stall = std::move(sc.statistics.stall);
     f.f_c.resize(n), f.f_n.resize(n);
     sc.cm.empty() ? f.m_p.clear() : f.m_p.resize(n);
     for (int j = 0; j < n; ++j) {

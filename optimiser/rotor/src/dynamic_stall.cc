@@ -10,7 +10,6 @@ namespace cyclo::rotor {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kD2R = kPi / 180.0;
 constexpr double kMinSpeed = 0.01;  // m/s: OpenFAST's UA_u_min

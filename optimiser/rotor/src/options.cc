@@ -1,8 +1,10 @@
 // Validation of the rotor, air, model options and case descriptions (MODEL.md 1-2).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "cyclo/rotor/aerofoil.h"
 #include "cyclo/rotor/case.h"
 
 namespace cyclo::rotor {
@@ -29,6 +31,15 @@ bool RotorGeometry::IsValid(std::string* why) const {
   if (!(lift_slope_2d_per_rad > 0)) return fail("lift slope must be > 0");
   if (!(drag_d0 >= 0 && drag_d1 >= 0 && drag_d2 >= 0)) return fail("drag coefficients must be >= 0");
   if (!(pin_offset_m() < radius_m)) return fail("pin offset must be smaller than the radius");
+  if (aerofoil_reynolds && !(std::isfinite(*aerofoil_reynolds) && *aerofoil_reynolds > 0))
+    return fail(fmt("rotor.aerofoil_reynolds must be a finite Reynolds number > 0; got %g", *aerofoil_reynolds));
+  if (aerofoil) {
+    try {
+      validate_aerofoil(*aerofoil);
+    } catch (const AerofoilError& e) {
+      return fail(std::string("rotor.aerofoil: ") + e.what());
+    }
+  }
   return true;
 }
 
@@ -53,6 +64,15 @@ bool ModelOptions::IsValid(std::string* why) const {
   if (harmonic_count < 1) return fail("harmonic count must be >= 1");
   if (aerodynamics.empty()) return fail("an aerodynamics model name is needed (e.g. \"attached\")");
   if (inflow.empty()) return fail("an inflow model name is needed (e.g. \"uniform\")");
+  const DynamicStallSettings& ds = dynamic_stall;
+  for (auto [name, v] : {std::pair{"T_f0", ds.t_f0}, {"T_p", ds.t_p}, {"T_V0", ds.t_v0}, {"T_VL", ds.t_vl}}) {
+    if (!(std::isfinite(v) && v > 0))
+      return fail(std::string("model.dynamic_stall.") + name + fmt(" must be a time constant > 0 semichords; got %g", v));
+  }
+  if (!(ds.periodic_tolerance > 0 && ds.periodic_tolerance < 1))
+    return fail(fmt("model.dynamic_stall periodic tolerance must be in (0, 1); got %g", ds.periodic_tolerance));
+  if (ds.max_revolutions < 2)
+    return fail(fmt("model.dynamic_stall max revolutions must be >= 2; got %g", ds.max_revolutions));
   for (std::size_t i = 0; i < extra_loads.size(); ++i) {
     if (extra_loads[i].empty() || extra_loads[i] == "aerodynamic")
       return fail("extra load " + std::to_string(i) + " must name a registered contribution other than \"aerodynamic\"");

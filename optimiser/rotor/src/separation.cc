@@ -10,7 +10,6 @@ namespace cyclo::rotor {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kD2R = kPi / 180.0;
 constexpr double kR2D = 180.0 / kPi;
@@ -592,8 +591,8 @@ SeparationSample<T> DynamicStallTables::at(const T& alpha_rad, const UaParameter
   const T a = wrap_angle(alpha_rad);
   const bool two = p.re.lower != p.re.upper;
   const T& w = p.re.weight;
-  const SectionCoefficients<T> c_lo = lookup_.lookup_table(a, p.re.lower);
-  const SectionCoefficients<T> c_hi = two ? lookup_.lookup_table(a, p.re.upper) : c_lo;
+  const TableCoefficients<T> c_lo = lookup_.lookup_table(a, p.re.lower);
+  const TableCoefficients<T> c_hi = two ? lookup_.lookup_table(a, p.re.upper) : c_lo;
   if (two) {
     auto mix = [&](const T& x, const T& y) { return x + w * (y - x); };
     s.coefficients.cl = mix(c_lo.cl, c_hi.cl);
@@ -625,7 +624,7 @@ SeparationSample<T> DynamicStallTables::at(const T& alpha_rad, const UaParameter
   }
   // monotone: evaluated on each bracketing table at this angle, then interpolated in log Re like the
   // tabulated construction, so f_st stays continuous in alpha at every Re.
-  auto one = [&](std::size_t t, const SectionCoefficients<T>& c, T& f, T& fs, T& fa) {
+  auto one = [&](std::size_t t, const TableCoefficients<T>& c, T& f, T& fs, T& fa) {
     const UaTableParameters& q = used_[t];
     T fa_in = 0.0;
     if (nf) {

@@ -41,6 +41,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cyclo/rotor/revolution.h"
@@ -79,10 +80,29 @@ struct TraceChannel {
   std::vector<double> values;
 };
 
+/// Where blade 1 stalls over the revolution (table models; `available` false for "attached"). Separated:
+/// the separation point f (the dynamic state x4 for "dynamic_stall", f_st at the table angle for
+/// "quasi_steady_table") below kSeparatedBelow.
+struct StallSummary {
+  static constexpr double kSeparatedBelow = 0.7;
+  bool available = false;
+  double separated_fraction = 0.0;  ///< fraction of the revolution's samples with f < 0.7
+  /// Azimuth ranges (blade 1's own azimuth, rad, in [0, 2 pi)) of the separated runs, in order; a run that
+  /// wraps through psi = 0 has begin > end. Begin and end are the first and last separated samples.
+  std::vector<std::pair<double, double>> ranges_rad;
+  double min_f = 1.0;
+  double peak_alpha_rad = 0.0;        ///< peak |alpha| of the quasi-steady three-quarter-chord angle (MODEL 4.1)
+  double peak_alpha_at_rad = 0.0;     ///< the azimuth of that peak
+  double peak_table_alpha_rad = 0.0;  ///< peak |angle the table is read at| (lagged, 2D, camber removed)
+};
+
 /// How a model reached its periodic state (zero for closed-form periodic models such as "attached").
 struct AeroStatistics {
   int revolutions = 0;               ///< revolutions marched (the largest over the blades)
   double periodicity_residual = 0.0; ///< the model's own measure at the last revolution (the largest)
+  bool converged = true;             ///< false when a march stopped at its revolution limit
+  int reynolds_clamped_samples = 0;  ///< samples whose Re lay outside the tables' range (all computed blades)
+  StallSummary stall;                ///< blade 1
 };
 
 /// Periodic section coefficients per sample, plus trace channels when asked.

@@ -157,7 +157,7 @@ double lifting_line_scale(double a0_per_rad, double aspect_ratio);
 
 /// Section coefficients at one (alpha, Re).
 template <typename T>
-struct SectionCoefficients {
+struct TableCoefficients {
   T cl = 0.0, cd = 0.0, cm = 0.0;
   T dcl_dalpha = 0.0, dcd_dalpha = 0.0, dcm_dalpha = 0.0;  ///< per rad (segment slopes, see above)
   int reynolds_clamped = 0;  ///< -1 below the lowest table's Re, +1 above the highest, 0 inside
@@ -192,13 +192,13 @@ class AerofoilLookup {
   ReynoldsBracket<T> bracket(const T& reynolds) const;
   /// Coefficients at (alpha, Re), interpolated in alpha and log Re.
   template <typename T>
-  SectionCoefficients<T> lookup(const T& alpha_rad, const T& reynolds) const;
+  TableCoefficients<T> lookup(const T& alpha_rad, const T& reynolds) const;
   /// Coefficients at alpha for a given bracket (several lookups at one Re share it).
   template <typename T>
-  SectionCoefficients<T> lookup(const T& alpha_rad, const ReynoldsBracket<T>& re) const;
+  TableCoefficients<T> lookup(const T& alpha_rad, const ReynoldsBracket<T>& re) const;
   /// Coefficients of one table at alpha.
   template <typename T>
-  SectionCoefficients<T> lookup_table(const T& alpha_rad, std::size_t table) const;
+  TableCoefficients<T> lookup_table(const T& alpha_rad, std::size_t table) const;
 
  private:
   std::size_t segment(std::size_t table, double alpha_wrapped) const;

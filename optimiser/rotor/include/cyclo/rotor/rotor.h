@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,8 @@ namespace cyclo::rotor {
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kDegPerRad = 180.0 / kPi;
 inline constexpr double kRadPerDeg = kPi / 180.0;
+
+struct Aerofoil;  // cyclo/rotor/aerofoil.h
 
 struct RotorGeometry {
   double radius_m = 0.100;                   ///< R, radius of the pitch-axis circle
@@ -26,6 +30,12 @@ struct RotorGeometry {
   double drag_d2 = 2.40;
   double end_plate_diameter_m = 0.270;
   double end_plate_thickness_m = 0.003;
+  /// The blade section's tables for the table aerodynamics models ("quasi_steady_table", "dynamic_stall";
+  /// MODEL 11.1): null means the default NACA 0018 tables (default_aerofoil(), cyclo/rotor/aerofoil_io.h).
+  /// "attached" does not read it (it uses lift_slope_2d_per_rad and the drag polar above).
+  std::shared_ptr<const Aerofoil> aerofoil;
+  /// Read the tables at this fixed chord Reynolds number instead of the local rho V c / mu of each sample.
+  std::optional<double> aerofoil_reynolds;
 
   /// t = (x_pin - x_p) c: pitch-pin offset behind the pitch axis.
   double pin_offset_m() const { return (pitch_pin_chord_fraction - pitch_axis_chord_fraction) * chord_m; }
@@ -55,6 +65,37 @@ struct AirProperties {
   bool IsValid(std::string* why) const;
 };
 
+/// OpenFAST UnsteadyAero formulations (MODEL 11.2): hgm = UAMod 4 (Hansen-Gaunaa-Madsen), hgm_vortex =
+/// UAMod 5 (HGM with a vortex-lift state), oye = UAMod 6 (Oye's one-state model).
+enum class DynamicStallFormulation { hgm, hgm_vortex, oye };
+/// How the static separation point f_st is built from a table (cyclo/rotor/separation.h).
+enum class SeparationConstruction { monotone, openfast };
+
+/// The angle a table is read at (MODEL 11.1, flow curvature).
+enum class TableAngle {
+  kVirtualCamber,     ///< without the flow-curvature part; that part shifts the attached lift's zero-lift angle
+  kThreeQuarterChord, ///< the plain three-quarter-chord angle of MODEL 4.1
+};
+
+/// Settings of the "dynamic_stall" aerodynamics model (MODEL 11.2). Time constants in semichords, with
+/// OpenFAST UnsteadyAero's defaults. The shed-wake (Wagner) states use MODEL 4.2's coefficients.
+struct DynamicStallSettings {
+  DynamicStallFormulation formulation = DynamicStallFormulation::hgm;
+  SeparationConstruction f_st = SeparationConstruction::monotone;
+  double t_f0 = 3.0;   ///< separation-point lag T_f0
+  double t_p = 1.7;    ///< leading-edge pressure lag T_p
+  double t_v0 = 6.0;   ///< vortex decay T_V0 (hgm_vortex)
+  double t_vl = 11.0;  ///< vortex travel over the chord T_VL (hgm_vortex)
+  /// The attached limit of MODEL 11.6 invariant 8: f_st and the separation state held at 1.
+  bool hold_attached = false;
+  /// The formulation's induced and separation drag terms (off: C_D is the table's at alpha_E).
+  bool unsteady_drag = true;
+  /// Periodic march (MODEL 11.2): stop when no sample's C_L, C_D or C_M changes by more than this between
+  /// two revolutions (see the README's model section for what that means in C_T units).
+  double periodic_tolerance = 1e-9;
+  int max_revolutions = 200;
+};
+
 /// Variants of the "attached" aerodynamics model (MODEL 4.2).
 enum class AeroModel { kIndicial, kQuasiSteady };
 
@@ -82,6 +123,9 @@ struct ModelOptions {
   int vibration_harmonic_count = 4;      ///< K: z holds k Nb/Rev for k = 1..K
   int harmonic_count = 16;               ///< harmonics reported, n = 1..this
   bool time_history = false;             ///< keep the periodic revolution, per blade and hub
+  /// "quasi_steady_table" and "dynamic_stall": the angle the table is read at (MODEL 11.1).
+  TableAngle table_angle = TableAngle::kVirtualCamber;
+  DynamicStallSettings dynamic_stall;    ///< "dynamic_stall"
 
   bool IsValid(std::string* why) const;
 };

@@ -48,13 +48,12 @@
 #include <vector>
 
 #include "cyclo/rotor/aerofoil.h"
+#include "cyclo/rotor/rotor.h"
 
 namespace cyclo::rotor {
 
-/// OpenFAST UnsteadyAero formulations: hgm = UAMod 4 (Hansen-Gaunaa-Madsen), hgm_vortex = UAMod 5 (HGM with
-/// a vortex-lift state), oye = UAMod 6 (Oye's one-state model).
-enum class DynamicStallFormulation { hgm, hgm_vortex, oye };
-enum class SeparationConstruction { monotone, openfast };
+// DynamicStallFormulation (hgm = UAMod 4, hgm_vortex = UAMod 5, oye = UAMod 6) and SeparationConstruction
+// (monotone, openfast) are declared in cyclo/rotor/rotor.h, where the model options name them.
 
 const char* to_string(DynamicStallFormulation f);
 const char* to_string(SeparationConstruction c);
@@ -109,7 +108,7 @@ struct UaParametersAt {
 /// Static coefficients and the separation function at one angle.
 template <typename T>
 struct SeparationSample {
-  SectionCoefficients<T> coefficients;  ///< static C_L, C_D, C_M
+  TableCoefficients<T> coefficients;  ///< static C_L, C_D, C_M
   T cn = 0.0;                           ///< static C_n (with cd0); hgm_vortex only, 0 for hgm and oye
   T f_st = 1.0;                         ///< static separation point, in [0, 1]
   T c_fs = 0.0;                         ///< fully separated C_L (hgm, oye) or C_n (hgm_vortex)
