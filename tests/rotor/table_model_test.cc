@@ -12,6 +12,7 @@
 #include "cyclo/rotor/aerofoil.h"
 #include "cyclo/rotor/aerofoil_io.h"
 #include "cyclo/rotor/model.h"
+#include "cyclo/rotor/separation.h"
 
 namespace cyclo::rotor {
 namespace {
@@ -173,6 +174,155 @@ TEST(TableModels, Invariant9SlowSectionFollowsTheTable) {
     // The blade does stall: the comparison covers separated samples, not only attached ones.
     EXPECT_GT(ds.aerodynamics.stall.separated_fraction, 0.2);
   }
+}
+
+
+struct Option {
+  std::string name;
+  std::string aerodynamics;
+  DynamicStallFormulation formulation = DynamicStallFormulation::hgm;
+  SeparationConstruction f_st = SeparationConstruction::monotone;
+  TableAngle angle = TableAngle::kVirtualCamber;
+};
+
+std::vector<Option> every_option() {
+  std::vector<Option> o;
+  for (auto angle : {TableAngle::kVirtualCamber, TableAngle::kThreeQuarterChord}) {
+    const std::string a = angle == TableAngle::kVirtualCamber ? " virtual_camber" : " three_quarter_chord";
+    o.push_back({"quasi_steady_table" + a, "quasi_steady_table", {}, {}, angle});
+    for (auto form : {DynamicStallFormulation::hgm, DynamicStallFormulation::hgm_vortex, DynamicStallFormulation::oye})
+      for (auto f : {SeparationConstruction::monotone, SeparationConstruction::openfast})
+        o.push_back({std::string("dynamic_stall ") + to_string(form) + " " + to_string(f) + a, "dynamic_stall", form, f, angle});
+  }
+  return o;
+}
+
+PerformanceCase with(const Option& o, PerformanceCase c = default_case()) {
+  c.model.aerodynamics = o.aerodynamics;
+  c.model.dynamic_stall.formulation = o.formulation;
+  c.model.dynamic_stall.f_st = o.f_st;
+  c.model.table_angle = o.angle;
+  return c;
+}
+
+TEST(TableModels, DefaultCaseUnderEveryOptionIsFinitePeriodicWithOnlyBladePassingHarmonics) {
+  // Identical blades one quarter revolution apart: the hub sees only k Nb/Rev. The other harmonics are
+  // round-off of the sums (1e-12 of the largest).
+  constexpr double kOtherHarmonics = 1e-12;
+  for (const Option& o : every_option()) {
+    SCOPED_TRACE(o.name);
+    PerformanceCase c = with(o);
+    c.model.time_history = true;
+    const PerformanceResult r = RotorModel(c).evaluate();
+    EXPECT_TRUE(std::isfinite(r.mean.ct) && std::isfinite(r.mean.cp) && r.mean.ct > 0);
+    EXPECT_TRUE(r.inflow.converged);
+    EXPECT_TRUE(r.aerodynamics.converged);
+    for (double z : r.vibration.z) EXPECT_TRUE(std::isfinite(z));
+    if (o.aerodynamics == "dynamic_stall") {
+      EXPECT_GE(r.aerodynamics.revolutions, 2);
+      EXPECT_LT(r.aerodynamics.periodicity_residual, c.model.dynamic_stall.periodic_tolerance);
+    } else {
+      EXPECT_EQ(r.aerodynamics.revolutions, 0);
+    }
+    double largest = 0.0;
+    for (const auto* h : {&r.ctx, &r.cty})
+      for (const Harmonic& x : *h) largest = std::max(largest, x.amplitude);
+    for (const auto* h : {&r.ctx, &r.cty})
+      for (const Harmonic& x : *h)
+        if (x.n % c.rotor.blade_count != 0) EXPECT_LT(x.amplitude, kOtherHarmonics * largest) << "n = " << x.n;
+    // Trace channels and the stall summary agree with each other.
+    const std::vector<double>& f = channel(r.history, "f");
+    int separated = 0;
+    for (double v : f) {
+      EXPECT_TRUE(v >= 0.0 && v <= 1.0);
+      separated += v < StallSummary::kSeparatedBelow;
+    }
+    EXPECT_TRUE(r.aerodynamics.stall.available);
+    EXPECT_DOUBLE_EQ(r.aerodynamics.stall.separated_fraction, static_cast<double>(separated) / f.size());
+    EXPECT_EQ(r.aerodynamics.stall.ranges_rad.empty(), separated == 0);
+    double peak = 0.0;
+    for (double a : r.history.alpha_rad) peak = std::max(peak, std::abs(a));
+    EXPECT_DOUBLE_EQ(r.aerodynamics.stall.peak_alpha_rad, peak);
+    for (const char* name : {"alpha_table", "cl_circulatory", "cl_separated", "cl_vortex", "reynolds"})
+      EXPECT_EQ(channel(r.history, name).size(), f.size()) << name;
+    // The local Reynolds number is rho V c / mu.
+    const std::vector<double>& re = channel(r.history, "reynolds");
+    const double k = r.density_kg_m3 * c.rotor.chord_m / c.air.viscosity_pa_s;
+    for (std::size_t j = 0; j < re.size(); j += 37) EXPECT_NEAR(re[j], k * r.history.speed_m_s[j], 1e-9 * re[j]);
+  }
+}
+
+TEST(TableModels, AtAFixedReynoldsNumberTheCoefficientsDoNotDependOnRpm) {
+  // Every term is made dimensionless with omega R (time constants in semichords), so with the table read at
+  // one Re the rotor's coefficients are the same at every rpm, to the inflow fixed point's round-off.
+  constexpr double kRpmIndependence = 1e-9;
+  for (const Option& o : {every_option()[0], every_option()[1], every_option()[3], every_option()[5]}) {
+    SCOPED_TRACE(o.name);
+    PerformanceCase c = with(o);
+    c.rotor.aerofoil_reynolds = 3e4;
+    const PerformanceResult a = RotorModel(c).evaluate();
+    c.rpm = 900.0;
+    const PerformanceResult b = RotorModel(c).evaluate();
+    EXPECT_NEAR(b.mean.ct, a.mean.ct, kRpmIndependence * a.mean.ct);
+    EXPECT_NEAR(b.mean.cp, a.mean.cp, kRpmIndependence * a.mean.cp);
+  }
+}
+
+TEST(TableModels, ThrustChangesWithRpmAsTheTablesReynoldsDependenceImplies) {
+  // With the local Re, raising the rpm raises every sample's Re by the same factor. The direction C_T takes
+  // must be the one the tables give at one rpm when the Re they are read at is raised by that factor
+  // (fixed-Re runs at the revolution's mean Re, and 1.5 times it). Not hgm_vortex with the monotone f_st: it
+  // leaves out the 20,000 table (separation.h), so every Re below 40,000 reads the 40,000 table.
+  for (const Option& o : {every_option()[0], every_option()[1], every_option()[5]}) {
+    SCOPED_TRACE(o.name);
+    PerformanceCase c = with(o);
+    c.model.time_history = true;
+    const PerformanceResult at600 = RotorModel(c).evaluate();
+    const std::vector<double>& re = channel(at600.history, "reynolds");
+    double mean_re = 0.0;
+    for (double x : re) mean_re += x / re.size();
+    c.model.time_history = false;
+    c.rpm = 900.0;
+    const PerformanceResult at900 = RotorModel(c).evaluate();
+    c.rpm = 600.0;
+    c.rotor.aerofoil_reynolds = mean_re;
+    const double fixed_low = RotorModel(c).evaluate().mean.ct;
+    c.rotor.aerofoil_reynolds = 1.5 * mean_re;
+    const double fixed_high = RotorModel(c).evaluate().mean.ct;
+    const double local = at900.mean.ct - at600.mean.ct, fixed = fixed_high - fixed_low;
+    std::printf("[ re       ] %s: C_T %.5f -> %.5f (600 -> 900 rpm); fixed Re %.0f -> %.0f: %.5f -> %.5f\n",
+                o.name.c_str(), at600.mean.ct, at900.mean.ct, mean_re, 1.5 * mean_re, fixed_low, fixed_high);
+    EXPECT_GT(std::abs(local), 1e-3 * at600.mean.ct);  // rpm independence is not expected with tables
+    EXPECT_GT(std::abs(fixed), 1e-3 * at600.mean.ct);
+    EXPECT_EQ(local > 0, fixed > 0);
+  }
+}
+
+TEST(TableModels, BadSettingsNameTheField) {
+  auto why = [](const PerformanceCase& c) {
+    try {
+      RotorModel m(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  PerformanceCase c = default_case();
+  c.model.aerodynamics = "dynamic_stall";
+  c.model.dynamic_stall.t_f0 = 0.0;
+  EXPECT_NE(why(c).find("model.dynamic_stall.T_f0"), std::string::npos) << why(c);
+  c.model.dynamic_stall.t_f0 = 3.0;
+  c.model.dynamic_stall.t_vl = -1.0;
+  EXPECT_NE(why(c).find("model.dynamic_stall.T_VL"), std::string::npos) << why(c);
+  c.model.dynamic_stall.t_vl = 11.0;
+  c.rotor.aerofoil_reynolds = -5.0;
+  EXPECT_NE(why(c).find("rotor.aerofoil_reynolds"), std::string::npos) << why(c);
+  c.rotor.aerofoil_reynolds.reset();
+  Aerofoil bad = *linear_table(5.2, 0.03, 0.1);
+  std::swap(bad.polars[0].alpha_deg[3], bad.polars[0].alpha_deg[4]);  // unsorted angles
+  c.rotor.aerofoil = std::make_shared<const Aerofoil>(bad);
+  EXPECT_NE(why(c).find("rotor.aerofoil"), std::string::npos) << why(c);
+  EXPECT_EQ(why(default_case()), "");
 }
 
 }  // namespace
