@@ -1,6 +1,7 @@
 #include "cyclo/api/performance.h"
 
 #include "cyclo/hhc/response.h"
+#include "cyclo/rotor/aerofoil_io.h"
 
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,56 @@ namespace {
 using rotor::kDegPerRad;
 using rotor::kRadPerDeg;
 
+// rotor.aerofoil: an inline table as text, {"format": "csv", "reynolds": 40000, "text": "alpha_deg,cl,cd\n..."}
+// or {"format": "aerodyn", "text": "<an AeroDyn v15 airfoil file>"}, optional "name". A bad table is an
+// invalid_value at /rotor/aerofoil/text naming the line (the readers' AerofoilError).
+std::shared_ptr<const rotor::Aerofoil> decode_aerofoil(Reader a) {
+  const std::string format = a.string("format", "csv", {"csv", "aerodyn"});
+  const std::string name = a.string("name", "aerofoil");
+  const std::string text_ptr = a.pointer_of("text");
+  const json* text = a.raw("text");
+  if (!text) throw FieldError(code::kMissingField, text_ptr, "the table as a string (" + format + ")", "absent");
+  if (!text->is_string()) throw FieldError(code::kWrongType, text_ptr, "a string", text->dump().substr(0, 80));
+  const double reynolds = format == "csv" ? a.required_number("reynolds", {.min = 1, .max = 1e9}) : 0.0;
+  a.finish();
+  try {
+    const std::string& t = text->get_ref<const std::string&>();
+    rotor::Aerofoil foil = format == "csv" ? rotor::parse_csv(t, name, reynolds) : rotor::parse_aerodyn(t, name);
+    return std::make_shared<const rotor::Aerofoil>(std::move(foil));
+  } catch (const rotor::AerofoilError& e) {
+    const std::string where = e.line() > 0 ? "line " + std::to_string(e.line()) : "the table";
+    throw FieldError(code::kInvalidValue, text_ptr, "a valid " + format + " aerofoil table", where + ": " + e.message(),
+                     "bad aerofoil table at " + where + ": " + e.message());
+  }
+}
 
+void decode_dynamic_stall(Reader d, rotor::DynamicStallSettings& s) {
+  const std::string form = d.string("formulation", "hgm", {"hgm", "hgm_vortex", "oye"});
+  s.formulation = form == "hgm"          ? rotor::DynamicStallFormulation::hgm
+                  : form == "hgm_vortex" ? rotor::DynamicStallFormulation::hgm_vortex
+                                         : rotor::DynamicStallFormulation::oye;
+  s.f_st = d.string("f_st", "monotone", {"monotone", "openfast"}) == "monotone" ? rotor::SeparationConstruction::monotone
+                                                                                : rotor::SeparationConstruction::openfast;
+  const Range tc{.min = 0, .max = 1000, .min_exclusive = true};
+  s.t_f0 = d.number("T_f0", s.t_f0, tc);
+  s.t_p = d.number("T_p", s.t_p, tc);
+  s.t_v0 = d.number("T_V0", s.t_v0, tc);
+  s.t_vl = d.number("T_VL", s.t_vl, tc);
+  s.max_revolutions = d.integer("max_revolutions", s.max_revolutions, {.min = 2, .max = 1000});
+  d.finish();
+}
+
+json encode_stall(const rotor::StallSummary& s) {
+  json ranges = json::array();
+  for (const auto& [b, e] : s.ranges_rad) ranges.push_back({b * kDegPerRad, e * kDegPerRad});
+  return {{"separated_below_f", rotor::StallSummary::kSeparatedBelow},
+          {"separated_fraction", s.separated_fraction},
+          {"azimuth_ranges_deg", ranges},
+          {"min_f", s.min_f},
+          {"peak_alpha_deg", s.peak_alpha_rad * kDegPerRad},
+          {"peak_alpha_azimuth_deg", s.peak_alpha_at_rad * kDegPerRad},
+          {"peak_table_alpha_deg", s.peak_table_alpha_rad * kDegPerRad}};
+}
 
 }  // namespace
 
@@ -33,6 +83,8 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g) {
   }
   g.end_plate_diameter_m = r.number("end_plate_diameter_m", g.end_plate_diameter_m, {.min = 0, .max = 20});
   g.end_plate_thickness_m = r.number("end_plate_thickness_m", g.end_plate_thickness_m, {.min = 0, .max = 1});
+  if (auto a = r.optional_object("aerofoil")) g.aerofoil = decode_aerofoil(*a);
+  g.aerofoil_reynolds = r.optional_number("aerofoil_reynolds", {.min = 1, .max = 1e9});
   r.finish();
   if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
     throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
@@ -64,8 +116,21 @@ void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   m.inflow_relaxation = r.number("inflow_relaxation", m.inflow_relaxation, {.min = 0, .max = 1, .min_exclusive = true});
   m.inflow_tolerance = r.number("inflow_tolerance", m.inflow_tolerance, {.min = 1e-12, .max = 1e-2});
   m.max_inflow_iterations = r.integer("max_inflow_iterations", m.max_inflow_iterations, {.min = 1, .max = 10000});
-  const std::string aero = r.string("aerodynamics", "indicial", {"indicial", "quasi_steady"});
-  m.aero = aero == "indicial" ? rotor::AeroModel::kIndicial : rotor::AeroModel::kQuasiSteady;
+  // "indicial" and "quasi_steady" are the attached model's two forms (kept from before the table models);
+  // "attached" is "indicial".
+  const std::string aero = r.string("aerodynamics", "indicial",
+                                    {"indicial", "quasi_steady", "attached", "quasi_steady_table", "dynamic_stall"});
+  m.aero = aero == "quasi_steady" ? rotor::AeroModel::kQuasiSteady : rotor::AeroModel::kIndicial;
+  m.aerodynamics = aero == "quasi_steady_table" || aero == "dynamic_stall" ? aero : "attached";
+  m.table_angle = r.string("table_angle", "virtual_camber", {"virtual_camber", "three_quarter_chord"}) == "virtual_camber"
+                      ? rotor::TableAngle::kVirtualCamber
+                      : rotor::TableAngle::kThreeQuarterChord;
+  if (auto d = r.optional_object("dynamic_stall")) {
+    if (aero != "dynamic_stall")
+      throw FieldError(code::kConflict, r.pointer_of("dynamic_stall"), "model.aerodynamics \"dynamic_stall\" with it",
+                       "\"" + aero + "\"");
+    decode_dynamic_stall(*d, m.dynamic_stall);
+  }
   m.apparent_mass = r.boolean("apparent_mass", m.apparent_mass);
   m.end_plates = r.boolean("end_plates", m.end_plates);
   m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.min = 1, .max = 8});
@@ -261,7 +326,18 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
                         {"inflow_residual_velocity", r.inflow.residual_velocity},
                         {"inflow_residual_direction_rad", r.inflow.residual_direction_rad},
                         {"inflow_tolerance", c.model.inflow_tolerance},
-                        {"periodic_solution", "closed_form"}};
+                        {"periodic_solution", r.aerodynamics.revolutions > 0 ? "march" : "closed_form"}};
+  if (r.aerodynamics.revolutions > 0) {
+    out["convergence"]["periodic_converged"] = r.aerodynamics.converged;
+    out["convergence"]["periodic_revolutions"] = r.aerodynamics.revolutions;
+    out["convergence"]["periodic_residual"] = r.aerodynamics.periodicity_residual;
+    out["convergence"]["periodic_tolerance"] = c.model.dynamic_stall.periodic_tolerance;
+  }
+  if (c.model.aerodynamics != "attached") {
+    out["aerodynamics"] = {{"model", c.model.aerodynamics},
+                           {"reynolds_clamped_samples", r.aerodynamics.reynolds_clamped_samples}};
+    if (r.aerodynamics.stall.available) out["stall"] = encode_stall(r.aerodynamics.stall);
+  }
   if (c.model.time_history) {
     const auto& h = r.history;
     std::vector<double> psi_deg, theta_deg, alpha_deg, alpha_e_deg;
@@ -278,6 +354,18 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
         {"blade", {{"theta_deg", theta_deg}, {"pitch_rate_rad_s", h.dtheta_rad_s}, {"alpha_deg", alpha_deg},
                    {"alpha_effective_deg", alpha_e_deg}, {"cl", h.cl}, {"cd", h.cd}, {"speed_m_s", h.speed_m_s},
                    {"fx_n", h.blade_fx_n}, {"fy_n", h.blade_fy_n}}}};
+    // The table models' channels (cyclo/rotor/aerodynamics.h), angles in degrees.
+    json& blade = out["time_history"]["blade"];
+    for (const auto& ch : h.channels) {
+      if (ch.name == "alpha_table") {
+        std::vector<double> deg(ch.values.size());
+        for (std::size_t j = 0; j < deg.size(); ++j) deg[j] = ch.values[j] * kDegPerRad;
+        blade["alpha_table_deg"] = deg;
+      } else if (ch.name == "f" || ch.name == "cl_circulatory" || ch.name == "cl_separated" || ch.name == "cl_vortex" ||
+                 ch.name == "cl_apparent_mass" || ch.name == "reynolds" || ch.name == "cm") {
+        blade[ch.name] = ch.values;
+      }
+    }
   }
   return out;
 }
