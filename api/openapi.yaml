@@ -1119,6 +1119,54 @@ components:
             d2: {type: number, minimum: 0, maximum: 100, default: 2.4}
         end_plate_diameter_m: {type: number, minimum: 0, maximum: 20, default: 0.27}
         end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
+        aerofoil: {$ref: '#/components/schemas/InlineAerofoil'}
+        aerofoil_reynolds: {type: number, minimum: 1, maximum: 1.0e9,
+                            description: 'Read the aerofoil tables at this chord Reynolds number instead of each sample''s rho V c / mu.'}
+    InlineAerofoil:
+      type: object
+      additionalProperties: false
+      required: [text]
+      description: |
+        The blade section's tables for model.aerodynamics "quasi_steady_table" and "dynamic_stall" (MODEL.md 11.1);
+        absent: the default NACA 0018 tables (Sheldahl and Klimas 1981, Re 10,000 to 160,000). "csv": one table,
+        columns alpha_deg,cl,cd[,cm], '#' comments, at the given Reynolds number; "aerodyn": an OpenFAST AeroDyn v15
+        airfoil file, one or more tables. Full circle (-180..180 deg) or a symmetric half (0..180 deg, mirrored).
+        A bad table is a 400 invalid_value at /rotor/aerofoil/text whose message names the line.
+      properties:
+        format: {type: string, enum: [csv, aerodyn], default: csv}
+        name: {type: string, default: aerofoil}
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: 'csv only (required there): the table''s chord Reynolds number.'}
+        text: {type: string}
+    DynamicStallOptions:
+      type: object
+      additionalProperties: false
+      description: |
+        model.aerodynamics "dynamic_stall" only (MODEL.md 11.2): OpenFAST UnsteadyAero's UAMod 4 (hgm), 5 (hgm_vortex)
+        or 6 (oye); f_st "monotone" (the theory page's construction) or "openfast" (as v4.0.5 builds it). Time
+        constants in semichords, OpenFAST's defaults.
+      properties:
+        formulation: {type: string, enum: [hgm, hgm_vortex, oye], default: hgm}
+        f_st: {type: string, enum: [monotone, openfast], default: monotone}
+        T_f0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 3}
+        T_p: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 1.7}
+        T_V0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
+        T_VL: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11}
+        max_revolutions: {type: integer, minimum: 2, maximum: 1000, default: 200}
+    StallSummary:
+      type: object
+      additionalProperties: false
+      description: Where blade 1 separates (f below 0.7) over the revolution, table models only.
+      properties:
+        separated_below_f: {type: number}
+        separated_fraction: {type: number, minimum: 0, maximum: 1}
+        azimuth_ranges_deg:
+          type: array
+          description: '[first, last] separated azimuth of each run, blade 1''s own azimuth; a run through 0 has first > last.'
+          items: {type: array, items: {type: number}, minItems: 2, maxItems: 2}
+        min_f: {type: number}
+        peak_alpha_deg: {type: number, description: 'Peak |alpha| of the quasi-steady three-quarter-chord angle.'}
+        peak_alpha_azimuth_deg: {type: number}
+        peak_table_alpha_deg: {type: number, description: 'Peak |angle the table is read at| (lagged, lifting-line, camber removed).'}
     Air:
       type: object
       additionalProperties: false
@@ -1139,7 +1187,11 @@ components:
         inflow_tolerance: {type: number, minimum: 1.0e-12, maximum: 0.01, default: 1.0e-4,
                            description: 'Relative on V_i, absolute (rad) on direction.'}
         max_inflow_iterations: {type: integer, minimum: 1, maximum: 10000, default: 200}
-        aerodynamics: {type: string, enum: [indicial, quasi_steady], default: indicial}
+        aerodynamics: {type: string, enum: [indicial, quasi_steady, attached, quasi_steady_table, dynamic_stall], default: indicial,
+                       description: '"indicial" (= "attached") and "quasi_steady": the attached-flow model (MODEL.md 4.2) with or without the Wagner lag. "quasi_steady_table": the aerofoil table at the indicial angle; "dynamic_stall": OpenFAST UnsteadyAero on the table, marched to periodicity.'}
+        table_angle: {type: string, enum: [virtual_camber, three_quarter_chord], default: virtual_camber,
+                      description: 'Table models: read the table without the flow-curvature part of alpha (which then shifts the attached lift) or at the plain three-quarter-chord angle (MODEL.md 11.1).'}
+        dynamic_stall: {$ref: '#/components/schemas/DynamicStallOptions'}
         apparent_mass: {type: boolean, default: true}
         end_plates: {type: boolean, default: false, description: 'Add end-plate friction power (thesis 5.64-5.70).'}
         vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4, description: 'K: z holds k Nb/Rev, k = 1..K.'}
@@ -1261,7 +1313,19 @@ components:
             inflow_residual_velocity: {type: number}
             inflow_residual_direction_rad: {type: number}
             inflow_tolerance: {type: number}
-            periodic_solution: {type: string, enum: [closed_form]}
+            periodic_solution: {type: string, enum: [closed_form, march]}
+            periodic_converged: {type: boolean, description: 'march only'}
+            periodic_revolutions: {type: integer, description: 'march only: revolutions marched'}
+            periodic_residual: {type: number, description: 'march only: the last revolution''s largest change of C_L, C_D or C_M'}
+            periodic_tolerance: {type: number}
+        aerodynamics:
+          type: object
+          additionalProperties: false
+          description: Table models only.
+          properties:
+            model: {type: string}
+            reynolds_clamped_samples: {type: integer, description: 'Samples whose Re lay outside the tables'' range (nearest table used).'}
+        stall: {$ref: '#/components/schemas/StallSummary'}
         time_history:
           type: object
           required: [azimuth_deg, hub, blade]
@@ -1289,6 +1353,14 @@ components:
                 speed_m_s: {type: array, items: {type: number}}
                 fx_n: {type: array, items: {type: number}}
                 fy_n: {type: array, items: {type: number}}
+                cm: {type: array, items: {type: number}, description: 'Table models: about the pitch axis, nose-up positive.'}
+                alpha_table_deg: {type: array, items: {type: number}, description: 'Table models: the angle the table is read at.'}
+                f: {type: array, items: {type: number}, description: 'Table models: separation point (dynamic state, or f_st).'}
+                cl_circulatory: {type: array, items: {type: number}}
+                cl_separated: {type: array, items: {type: number}}
+                cl_vortex: {type: array, items: {type: number}}
+                cl_apparent_mass: {type: array, items: {type: number}, description: 'dynamic_stall only.'}
+                reynolds: {type: array, items: {type: number}}
     CamOptions:
       type: object
       additionalProperties: false

@@ -47,6 +47,36 @@ test('POST /v1/performance', async () => {
   assert.ok(r.json.mean.thrust_n > 0);
 });
 
+test('POST /v1/performance with the table models: convergence, stall summary, time-history channels', async () => {
+  const base = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}};
+  const ds = await call('POST', '/v1/performance', {body: {...base, model: {aerodynamics: 'dynamic_stall',
+    dynamic_stall: {formulation: 'hgm_vortex', f_st: 'openfast', T_f0: 3}, table_angle: 'three_quarter_chord', time_history: true}}});
+  assert.equal(ds.status, 200);
+  assertContract('POST', '/v1/performance', ds);
+  assert.equal(ds.json.convergence.periodic_solution, 'march');
+  assert.ok(ds.json.convergence.periodic_converged);
+  assert.ok(ds.json.convergence.periodic_revolutions >= 2);
+  assert.equal(ds.json.aerodynamics.model, 'dynamic_stall');
+  const st = ds.json.stall;
+  assert.ok(st.separated_fraction >= 0 && st.separated_fraction <= 1);
+  const f = ds.json.time_history.blade.f;
+  assert.equal(f.length, 360);
+  assert.equal(st.separated_fraction, f.filter((x) => x < 0.7).length / f.length);
+  for (const k of ['alpha_table_deg', 'cl_circulatory', 'cl_separated', 'cl_vortex', 'reynolds', 'cm'])
+    assert.equal(ds.json.time_history.blade[k].length, 360, k);
+  // An inline CSV table (a symmetric half, mirrored) read at a fixed Reynolds number.
+  const rows = ['alpha_deg,cl,cd'];
+  for (let a = 0; a <= 180; a += 5) rows.push(`${a},${a <= 10 ? 0.1 * a : Math.sin(2 * a * Math.PI / 180)},${0.02 + Math.sin(a * Math.PI / 180)}`);
+  const qs = await call('POST', '/v1/performance', {body: {...base,
+    rotor: {aerofoil: {format: 'csv', reynolds: 50000, text: rows.join('\n')}, aerofoil_reynolds: 50000},
+    model: {aerodynamics: 'quasi_steady_table'}}});
+  assert.equal(qs.status, 200);
+  assertContract('POST', '/v1/performance', qs);
+  assert.equal(qs.json.convergence.periodic_solution, 'closed_form');
+  assert.equal(qs.json.aerodynamics.reynolds_clamped_samples, 0);
+  assert.ok(qs.json.mean.thrust_n > 0);
+});
+
 // A small synthetic record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
 function syntheticRecord() {
   const time = [], fx = [], fy = [], mz = [], pulse = [];

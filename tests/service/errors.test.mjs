@@ -25,6 +25,13 @@ const cases = [
   ['POST', '/v1/performance', '/v1/performance', {body: {hhc: [{amplitude_deg: 1}]}}, 422, 'missing_field', '/hhc/0/harmonic'],
   ['POST', '/v1/performance', '/v1/performance', {body: {model: {steps_per_revolution: 100000}}}, 422, 'out_of_range', '/model/steps_per_revolution'],
   ['POST', '/v1/performance', '/v1/performance', {body: {model: {aerodynamics: 'magic'}}}, 422, 'invalid_value', '/model/aerodynamics'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {aerodynamics: 'dynamic_stall', dynamic_stall: {formulation: 'beddoes'}}}}, 422, 'invalid_value', '/model/dynamic_stall/formulation'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {aerodynamics: 'dynamic_stall', dynamic_stall: {T_f0: 0}}}}, 422, 'out_of_range', '/model/dynamic_stall/T_f0'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {dynamic_stall: {formulation: 'hgm'}}}}, 422, 'conflicting_fields', '/model/dynamic_stall'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {model: {table_angle: 'half_chord'}}}, 422, 'invalid_value', '/model/table_angle'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {aerofoil_reynolds: -5}}}, 422, 'out_of_range', '/rotor/aerofoil_reynolds'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {aerofoil: {format: 'csv', reynolds: 40000}}}}, 422, 'missing_field', '/rotor/aerofoil/text'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {aerofoil: {format: 'csv', text: '0,0,0.01\n180,0,0.02\n'}}}}, 422, 'missing_field', '/rotor/aerofoil/reynolds'],
   ['POST', '/v1/performance', '/v1/performance', {body: {operating_point: {pitch: {amplitude_deg: 80}}}}, 422, 'infeasible', '/operating_point/pitch/amplitude_deg'],
   ['POST', '/v1/performance', '/v1/performance', {raw: JSON.stringify({pad: 'x'.repeat(5000)})}, 413, 'payload_too_large', undefined],
   ['PUT', '/v1/performance', '/v1/performance', {}, 405, 'method_not_allowed', undefined],
@@ -72,6 +79,28 @@ for (const [method, url, tpl, opts, status, code, pointer] of cases) {
     if (!['PUT'].includes(method)) assertContract(method, tpl, r);
   });
 }
+
+test('a bad inline aerofoil table is a 422 naming the line; nothing is computed', async () => {
+  const bad = [
+    ['alpha_deg,cl,cd\n-180,0,0.02\n0,0.1,0.01\n-10,0,0.02\n180,0,0.02\n', /line [0-9]+/],   // unsorted, gap
+    ['alpha_deg,cl,cd\n0,0,0.01\n5,nan,0.02\n', /line 3/],                                      // NaN
+    ['alpha_deg,cl,cd\n0,0,0.01\n', /line [0-9]+|fewer|2 /],                                      // one row
+  ];
+  for (const [text, where] of bad) {
+    const r = await request(svc.base, 'POST', '/v1/performance', {body: {rotor: {aerofoil: {format: 'csv', reynolds: 40000, text}},
+      model: {aerodynamics: 'quasi_steady_table'}}});
+    assert.equal(r.status, 422, r.text);
+    assert.equal(r.json.code, 'invalid_value');
+    assert.equal(r.json.pointer, '/rotor/aerofoil/text');
+    assert.match(r.json.detail ?? r.json.message ?? r.text, where, r.text);
+    assertContract('POST', '/v1/performance', r);
+  }
+  const dat = await request(svc.base, 'POST', '/v1/performance', {body: {rotor: {aerofoil: {format: 'aerodyn', text: '! nothing\n1 InterpOrd\n'}},
+    model: {aerodynamics: 'dynamic_stall'}}});
+  assert.equal(dat.status, 422, dat.text);
+  assert.equal(dat.json.pointer, '/rotor/aerofoil/text');
+  assert.match(dat.text, /line [0-9]+/);
+});
 
 test('unknown paths are 404 problems; nothing is served from the file system', async () => {
   for (const u of ['/nope', '/../cyclo.db', '/data/cyclo.db', '/v1', '/v1/cams/']) {
