@@ -37,6 +37,23 @@ BENCHMARK_CAPTURE(BM_SensitivityMatrix16, forward, hhc::Scheme::kForward)->Unit(
 BENCHMARK_CAPTURE(BM_SensitivityMatrix16, central, hhc::Scheme::kCentral)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SensitivityMatrix16, exact, hhc::Scheme::kExact)->Unit(benchmark::kMillisecond);
 
+// The same exact matrix with dynamic stall (issue 14: within 10x the attached one in the same run).
+void BM_SensitivityMatrix16DynamicStall(benchmark::State& state) {
+  static const rotor::RotorModel model = [] {
+    rotor::PerformanceCase c;
+    c.eccentricity_m = rotor::EccentricLinkage(c.rotor).eccentricity_for_peak(40.0 * rotor::kRadPerDeg);
+    c.model.aerodynamics = "dynamic_stall";
+    return rotor::RotorModel(c);
+  }();
+  hhc::SensitivityOptions o;
+  o.scheme = hhc::Scheme::kExact;
+  for (auto _ : state) {
+    const hhc::RotorResponse r(model, o.harmonics, {.warm_start = true, .pitch_extrema = false});
+    benchmark::DoNotOptimize(hhc::compute_sensitivity(r, o).matrix.data());
+  }
+}
+BENCHMARK(BM_SensitivityMatrix16DynamicStall)->Unit(benchmark::kMillisecond);
+
 void BM_Optimise(benchmark::State& state, hhc::Method method, hhc::Gradient gradient) {
   hhc::OptimisationOptions o;  // n = 3, start from zero
   o.method = method;
