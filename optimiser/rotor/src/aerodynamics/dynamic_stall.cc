@@ -47,14 +47,25 @@ DynamicStallOptions options_of(const DynamicStallSettings& s) {
   return o;
 }
 
+// Shared by every scalar's instance and every model with the same aerofoil, chord and settings.
+struct ModelKey {
+  double chord_m;
+  DynamicStallSettings settings;
+  bool operator==(const ModelKey&) const = default;
+};
+std::shared_ptr<const DynamicStallModel> model_of(const std::shared_ptr<const Aerofoil>& a, double chord_m,
+                                                  const DynamicStallSettings& s) {
+  static table_support::SharedDerived<DynamicStallModel, ModelKey> cache;
+  return cache.get(a, ModelKey{chord_m, s}, [&] { return std::make_shared<const DynamicStallModel>(*a, chord_m, options_of(s)); });
+}
+
 template <typename T>
 class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
  public:
   explicit DynamicStallAerodynamics(const ModelContext& ctx)
       : setup_(TableSetup::of(ctx)), omega_(ctx.omega_rad_s), settings_(ctx.performance_case.model.dynamic_stall) {
     try {
-      model_ = std::make_shared<const DynamicStallModel>(*table_support::aerofoil_of(ctx), setup_.chord_m,
-                                                         options_of(settings_));
+      model_ = model_of(table_support::aerofoil_of(ctx), setup_.chord_m, settings_);
     } catch (const AerofoilError& e) {
       throw std::invalid_argument(std::string("rotor.aerofoil: ") + e.what());
     } catch (const std::invalid_argument& e) {

@@ -30,16 +30,25 @@ namespace {
 
 using table_support::TableSetup;
 
+// Shared by every scalar's instance and every model on the same aerofoil (table_support::SharedDerived).
+std::shared_ptr<const AerofoilLookup> lookup_of(const std::shared_ptr<const Aerofoil>& a) {
+  static table_support::SharedDerived<AerofoilLookup, int> cache;
+  return cache.get(a, 0, [&] { return std::make_shared<const AerofoilLookup>(*a); });
+}
+std::shared_ptr<const DynamicStallTables> separation_of(const std::shared_ptr<const Aerofoil>& a) {
+  static table_support::SharedDerived<DynamicStallTables, int> cache;
+  return cache.get(a, 0, [&] {
+    return std::make_shared<const DynamicStallTables>(*a, DynamicStallFormulation::hgm, SeparationConstruction::monotone);
+  });
+}
+
 template <typename T>
 class QuasiSteadyTable final : public BladeAerodynamics<T> {
  public:
   explicit QuasiSteadyTable(const ModelContext& ctx)
-      : setup_(TableSetup::of(ctx)),
-        table_(std::make_shared<const AerofoilLookup>(*table_support::aerofoil_of(ctx))),
-        slope_(*table_) {
+      : setup_(TableSetup::of(ctx)), table_(lookup_of(table_support::aerofoil_of(ctx))), slope_(*table_) {
     try {
-      separation_ = std::make_shared<const DynamicStallTables>(table_->aerofoil(), DynamicStallFormulation::hgm,
-                                                               SeparationConstruction::monotone);
+      separation_ = separation_of(table_support::aerofoil_of(ctx));
     } catch (const std::invalid_argument& e) {
       if (setup_.virtual_camber)
         throw std::invalid_argument(std::string("rotor.aerofoil: model.table_angle \"virtual_camber\" needs a table "

@@ -15,6 +15,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -25,12 +26,48 @@
 
 namespace cyclo::rotor::table_support {
 
-/// The case's aerofoil: rotor.aerofoil, or the default NACA 0018 when none is given.
+/// The case's aerofoil: rotor.aerofoil, or the default NACA 0018 when none is given (one shared pointer for
+/// the whole process, so the cache below recognises it).
 inline std::shared_ptr<const Aerofoil> aerofoil_of(const ModelContext& ctx) {
   const auto& a = ctx.performance_case.rotor.aerofoil;
   if (a) return a;
-  return std::shared_ptr<const Aerofoil>(&default_aerofoil(), [](const Aerofoil*) {});
+  static const std::shared_ptr<const Aerofoil> d(&default_aerofoil(), [](const Aerofoil*) {});
+  return d;
 }
+
+/// What the table models derive from an aerofoil (a validated lookup, separation tables, a dynamic-stall
+/// model), built once and shared: RotorModel builds its models for six scalar types, and sweeps and campaigns
+/// build many RotorModels on one case. `make` builds the object for `key`; objects are shared while any
+/// model holds them and are rebuilt once every holder is gone or the aerofoil itself is (entries keep the
+/// aerofoil only weakly, so an address reused by another aerofoil never matches). Thread-safe.
+template <class Object, class Key>
+class SharedDerived {
+ public:
+  template <class Make>
+  std::shared_ptr<const Object> get(const std::shared_ptr<const Aerofoil>& foil, const Key& key, Make make) {
+    std::lock_guard lock(mutex_);
+    std::shared_ptr<const Object> found;
+    std::erase_if(entries_, [&](const Entry& e) {
+      std::shared_ptr<const Object> o = e.object.lock();
+      if (!o || e.foil.expired()) return true;
+      if (!found && e.foil.lock() == foil && e.key == key) found = std::move(o);
+      return false;
+    });
+    if (found) return found;
+    std::shared_ptr<const Object> made = make();
+    entries_.push_back({foil, key, made});
+    return made;
+  }
+
+ private:
+  struct Entry {
+    std::weak_ptr<const Aerofoil> foil;
+    Key key;
+    std::weak_ptr<const Object> object;
+  };
+  std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
 
 /// Constants a table model copies from its context.
 struct TableSetup {

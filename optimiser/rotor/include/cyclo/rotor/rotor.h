@@ -94,6 +94,7 @@ struct DynamicStallSettings {
   /// two revolutions (see the README's model section for what that means in C_T units).
   double periodic_tolerance = 1e-9;
   int max_revolutions = 200;
+  bool operator==(const DynamicStallSettings&) const = default;
 };
 
 /// Variants of the "attached" aerodynamics model (MODEL 4.2).
