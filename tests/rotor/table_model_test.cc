@@ -298,6 +298,24 @@ TEST(TableModels, ThrustChangesWithRpmAsTheTablesReynoldsDependenceImplies) {
   }
 }
 
+TEST(TableModels, EachAerofoilGetsItsOwnDerivedTables) {
+  // The derived tables are shared while a model holds them (table_support.h). One aerofoil after another,
+  // the first released before the second is made (its memory may be reused): each rotor must be the
+  // "attached" rotor of its own lift slope (invariant 8), not the other's.
+  for (double a0 : {5.2, 4.0, 6.1}) {
+    SCOPED_TRACE(a0);
+    LinearLimit l = linear_limit("quasi_steady_table", TableAngle::kThreeQuarterChord, 0.05);
+    l.attached.rotor.lift_slope_2d_per_rad = a0;
+    const RotorGeometry& g = l.attached.rotor;
+    const double s = g.lift_slope_3d_per_rad() / a0;
+    l.table.rotor.aerofoil = linear_table(a0, g.drag_d0, 0.05 / s);
+    l.table.rotor.lift_slope_2d_per_rad = a0;
+    const RotorModel held(l.table);  // a model holding the tables while a second one is built
+    expect_same_rotor(RotorModel(l.table).evaluate(), RotorModel(l.attached).evaluate(), kRoundOff);
+    expect_same_rotor(held.evaluate(), RotorModel(l.attached).evaluate(), kRoundOff);
+  }
+}
+
 TEST(TableModels, BadSettingsNameTheField) {
   auto why = [](const PerformanceCase& c) {
     try {

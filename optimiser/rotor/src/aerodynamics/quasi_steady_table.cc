@@ -10,8 +10,9 @@
 //
 // f_st is the static separation point of the table (separation.h; hgm's Kirchhoff construction on C_L,
 // monotone): the camber lift is that of the attached flow, so it fades as the section separates. With a
-// linear table (C_L = a0 alpha, no curvature or C_D at most linear in |alpha|) this is "attached" to
-// round-off (MODEL 11.6 invariant 8). Trace channels: "alpha_e", "alpha_table", "f", "cl_circulatory",
+// linear table (C_L = a0 alpha, C_D = d0 + d1 |alpha| / s) this is "attached" with C_D = d0 + d1 |alpha_E| to
+// round-off (MODEL 11.6 invariant 8): in full with three_quarter_chord; with virtual_camber in C_L (its C_D is
+// read at the camber-free angle, so it equals section 4's only for a C_D that does not depend on the angle). Trace channels: "alpha_e", "alpha_table", "f", "cl_circulatory",
 // "cl_separated", "cl_vortex" (0), "reynolds". Closed-form periodic: zero revolutions marched.
 #include <cmath>
 #include <memory>
