@@ -19,6 +19,8 @@ image_build_pkgs=(
   libcpp-httplib-dev       # HTTP server
   nlohmann-json3-dev       # JSON codec shared by the CLI and the service
   libdxflib-dev            # DXF R2000 writer for the cam drawing
+  lib3mf-dev               # 3MF writer for the cam part (what SLS print preparation reads natively, with units)
+  libssl-dev               # SHA-256 of a cam's request, written into its 3MF (also under cpp-httplib)
   libsqlite3-dev           # embedded persistence
   ccache                   # compiler cache the container test hands the image build (tests/container)
 )
@@ -40,7 +42,9 @@ test_pkgs=(
 runtime_pkgs=(
   coinor-libipopt1v5 libnlopt0 libgmp10 libdxflib3 libcpp-httplib0.11 libsqlite3-0
   libmumps-seq-5.5 libscotch-7.0 liblapack3 libblas3 libgfortran5 libquadmath0 libbz2-1.0 liblzma5  # under Ipopt
-  libssl3 libbrotli1       # under cpp-httplib
+  lib3mf1                  # the cam's 3MF
+  libzip4 libuuid1         # under lib3mf (libzip4 also loads libssl3's libcrypto and libbz2-1.0)
+  libssl3 libbrotli1       # under cpp-httplib; libssl3's libcrypto also for the request hash
   curl                     # the container's health check
 )
 

@@ -1,11 +1,13 @@
 #include "cyclo/api/cam.h"
 
+#include <openssl/evp.h>
+
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <map>
 
 #include "cyclo/camgen/export.h"
-
-#include <map>
 
 // A cam request may carry an "optimisation" member; the optimum it finds is what gets cut.
 #include "cyclo/api/hhc.h"
@@ -20,6 +22,15 @@ using rotor::kPi;
 std::string fmt(const char* f, double a = 0, double b = 0, double c = 0, double d = 0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+
+std::string utc_now_rfc3339() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
 
@@ -225,7 +236,23 @@ CamSizeEstimate estimate_cam_size(const CamRequest& req) {
   return s;
 }
 
-CamArtifacts run_cam(const json& body, const Limits& limits) {
+std::string request_sha256(const json& body) {
+  // api::json keeps members in the order given; nlohmann::json (std::map) sorts them: the canonical text.
+  const std::string text = nlohmann::json::parse(json_text(body)).dump();
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  if (EVP_Digest(text.data(), text.size(), digest, &n, EVP_sha256(), nullptr) != 1 || n != 32)
+    throw std::runtime_error("SHA-256 of the request failed (OpenSSL EVP_Digest)");
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string hex;
+  for (unsigned int i = 0; i < n; ++i) {
+    hex.push_back(kHex[digest[i] >> 4]);
+    hex.push_back(kHex[digest[i] & 15]);
+  }
+  return hex;
+}
+
+CamArtifacts run_cam(const json& body, const Limits& limits, const CamStamp& stamp) {
   // An optimisation request: run it, then cut its optimised inputs as the request's "hhc".
   json cut = body;
   json optimisation;
@@ -330,6 +357,15 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   out.departure_svg = camgen::departure_svg(cam.geometry, "Groove departure from the baseline circle: " + cap);
   check_cam_size(static_cast<long>(cam.mesh.triangles.size()),
                  out.stl.size() + out.dxf.size() + out.svg.size() + out.departure_svg.size(), req, limits, false);
+  camgen::ThreeMfInfo info;
+  info.name = "cyclo face cam: " + cap;
+  info.request_id = stamp.request_id;
+  info.request_sha256 = request_sha256(body);
+  info.part_number = stamp.request_id.empty() ? "sha256:" + info.request_sha256.substr(0, 16) : stamp.request_id;
+  info.created_at = stamp.created_at.empty() ? utc_now_rfc3339() : stamp.created_at;
+  info.description = "cyclo face cam, SLS PA12 (mm; seen from +Z, rotor side; notch = psi 0)";
+  if (req.draft && !cam.passed()) info.description += "\nDRAFT: fails manufacturability checks: " + failed_text;
+  if (!cam.mesh.triangles.empty()) out.threemf = camgen::threemf(cam.mesh, info);  // a draft whose outlines cross has none
   return out;
 }
 

@@ -28,6 +28,7 @@ api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const 
   try {
     const api::CamArtifacts a = api::run_cam(req);
     write_file(dir / "cam.stl", a.stl);
+    if (!a.threemf.empty()) write_file(dir / "cam.3mf", a.threemf);
     write_file(dir / "cam.dxf", a.dxf);
     write_file(dir / "preview.svg", a.svg);
     write_file(dir / "departure.svg", a.departure_svg);
@@ -233,7 +234,7 @@ status: 0 on success, 2 on bad input (error document on standard error), 1 on an
          }
          return api::run_sweep(req, api::Limits{}, progress, nullptr);
        }},
-      {"cam", "cut the pitch schedule into a face cam: STL, DXF, SVG previews and a manifest",
+      {"cam", "cut the pitch schedule into a face cam: STL, 3MF, DXF, SVG previews and a manifest",
        R"(usage: cyclo cam [FILE|-] --out DIR [--compact] [--quiet]
 
 Reads a cam request (JSON) from FILE, or from standard input when FILE is '-' or absent: the
@@ -242,6 +243,7 @@ Generates the face-cam groove for the schedule (the pitch-pin centre locus, MODE
 and writes into DIR:
 
   cam.stl         binary STL of the plate, mm (closed, outward normals, verified)
+  cam.3mf         the same mesh as 3MF: unit millimetre, material PA12, the cam's name, request hash, date
   cam.dxf         DXF R2000, mm: OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER,
                   CENTRELINE layers (closed polylines) and the schedule on layer TEXT
   preview.svg     plan view seen from +Z with the baseline four-bar circle dashed

@@ -6,8 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "test_util.h"
+#include "threemf_reader.h"
 
 namespace cyclo::api {
 namespace {
@@ -118,6 +121,53 @@ TEST(CamApi, DraftIsCutAnyway) {
   EXPECT_FALSE(a.manifest["passed"].get<bool>());
   EXPECT_TRUE(a.manifest["draft"].get<bool>());
   EXPECT_FALSE(a.dxf.empty());
+  // Its outlines cross, so there is no mesh: an empty STL (no triangles) and no 3MF.
+  EXPECT_EQ(a.manifest["geometry"]["mesh"]["triangles"], 0);
+  EXPECT_TRUE(a.threemf.empty());
+  // A draft whose solid builds (it only exceeds a pressure-angle limit) has a 3MF that says it is a draft.
+  const auto p = run_cam(parse_json(R"({"cam": {"pressure_angle_limit_deg": 30, "draft": true}})"));
+  ASSERT_FALSE(p.manifest["passed"].get<bool>());
+  const auto r = camgen::testing::read_3mf(p.threemf);
+  ASSERT_EQ(r.error, "");
+  EXPECT_NE(camgen::testing::meta(r, "Description").find("\nDRAFT: fails manufacturability checks: pressure_angle"),
+            std::string::npos)
+      << camgen::testing::meta(r, "Description");
+}
+
+// The request hash is SHA-256 of the canonical JSON text: known answers from sha256sum (printf '{}' | sha256sum;
+// printf '{"a":2,"b":1}' | sha256sum), and member order does not change it.
+TEST(CamApi, RequestHashIsTheSha256OfTheCanonicalText) {
+  EXPECT_EQ(request_sha256(json::object()), "44136fa355b3678a1146ad16f7e8649e94fb4fc21fe77e8310c060f61caaff8a");
+  EXPECT_EQ(request_sha256(parse_json(R"({ "b": 1,  "a": 2 })")),
+            "d3626ac30a87e6f7a6428233b3c68299976865fa5508e4267c5415c76af7a772");
+  EXPECT_NE(request_sha256(parse_json(R"({"a": 2, "b": 1.5})")), request_sha256(parse_json(R"({"a": 2, "b": 1})")));
+}
+
+// run_cam's 3MF: named after the cam, the stamp's id as part number and its time as CreationDate; without a
+// stamp the part number is the hash's prefix and the date is now (RFC 3339 UTC).
+TEST(CamApi, ThreeMfCarriesTheStampAndTheRequestHash) {
+  const json body = parse_json(R"({"hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]})");
+  const std::string hash = request_sha256(body);
+  const auto stamped = run_cam(body, {}, {"01JFCAM0000000000000000000", "2026-12-15T18:30:00.123Z"});
+  const auto r = camgen::testing::read_3mf(stamped.threemf);
+  ASSERT_EQ(r.error, "");
+  EXPECT_EQ(r.part_number, "01JFCAM0000000000000000000");
+  EXPECT_EQ(r.name.rfind("cyclo face cam: e = ", 0), 0u) << r.name;
+  EXPECT_NE(r.name.find("3/rev 2.00 deg @ 10.0 deg"), std::string::npos) << r.name;
+  EXPECT_EQ(camgen::testing::meta(r, "CreationDate"), "2026-12-15T18:30:00.123Z");
+  const std::string d = camgen::testing::meta(r, "Description");
+  EXPECT_NE(d.find("\nrequest_id=01JFCAM0000000000000000000"), std::string::npos) << d;
+  EXPECT_NE(d.find("\nrequest_sha256=" + hash), std::string::npos) << d;
+  EXPECT_NE(d.find("\nmaterial=PA12"), std::string::npos) << d;
+  EXPECT_EQ(r.triangles.size(), stamped.manifest["geometry"]["mesh"]["triangles"].get<std::size_t>());
+
+  const auto plain = camgen::testing::read_3mf(run_cam(body).threemf);
+  ASSERT_EQ(plain.error, "");
+  EXPECT_EQ(plain.part_number, "sha256:" + hash.substr(0, 16));
+  EXPECT_TRUE(std::regex_match(camgen::testing::meta(plain, "CreationDate"),
+                               std::regex(R"(20\d\d-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+      << camgen::testing::meta(plain, "CreationDate");
+  EXPECT_EQ(camgen::testing::meta(plain, "Description").find("request_id="), std::string::npos);
 }
 
 TEST(CamApi, CliWritesEveryFile) {
@@ -130,13 +180,37 @@ TEST(CamApi, CliWritesEveryFile) {
   ASSERT_EQ(r.status, 0) << r.out;
   const json printed = parse_json(r.out);
   EXPECT_TRUE(printed["passed"].get<bool>());
-  for (const char* f : {"cam.stl", "cam.dxf", "preview.svg", "departure.svg", "manifest.json"}) {
+  for (const char* f : {"cam.stl", "cam.3mf", "cam.dxf", "preview.svg", "departure.svg", "manifest.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / f)) << f;
     EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
   }
   std::ifstream mf(out / "manifest.json");
   const json written = json::parse(mf);
   EXPECT_EQ(written["checks"], printed["checks"]);
+  // The 3MF beside the STL is the same part: triangle count and enclosed volume (both from the files' own
+  // triangles; the volume to the bound of tests/camgen/threemf_test.cc: area x sqrt 3 x the largest
+  // coordinate difference lib3mf's 6-decimal single-precision text allows).
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const auto stl = camgen::testing::read_stl(slurp(out / "cam.stl"));
+  const auto three = camgen::testing::read_3mf(slurp(out / "cam.3mf"));
+  ASSERT_EQ(three.error, "");
+  EXPECT_EQ(three.unit, static_cast<DWORD>(NMR::MODELUNIT_MILLIMETER));
+  EXPECT_EQ(three.triangles.size(), stl.size());
+  EXPECT_EQ(static_cast<long>(stl.size()), printed["geometry"]["mesh"]["triangles"].get<long>());
+  double max_abs = 0;
+  for (const auto& t : stl)
+    for (const auto& p : t)
+      for (double x : p) max_abs = std::max(max_abs, std::abs(x));
+  const double tolerance_mm3 = camgen::testing::area(stl) * std::sqrt(3.0) * (1e-6 + 0x1p-23 * max_abs);
+  EXPECT_NEAR(camgen::testing::volume(three.triangles), camgen::testing::volume(stl), tolerance_mm3);
+  EXPECT_EQ(three.material_name, "PA12");
+  EXPECT_NE(camgen::testing::meta(three, "Description").find("request_sha256=" + request_sha256(parse_json(slurp(req)))),
+            std::string::npos);
 
   const auto bad = dir.write("bad.json", kUndercut);
   const auto rb = run(bin + "/cyclo cam " + bad.string() + " --out " + (dir.path() / "bad").string() + " --quiet 2>&1");

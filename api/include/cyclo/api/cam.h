@@ -38,6 +38,8 @@ class CamCheckFailed : public FieldError {
 struct CamArtifacts {
   json manifest;
   std::string stl;            ///< binary STL, mm
+  std::string threemf;        ///< 3MF package of the same mesh: mm, PA12, named, request id/hash and date;
+                              ///< empty when there is no mesh (a draft whose outlines cross)
   std::string dxf;            ///< DXF R2000, mm
   std::string svg;            ///< plan preview
   std::string departure_svg;  ///< radial departure from the baseline circle against azimuth
@@ -58,9 +60,21 @@ struct CamSizeEstimate {
 };
 CamSizeEstimate estimate_cam_size(const CamRequest& request);
 
+/// Who a cam is for, written into its 3MF. The service gives the stored cam's id and creation time; the CLI
+/// gives nothing (no id; the time is now).
+struct CamStamp {
+  std::string request_id;  ///< empty: none (the 3MF's part number is then "sha256:" + the hash's first 16 digits)
+  std::string created_at;  ///< RFC 3339 UTC; empty: the current time, to the second
+};
+
+/// Hex SHA-256 of the request's canonical text: compact JSON with every object's members sorted by name, so
+/// the same request always gives the same hash whatever its member order or spacing. The 3MF carries it.
+std::string request_sha256(const json& body);
+
 /// Decode, generate, check, evaluate the schedule with the rotor model, write the files. A cam larger than
 /// limits.max_cam_triangles or max_cam_bytes is refused (422 output_too_large at /cam/chord_tolerance_mm):
-/// up front from estimate_cam_size, and again from the generated mesh and files.
-CamArtifacts run_cam(const json& body, const Limits& limits = {});
+/// up front from estimate_cam_size, and again from the generated mesh and files (STL, DXF, SVGs: the files the
+/// service stores; the 3MF is not counted).
+CamArtifacts run_cam(const json& body, const Limits& limits = {}, const CamStamp& stamp = {});
 
 }  // namespace cyclo::api
