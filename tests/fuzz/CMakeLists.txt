@@ -66,3 +66,4 @@ endif()
 
 cyclo_fuzzer(NAME fuzz_json_requests SOURCES json_requests.cc LIBS cyclo::api)
 cyclo_fuzzer(NAME fuzz_rig_record SOURCES rig_record.cc LIBS cyclo::api)
+cyclo_fuzzer(NAME fuzz_aerofoil_tables SOURCES aerofoil_tables.cc LIBS cyclo::rotor)

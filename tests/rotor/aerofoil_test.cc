@@ -192,6 +192,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCsv{"gap", "alpha_deg,cl,cd\n-180,0,1\n-140,0,1\n", 1e5, 3, "larger than the 30 deg"},
         BadCsv{"zero Re", "alpha_deg,cl,cd\n-180,0,1\n" CIRCLE_TAIL, 0.0, 0, "Reynolds number must be"},
         BadCsv{"negative Re", "alpha_deg,cl,cd\n-180,0,1\n" CIRCLE_TAIL, -3.0, 0, "Reynolds number must be"},
+        // Found by fuzz_aerofoil_tables: accepted, then written as 1e-316 in millions, read back as 9.99999984e-311.
+        BadCsv{"subnormal Re", "alpha_deg,cl,cd\n-180,0,1\n" CIRCLE_TAIL, 1e-310, 0, "Reynolds number must be at least"},
         BadCsv{"not full circle", "alpha_deg,cl,cd\n-170,0,1\n-150,0,1\n" "-120,0,1\n", 1e5, 2, "first angle must be -180"},
         BadCsv{"short of 180", "alpha_deg,cl,cd\n-180,0,1\n-150,0,1\n-120,0,1\n-90,0,1\n-60,0,1\n-30,0,1\n0,0,1\n"
                                "30,0,1\n60,0,1\n90,0,1\n120,0,1\n150,0,1\n170,0,1\n", 1e5, 14, "last angle must be 180"},
@@ -241,6 +243,9 @@ TEST(AerofoilDat, BadFilesNameTheLine) {
       {"Re text", dat_head("1 NumTabs\nabc Re\n"), 7, "Re must be a number"},
       {"Re zero", dat_head("1 NumTabs\n0 Re\n0 UserProp\nFalse InclUAdata\n13 NumAlf\n" + dat_rows13()), 7,
        "Reynolds number must be"},
+      // A normal Re (1e-304) whose value in millions, as the file gives it, is subnormal.
+      {"Re subnormal in millions", dat_head("1 NumTabs\n1e-310 Re\n0 UserProp\nFalse InclUAdata\n13 NumAlf\n" + dat_rows13()),
+       7, "Reynolds number must be at least 2.225073859e-302"},
       {"NumAlf too large", dat_head("1 NumTabs\n0.1 Re\n0 UserProp\nFalse InclUAdata\n14 NumAlf\n" + dat_rows13()),
        23, "the file ends after 13 of the NumAlf = 14"},
       {"short row", dat_head("1 NumTabs\n0.1 Re\n0 UserProp\nFalse InclUAdata\n2 NumAlf\n-180 0\n180 0 1\n"), 11,

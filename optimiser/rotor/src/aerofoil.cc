@@ -16,6 +16,9 @@ constexpr double kDegToRad = kPiLocal / 180.0;
 constexpr double kAngleTol = 1e-9;   // deg: "exactly" -180, 0, 180
 constexpr double kSymmetryTol = 1e-9;  // C_L, C_M at 0 and 180 deg of a half table
 constexpr double kMaxGapDeg = 30.0;
+// The least Reynolds number: 1e6 times the least normal double (2.2e-302). Below it the number, or its value in
+// millions as an AeroDyn file gives it, is subnormal and does not survive being written and read back.
+constexpr double kMinReynolds = 1e6 * std::numeric_limits<double>::min();
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -115,6 +118,11 @@ void validate_aerofoil(const Aerofoil& a) {
     if (!std::isfinite(p.reynolds) || p.reynolds <= 0.0) {
       throw AerofoilError(src, p.reynolds_line,
                           "Reynolds number must be finite and > 0; got " + fmt(p.reynolds));
+    }
+    if (p.reynolds < kMinReynolds) {
+      throw AerofoilError(src, p.reynolds_line,
+                          "Reynolds number must be at least " + fmt(kMinReynolds) +
+                              " (smaller ones, or their value in millions, are subnormal doubles); got " + fmt(p.reynolds));
     }
     const std::size_t n = p.alpha_deg.size();
     if (p.cl.size() != n || p.cd.size() != n || p.cm.size() != n) {

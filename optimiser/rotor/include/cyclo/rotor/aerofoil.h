@@ -20,7 +20,9 @@
 //
 // Validation (`validate_aerofoil`, also run by `AerofoilLookup`), each failure an `AerofoilError` that names
 // the source and line (the file line when the data came from a file, else 0 and the row number in the text):
-//  - at least one table; Reynolds numbers finite, > 0 and all different;
+//  - at least one table; Reynolds numbers finite, > 0 and all different, and at least 2.2e-302 (1e6 times the
+//    least normal double: a smaller one, or its value in millions as AeroDyn files give it, is subnormal and
+//    does not read back as written);
 //  - per table at least 2 rows, every value finite (no NaN or infinity), angles strictly increasing (a
 //    repeated angle is an error), no gap between successive angles larger than 30 deg;
 //  - full circle: the first angle must be -180 deg and the last +180 deg (1e-9 deg tolerance). A table that
