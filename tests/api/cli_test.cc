@@ -3,7 +3,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <Eigen/Dense>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -104,8 +106,69 @@ TEST(Cli, CalibratePrintsTablesAReductionTakesInline) {
   EXPECT_EQ(cyclo::api::parse_json(none.err)["error"]["pointer"], "/fx");
 }
 
-// A campaign file from model-made runs: the identified single step is the model's HHC optimum (3/Rev,
-// thesis 8.4.4); errors point into the file; the cam needs --out.
+// The single step u = T^+ (z_ref - z0) with T^+ the Moore-Penrose pseudo-inverse, computed here by a
+// complete orthogonal decomposition (the service's code uses an SVD): the test's own route to the answer.
+Eigen::VectorXd moore_penrose_step(const Eigen::MatrixXd& t, const Eigen::VectorXd& z0) {
+  return t.completeOrthogonalDecomposition().pseudoInverse() * (-z0);
+}
+
+Eigen::VectorXd as_vector(const cyclo::api::json& a) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(a.size()));
+  for (std::size_t i = 0; i < a.size(); ++i) v[static_cast<Eigen::Index>(i)] = a[i].get<double>();
+  return v;
+}
+
+// One 3/Rev input as a request's hhc list.
+std::string hhc3(double sine_deg, double cosine_deg) {
+  cyclo::api::json h = cyclo::api::json::object();
+  h["harmonic"] = 3;
+  h["sine_deg"] = sine_deg;
+  h["cosine_deg"] = cosine_deg;
+  return cyclo::api::json::array({h}).dump();
+}
+
+cyclo::api::json as_json(const Eigen::VectorXd& v) {
+  cyclo::api::json a = cyclo::api::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+// Analytic anchor: runs made by a known linear plant z = z0 + T u (16 outputs, the 3s and 3c inputs in
+// degrees). Least squares on exact data identifies T itself, so the campaign's single step must be
+// T^+ (-z0), computed here; the expected values come from the plant the test chose, not from the model.
+TEST(Cli, CampaignSingleStepOfAKnownLinearPlant) {
+  constexpr int kOutputs = 16;  // the model's vibration vector at the default 4 blades: 4 harmonics x 4
+  Eigen::MatrixXd t(kOutputs, 2);
+  Eigen::VectorXd z0(kOutputs);
+  for (int i = 0; i < kOutputs; ++i) {
+    z0[i] = 1e-3 * std::sin(0.7 * i + 0.3);
+    t(i, 0) = 2e-4 * std::cos(0.4 * i + 1.0);
+    t(i, 1) = 3e-4 * std::sin(1.3 * i - 0.2);
+  }
+  cyclo::api::json runs = cyclo::api::json::array();
+  runs.push_back({{"kind", "baseline"}, {"vibration", {{"z", as_json(z0)}}}});
+  const Eigen::Vector2d us[2] = {{3.0, 0.0}, {0.0, 3.0}};
+  for (const auto& u : us)
+    runs.push_back({{"kind", "perturbation"},
+                    {"hhc", cyclo::api::parse_json(hhc3(u[0], u[1]))},
+                    {"vibration", {{"z", as_json(z0 + t * u)}}}});
+  const cyclo::api::json doc = {{"case", cyclo::api::json::object()}, {"harmonics", {3}}, {"runs", runs}};
+  const CliRun r = run("campaign --compact --quiet", doc.dump());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = cyclo::api::parse_json(r.out);
+  const Eigen::VectorXd expected = moore_penrose_step(t, z0);
+  const auto& step = out["identification"]["single_step"]["inputs"][0];
+  // Exact data: only round-off separates the two routes (inputs of order 1 deg).
+  constexpr double kRoundOffDeg = 1e-9;
+  EXPECT_NEAR(step["sine_deg"].get<double>(), expected[0], kRoundOffDeg);
+  EXPECT_NEAR(step["cosine_deg"].get<double>(), expected[1], kRoundOffDeg);
+  EXPECT_NEAR(out["identification"]["fit"]["residual_rms"].get<double>(), 0.0, 1e-15);
+}
+
+// A campaign file from model-made runs (3 deg secant perturbations, as a rig campaign would make them).
+// The expected single step is computed here by another route: a central-difference sensitivity matrix
+// from `cyclo performance` runs at +-0.25 deg, and its Moore-Penrose step. Errors point into the file;
+// the cam needs --out.
 TEST(Cli, CampaignIdentifiesFromItsRunsAndCutsTheNextCam) {
   const std::string kCase = R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})";
   auto model_z = [&](const std::string& hhc) {
@@ -114,8 +177,9 @@ TEST(Cli, CampaignIdentifiesFromItsRunsAndCutsTheNextCam) {
     return cyclo::api::parse_json(r.out)["vibration"]["z"];
   };
   cyclo::api::json runs = cyclo::api::json::array();
-  runs.push_back({{"kind", "baseline"}, {"vibration", {{"z", model_z("[]")}}}});
-  for (const char* h : {R"([{"harmonic": 3, "sine_deg": 3}])", R"([{"harmonic": 3, "cosine_deg": 3}])"})
+  const cyclo::api::json z_base = model_z("[]");
+  runs.push_back({{"kind", "baseline"}, {"vibration", {{"z", z_base}}}});
+  for (const std::string& h : {hhc3(3, 0), hhc3(0, 3)})
     runs.push_back({{"kind", "perturbation"}, {"hhc", cyclo::api::parse_json(h)}, {"vibration", {{"z", model_z(h)}}}});
   cyclo::api::json doc = {{"case", cyclo::api::parse_json(kCase)}, {"harmonics", {3}}, {"runs", runs}};
 
@@ -125,11 +189,20 @@ TEST(Cli, CampaignIdentifiesFromItsRunsAndCutsTheNextCam) {
   EXPECT_EQ(out["baseline_run"], "runs/0");
   EXPECT_EQ(out["perturbation_runs"], cyclo::api::json({"runs/1", "runs/2"}));
   EXPECT_EQ(out["runs"].size(), 3u);
+
+  // The test's own tangent: central differences of the model at +-0.25 deg per input.
+  constexpr double kStepDeg = 0.25;
+  const Eigen::VectorXd z0 = as_vector(z_base);
+  Eigen::MatrixXd t(z0.size(), 2);
+  t.col(0) = (as_vector(model_z(hhc3(kStepDeg, 0))) - as_vector(model_z(hhc3(-kStepDeg, 0)))) / (2 * kStepDeg);
+  t.col(1) = (as_vector(model_z(hhc3(0, kStepDeg))) - as_vector(model_z(hhc3(0, -kStepDeg)))) / (2 * kStepDeg);
+  const Eigen::VectorXd expected = moore_penrose_step(t, z0);
   const auto& step = out["identification"]["single_step"]["inputs"][0];
-  // A 3 deg secant of the model: within 0.1 deg and 1 deg of the exact optimum (2.15 deg at 9.1 deg).
-  constexpr double kAmplitudeTolDeg = 0.1, kPhaseTolDeg = 1.0;
-  EXPECT_NEAR(step["amplitude_deg"].get<double>(), 2.15, kAmplitudeTolDeg);
-  EXPECT_NEAR(step["phase_deg"].get<double>(), 9.1, kPhaseTolDeg);
+  // The campaign's 3 deg secant and the 0.25 deg tangent differ by the model's curvature over 3 deg:
+  // within 0.1 deg on each component (an input of about 2 deg).
+  constexpr double kSecantVsTangentDeg = 0.1;
+  EXPECT_NEAR(step["sine_deg"].get<double>(), expected[0], kSecantVsTangentDeg);
+  EXPECT_NEAR(step["cosine_deg"].get<double>(), expected[1], kSecantVsTangentDeg);
   EXPECT_LT(out["identification"]["model"]["relative_difference"].get<double>(), 0.05);
 
   cyclo::api::json bad = doc;
