@@ -1,8 +1,10 @@
 add_library(cyclo_api
   src/cam.cc
   src/campaign.cc
+  src/harmonics.cc
   src/hhc.cc
   src/performance.cc
+  src/problem.cc
   src/reader.cc
   src/rig.cc
 )

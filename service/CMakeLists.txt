@@ -55,7 +55,6 @@ add_library(cyclo_service
   src/ids.cc
   src/jobs.cc
   src/metrics.cc
-  src/problem.cc
   src/server.cc
   src/store.cc
 )

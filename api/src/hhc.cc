@@ -1,5 +1,7 @@
 #include "cyclo/api/hhc.h"
 
+#include "cyclo/api/harmonics.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,26 +15,10 @@ using rotor::kDegPerRad;
 using rotor::kRadPerDeg;
 
 
-// A list of distinct harmonics, each an integer in [1, top], at `ptr` (absent: `fallback`).
+// The operations' harmonic lists (api/harmonics.h): absent gives the options' default.
 std::vector<int> decode_harmonics(Reader& r, const char* member, const std::vector<int>& fallback, int max_items,
                                   int top) {
-  if (!r.has(member)) {
-    r.raw(member);
-    return fallback;
-  }
-  const std::string ptr = r.pointer_of(member);
-  const json& a = r.array(member, static_cast<std::size_t>(max_items));
-  if (a.empty()) throw FieldError(code::kOutOfRange, ptr, "at least one harmonic", "an empty array");
-  std::vector<int> out;
-  std::set<int> seen;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const std::string p = pointer_index(ptr, i);
-    const int n = Reader::check_integer(a[i], p, {.min = 1, .max = double(top)});
-    if (!seen.insert(n).second)
-      throw FieldError(code::kInvalidValue, p, "each harmonic at most once", std::to_string(n) + " (repeated)");
-    out.push_back(n);
-  }
-  return out;
+  return decode_harmonic_list(r, member, {.fallback = fallback, .max_items = static_cast<std::size_t>(max_items), .top = top});
 }
 
 // A number or an array of `size` numbers, each in `range` (absent: empty vector).

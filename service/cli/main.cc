@@ -8,8 +8,7 @@
 #include <vector>
 
 #include "commands.h"
-#include "cyclo/api/reader.h"
-#include "cyclo/rotor/kinematics.h"
+#include "cyclo/api/problem.h"
 
 namespace {
 
@@ -23,11 +22,6 @@ void print_overview(std::ostream& o) {
     o << "  " << c.name << std::string(c.name.size() < 19 ? 19 - c.name.size() : 1, ' ') << c.summary << "\n";
   }
   o << "\n'cyclo COMMAND --help' explains one command. Exit status: 0 ok, 2 bad input, 1 internal error.\n";
-}
-
-int fail_input(const cyclo::api::FieldError& e) {
-  std::cerr << cyclo::api::json{{"error", cyclo::api::error_to_json(e)}}.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace) << "\n";
-  return 2;
 }
 
 }  // namespace
@@ -93,14 +87,15 @@ int main(int argc, char** argv) {
     const cyclo::api::json response = cmd->run(request, opt);
     std::cout << (opt.compact ? cyclo::api::json_text(response) : response.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace)) << "\n";
     return 0;
-  } catch (const cyclo::api::FieldError& e) {
-    return fail_input(e);
-  } catch (const cyclo::rotor::GeometryError& e) {
-    return fail_input(cyclo::api::FieldError(cyclo::api::code::kInfeasible, "", "a realisable geometry", "", e.what()));
-  } catch (const std::invalid_argument& e) {
-    return fail_input(cyclo::api::FieldError(cyclo::api::code::kInvalidValue, "", "a valid request", "", e.what()));
-  } catch (const std::exception& e) {
-    std::cerr << "cyclo " << cmd->name << ": internal error: " << e.what() << "\n";
-    return 1;
+  } catch (...) {
+    // The service's mapping (api/problem.h): a refusal prints its error document and exits 2, anything
+    // unexpected exits 1 with its text.
+    const cyclo::api::Problem p = cyclo::api::map_exception(std::current_exception(), cmd->name);
+    if (p.status >= 500) {
+      std::cerr << "cyclo " << cmd->name << ": internal error: " << p.internal_message << "\n";
+      return 1;
+    }
+    std::cerr << cyclo::api::json{{"error", cyclo::api::problem_error(p)}}.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace) << "\n";
+    return 2;
   }
 }

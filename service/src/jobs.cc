@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "cyclo/service/ids.h"
-#include "cyclo/service/problem.h"
+#include "cyclo/api/problem.h"
 
 namespace cyclo::service {
 namespace {
@@ -31,9 +31,9 @@ JobRecord JobRunner::submit(const std::string& kind, const json& request, Work w
   live->record.request = request;
   live->work = std::move(work);
   std::lock_guard lock(mu_);
-  if (stopping_) throw HttpError(503, "shutting_down", "the service is stopping");
+  if (stopping_) throw api::OperationError(api::Refusal::kUnavailable, "shutting_down", "the service is stopping");
   if (static_cast<int>(queue_.size()) >= max_queue_) {
-    HttpError e(429, "too_many_jobs",
+    api::OperationError e(api::Refusal::kTooMany, "too_many_jobs",
                 "the job queue is full (" + std::to_string(max_queue_) + " waiting); retry later");
     e.retry_after_s = 5;
     throw e;
@@ -63,8 +63,8 @@ JobRecord JobRunner::cancel(const std::string& id) {
   if (it == live_.end()) {
     lock.unlock();
     auto stored = store_.job(id);
-    if (!stored) throw HttpError(404, "not_found", "no job " + id);
-    throw HttpError(409, "job_finished", "job " + id + " has already ended (" + stored->state + ")");
+    if (!stored) throw api::OperationError(api::Refusal::kNotFound, "not_found", "no job " + id);
+    throw api::OperationError(api::Refusal::kConflict, "job_finished", "job " + id + " has already ended (" + stored->state + ")");
   }
   auto live = it->second;
   live->cancel = true;

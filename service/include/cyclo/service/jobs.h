@@ -33,11 +33,12 @@ class JobRunner {
   JobRunner(Store& store, int max_queue, ErrorMapper map_error, Observer on_finish = {});
   ~JobRunner();
 
-  /// Queues a job; throws HttpError 429 too_many_jobs when the queue is full.
+  /// Queues a job; throws api::OperationError too_many_jobs (Refusal::kTooMany) when the queue is full,
+  /// shutting_down (kUnavailable) while stopping.
   JobRecord submit(const std::string& kind, const json& request, Work work);
   /// The job as stored, with live progress for a running one.
   std::optional<JobRecord> get(const std::string& id);
-  /// Requests cancellation; throws HttpError 404 or 409 job_finished.
+  /// Requests cancellation; throws api::OperationError not_found (kNotFound) or job_finished (kConflict).
   JobRecord cancel(const std::string& id);
   /// Jobs waiting plus running.
   int pending();

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "cyclo/api/reader.h"
+#include "cyclo/api/problem.h"
 
 struct sqlite3;
 
@@ -114,9 +114,9 @@ class StoreConflict : public StoreError {
 };
 
 /// A write refused because the store would exceed its quota (or the disk is full).
-class StoreFull : public StoreError {
+class StoreFull : public api::OperationError {
  public:
-  using StoreError::StoreError;
+  explicit StoreFull(const std::string& detail) : api::OperationError(api::Refusal::kStoreFull, "store_full", detail) {}
 };
 
 /// What delete_cam did.
