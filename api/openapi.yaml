@@ -499,6 +499,9 @@ paths:
         subtracted, interpolated in time, their drift reported; coefficients with the measured air; with
         transfer functions per axis, corrected harmonics G_n = F_n / H(n f_rev). Units must be stated. Records
         larger than the body limit (default 16 MiB) need `--max-body-bytes`.
+        A record sampled at fewer than 4 samples per period of the highest harmonic of z (vibration_harmonics x
+        blade count, 16/Rev by default) at its measured speed is refused: 422 out_of_range at /record/time (or
+        /record/csv), naming the rate found and the rate needed.
       requestBody:
         required: true
         content:
@@ -627,6 +630,16 @@ paths:
         the campaign's rotor and air where the request gives none, and stores the reduction with the run;
         errors point under /reduction, e.g. /reduction/record/time/17). The run is stored in one transaction
         after everything has been checked; a rejected run leaves nothing behind.
+
+        A reduced record is checked for plausibility against the campaign before anything is stored:
+        - speed: the record's mean speed must be within 5 % of the campaign's rpm, else 422 invalid_value at
+          /reduction/record/units/time naming both speeds and the likely cause (a record in seconds labelled
+          "ms" reads 1000 times too fast);
+        - sample rate: at least 4 samples per period of the highest harmonic of z (vibration_harmonics x blade
+          count, 16/Rev by default) at the measured speed, else 422 out_of_range at /reduction/record/time (as
+          for every reduction, POST /v1/reductions);
+        - force: a mean thrust outside 1/3 to 3 times the model's mean thrust at the run's inputs is stored,
+          with a warning in the answer's `warnings` (implausible_force).
       security: [{}, {bearer: []}]
       requestBody:
         required: true
@@ -2225,6 +2238,23 @@ components:
         reduced: {type: boolean, description: The run was posted as a record and the reduction is stored with it.}
         measured: {$ref: '#/components/schemas/MeasuredVibration'}
         model: {$ref: '#/components/schemas/Vibration'}
+        warnings:
+          type: array
+          description: |
+            In the answer to POST /v1/campaigns/{id}/runs only (not stored): the record's plausibility warnings.
+            implausible_force: the reduced record's mean thrust is outside 1/3 to 3 times the model's mean thrust at
+            the run's inputs (a force unit, a missing tare or a channel's wiring).
+          items: {$ref: '#/components/schemas/RunWarning'}
+    RunWarning:
+      type: object
+      additionalProperties: false
+      required: [code, pointer, message]
+      properties:
+        code: {type: string, enum: [implausible_force]}
+        pointer: {type: string, description: The member of the run request the warning is about.}
+        message: {type: string}
+        measured_thrust_n: {type: number}
+        model_thrust_n: {type: number}
     CampaignDetail:
       type: object
       required: [id, created_at, name, case, harmonics, calibration, run_count, links, runs]

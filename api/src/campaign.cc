@@ -1,5 +1,7 @@
 #include "cyclo/api/campaign.h"
 
+#include "cyclo/api/harmonics.h"
+
 #include <cmath>
 
 namespace cyclo::api {
@@ -14,17 +16,8 @@ void check_campaign_case(const json& c, const std::string& pointer, const Limits
 }
 
 json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits) {
-  json out = json::array();
-  const std::string ptr = root.pointer_of(member);
-  const json& a = root.array(member, 8);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const int n = Reader::check_integer(a[i], pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
-    for (const auto& m : out)
-      if (m.get<int>() == n) throw FieldError(code::kInvalidValue, pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
-    out.push_back(n);
-  }
-  if (out.empty()) out.push_back(3);
-  return out;
+  return json(decode_harmonic_list(
+      root, member, {.fallback = {3}, .max_items = 8, .top = limits.max_harmonic, .empty_is_fallback = true}));
 }
 
 json hhc_components(const json& resolved) {
@@ -44,6 +37,64 @@ json campaign_model(const json& case_request, const json& hhc_resolved, const Li
   return run_performance(case_with(case_request, hhc_components(hhc_resolved)), limits).at("vibration");
 }
 
+namespace {
+
+/// The model at a run's inputs: what the run's response shows beside the measurement, and what its record
+/// is checked against.
+struct ModelAtRun {
+  json vibration;
+  double thrust_n = 0;
+  double rpm = 0;
+};
+
+ModelAtRun model_at_run(const PerformanceRequest& perf, const Limits& limits) {
+  const rotor::RotorModel model(perf.rotor_case);
+  charge(limits);
+  const json out = encode_performance(model.evaluate(), perf);
+  require_finite(out);
+  return {out.at("vibration"), out.at("mean").at("thrust_n").get<double>(), perf.rotor_case.rpm};
+}
+
+}  // namespace
+
+void check_record_speed(const json& reduction, double case_rpm, const std::string& pointer) {
+  const double measured = reduction.at("speed").at("rpm_mean").get<double>();
+  const double ratio = measured / case_rpm;
+  if (std::abs(ratio - 1.0) <= kRecordSpeedTolerance) return;
+  std::string cause;
+  // A record whose times are in seconds but labelled ms (or the reverse) runs 1000 times too fast (slow).
+  if (std::abs(std::log10(ratio) - 3.0) < 0.3)
+    cause = "the record's time unit: times in seconds labelled \"ms\" read 1000 times too fast; state \"units\": {\"time\": \"s\"}";
+  else if (std::abs(std::log10(ratio) + 3.0) < 0.3)
+    cause = "the record's time unit: times in milliseconds labelled \"s\" read 1000 times too slow; state \"units\": {\"time\": \"ms\"}";
+  else
+    cause = "the record's time unit, its once-per-revolution pulse (more than one pulse a revolution, or missed pulses), or a "
+            "record from another campaign";
+  throw FieldError(code::kInvalidValue, pointer,
+                   "a measured speed within " + format_number(100 * kRecordSpeedTolerance) + " % of the campaign's " +
+                       format_number(case_rpm) + " rpm",
+                   format_number(measured) + " rpm (" + format_number(ratio) + " times the campaign's)",
+                   "the record's measured speed is " + format_number(measured) + " rpm, the campaign runs at " +
+                       format_number(case_rpm) + " rpm; likely cause: " + cause);
+}
+
+json record_thrust_warnings(const json& reduction, double model_thrust_n) {
+  json out = json::array();
+  const double measured = reduction.at("mean").at("thrust_n").get<double>();
+  if (!(model_thrust_n > 0)) return out;
+  const double ratio = measured / model_thrust_n;
+  if (ratio >= 1.0 / kRecordThrustFactor && ratio <= kRecordThrustFactor) return out;
+  out.push_back({{"code", "implausible_force"},
+                 {"pointer", "/reduction/record/units/force"},
+                 {"message", "the record's mean thrust is " + format_number(measured) + " N, " + format_number(ratio) +
+                                 " times the model's " + format_number(model_thrust_n) + " N at these inputs (plausible: " +
+                                 format_number(1.0 / kRecordThrustFactor) + " to " + format_number(kRecordThrustFactor) +
+                                 " times); check the force unit, the balance's zero (tare) and the channel wiring"},
+                 {"measured_thrust_n", measured},
+                 {"model_thrust_n", model_thrust_n}});
+  return out;
+}
+
 CampaignRun read_campaign_run(const json& case_request, const json& body, const Limits& limits,
                               const CalibrationLookup& lookup, const json& default_calibration) {
   CampaignRun run;
@@ -53,10 +104,8 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
   // The inputs, read as the case's performance request would read them (pointers /hhc/...).
   const json* hhc = root.raw("hhc");
   run.hhc = json::array();
-  {
-    const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
-    for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
-  }
+  const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
+  for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
   if (root.has("cam_id")) run.cam_id = root.string("cam_id", "");
   const bool has_v = root.has("vibration"), has_r = root.has("reduction");
   if (has_v && has_r) throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
@@ -77,7 +126,8 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
     if (!reduction_request.contains("calibration") && !default_calibration.is_null())
       reduction_request["calibration"] = default_calibration;
   }
-  run.model = campaign_model(case_request, run.hhc, limits);
+  const ModelAtRun model = model_at_run(perf, limits);
+  run.model = model.vibration;
   const json& labels = run.model.at("labels");
   const std::size_t n = labels.size();
   if (vib) {
@@ -104,8 +154,12 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
     run.vibration = {{"labels", labels}, {"z", zz}, {"j", j}, {"v", std::sqrt(j)}, {"source", source}};
   }
   root.finish();
+  run.warnings = json::array();
   if (!vib) {
     run.reduction = with_pointer_prefix("/reduction", [&] { return run_reduction(reduction_request, limits, lookup); });
+    // Plausibility against the campaign (README: record plausibility): the speed refuses, the force warns.
+    check_record_speed(run.reduction, model.rpm, "/reduction/record/units/time");
+    run.warnings = record_thrust_warnings(run.reduction, model.thrust_n);
     run.vibration = run.reduction.at("vibration");
     if (run.vibration.at("labels") != labels)
       throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics", "the model's vibration labels " + labels.dump(),

@@ -1,14 +1,17 @@
 #include "cyclo/api/rig.h"
 
-#include <Eigen/SVD>
+#include "cyclo/api/harmonics.h"
+
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
 
+#include "cyclo/hhc/optimise.h"
 #include "cyclo/hhc/response.h"
 #include "cyclo/hhc/sensitivity.h"
+#include "cyclo/rotor/vibration.h"
 
 namespace cyclo::api {
 namespace {
@@ -380,9 +383,28 @@ json run_reduction(const json& body, const Limits&, const CalibrationLookup& loo
     }
   }();
 
+  // The sample rate: at least kMinSamplesPerPeriod samples per period of the highest harmonic in z
+  // (vibration_harmonics x blade count: 16/Rev by default), at the measured speed.
+  {
+    const auto& t = rec.record.time_s;
+    const int top = vibration_k * g.blade_count;
+    const double rate_hz = t.size() > 1 && t.back() > t.front() ? double(t.size() - 1) / (t.back() - t.front()) : 0.0;
+    const double top_hz = top * red.rpm_mean / 60.0;
+    if (rate_hz < kMinSamplesPerPeriod * top_hz)
+      throw FieldError(code::kOutOfRange, record_pointer(rec.pointer, "time_s", rec.csv),
+                       "at least " + std::to_string(kMinSamplesPerPeriod) + " samples per " + std::to_string(top) +
+                           "/Rev period: a sample rate of at least " + format_number(kMinSamplesPerPeriod * top_hz) + " Hz at " +
+                           format_number(red.rpm_mean) + " rpm",
+                       format_number(rate_hz) + " Hz (" + format_number(rate_hz / top_hz) + " samples per period)",
+                       "the record is sampled at " + format_number(rate_hz) + " Hz, " + format_number(rate_hz / top_hz) +
+                           " samples per period of the " + std::to_string(top) + "/Rev harmonic at " + format_number(red.rpm_mean) +
+                           " rpm; at least " + std::to_string(kMinSamplesPerPeriod) + " are needed (a sample rate of " +
+                           format_number(kMinSamplesPerPeriod * top_hz) + " Hz or more)");
+  }
+
   const double rho = air.density_kg_m3();
   const double omega = 2 * rotor::kPi * red.rpm_mean / 60.0;
-  const double fref = rho * g.planform_area_m2() * std::pow(omega * g.radius_m, 2);
+  const double fref = rotor::force_reference_n(rho, g, omega);
   json out;
   out["revolutions"] = red.revolutions;
   out["speed"] = {{"rpm_mean", red.rpm_mean}, {"rpm_std", red.rpm_std}, {"rpm_min", red.rpm_min}, {"rpm_max", red.rpm_max}};
@@ -443,20 +465,13 @@ json run_reduction(const json& body, const Limits&, const CalibrationLookup& loo
       if (cal[k]) axes.push_back(names[k]);
     out["calibration"] = {{"name", calibration.name}, {"axes", axes}};
   }
-  // z as the model's: sine and cosine of C_Tx and C_Ty at k Nb, corrected where a calibration was given.
-  json labels = json::array(), z = json::array();
+  // z as the model's (rotor/vibration.h): sine and cosine of C_Tx and C_Ty at k Nb, corrected where a
+  // calibration was given.
+  const std::vector<std::string> labels = rotor::vibration_labels(g.blade_count, vibration_k);
+  const std::vector<double> z =
+      rotor::vibration_from_harmonics(sine[0], cosine[0], sine[1], cosine[1], g.blade_count, vibration_k, fref);
   double j = 0;
-  for (int k = 1; k <= vibration_k; ++k) {
-    const int n = k * g.blade_count;
-    for (int c = 0; c < 2; ++c) {
-      for (int sc = 0; sc < 2; ++sc) {
-        const double v = (sc == 0 ? sine[c][n - 1] : cosine[c][n - 1]) / fref;
-        labels.push_back(std::string(c == 0 ? "ctx" : "cty") + (sc == 0 ? "_s_" : "_c_") + std::to_string(n));
-        z.push_back(v);
-        j += v * v;
-      }
-    }
-  }
+  for (double v : z) j += v * v;
   out["vibration"] = {{"labels", labels}, {"z", z}, {"j", j}, {"v", std::sqrt(j)},
                       {"source", (cal[0] && cal[1]) ? "corrected" : "measured"}};
   require_finite(out);
@@ -467,18 +482,8 @@ json run_identification(const json& body, const Limits& limits) {
   Reader root(body);
   const PerformanceRequest perf = decode_case(root, limits);
   Reader id = root.object("identification");
-  std::vector<int> harmonics;
-  {
-    const std::string ptr = id.pointer_of("harmonics");
-    const json& a = id.array("harmonics", 16);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const int n = Reader::check_integer(a[i], pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
-      for (int m : harmonics)
-        if (m == n) throw FieldError(code::kInvalidValue, pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
-      harmonics.push_back(n);
-    }
-    if (harmonics.empty()) harmonics = {3};
-  }
+  const std::vector<int> harmonics = decode_harmonic_list(
+      id, "harmonics", {.fallback = {3}, .max_items = 16, .top = limits.max_harmonic, .empty_is_fallback = true});
   const rotor::RotorModel model(perf.rotor_case);
   const auto labels = model.vibration_labels();
   const int m = int(labels.size()), p = 2 * int(harmonics.size());
@@ -569,10 +574,11 @@ json run_identification(const json& body, const Limits& limits) {
   out["fit"] = {{"runs", ident.runs}, {"residual_rms", ident.residual_rms},
                 {"residual_norm", std::vector<double>(ident.residual_norm.data(), ident.residual_norm.data() + ident.residual_norm.size())},
                 {"condition_number", ident.condition_number}};
-  // Single step on the identified matrix (minimum-norm least squares, rank tolerance 1e-10 of the largest singular value).
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(ident.T, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  svd.setThreshold(1e-10);
-  const Eigen::VectorXd u = svd.solve(zref - z0);
+  // Single step on the identified matrix: the core's (hhc::single_step_inputs), unweighted, minimum-norm
+  // least squares, rank tolerance 1e-10 of the largest singular value.
+  int rank = 0;
+  const Eigen::VectorXd u = hhc::single_step_inputs(ident.T, z0, zref, Eigen::VectorXd::Ones(m), Eigen::VectorXd::Zero(ident.T.cols()),
+                                                    1e-10, &rank);
   const Eigen::VectorXd zpred = z0 + ident.T * u;
   std::vector<rotor::HarmonicInput> inputs;
   json in = json::array();
@@ -585,7 +591,7 @@ json run_identification(const json& body, const Limits& limits) {
                         {"predicted_z", std::vector<double>(zpred.data(), zpred.data() + m)},
                         {"baseline_j", j0}, {"predicted_j", jp},
                         {"reduction", {{"j", j0 > 0 ? 1 - jp / j0 : 0.0}, {"v", j0 > 0 ? 1 - std::sqrt(jp / j0) : 0.0}}},
-                        {"rank", int(svd.rank())}};
+                        {"rank", rank}};
   if (compare) {
     hhc::SensitivityOptions so;
     so.harmonics = harmonics;

@@ -47,6 +47,7 @@ add_library(cyclo_rotor
   src/pin_loads.cc
   src/registry.cc
   src/separation.cc
+  src/vibration.cc
   # built-in models (src/builtin_models.h)
   src/aerodynamics/attached.cc
   src/inflow/uniform.cc

@@ -86,6 +86,7 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
                      {"cam_id", run.cam_id ? api::json(*run.cam_id) : api::json(nullptr)}, {"reduced", !run.reduction.is_null()},
                      {"measured", run.vibration}, {"model", run.model}};
     if (!run.reduction.is_null()) doc["reduction"] = run.reduction;
+    if (!run.warnings.empty()) doc["warnings"] = run.warnings;
     listed.push_back(doc);
   }
   api::json out = {{"runs", listed}};

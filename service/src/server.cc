@@ -1105,7 +1105,9 @@ void Service::Impl::add_campaign_routes() {
                       !run.reduction.is_null(), run.model};
         store.put_run(rec);
         res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
-        send_json(res, 201, run_doc(rec, run.model));
+        json out = run_doc(rec, run.model);
+        out["warnings"] = run.warnings;
+        send_json(res, 201, out);
       });
 
   const auto run_id_param = [](const std::smatch& m) {

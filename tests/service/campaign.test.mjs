@@ -295,6 +295,79 @@ test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored aft
   assert.equal(g.json.run_count, 2);
 });
 
+// Record plausibility (issue 11; README "Record plausibility"): the speed against the campaign's rpm (5 %),
+// the sample rate (4 samples per 16/Rev period) refuse, each storing nothing (the store is read back after
+// every refusal); a thrust outside 1/3..3 times the model's is stored with a warning.
+test('implausible records: wrong time unit and too slow sampling are refused and store nothing; a force far from the model warns', async () => {
+  const c = await newCampaign('plausibility');
+  const runs = `/v1/campaigns/${c.id}/runs`;
+  const stored = async () => {
+    const g = await call('GET', '/v1/campaigns/' + c.id);
+    assert.equal(g.status, 200, g.text);
+    assertContract('GET', '/v1/campaigns/{id}', g);
+    return g.json;
+  };
+
+  // Times in seconds labelled "ms": the record reads at 600 000 rpm in a 600 rpm campaign.
+  const ms = record([]);
+  ms.units.time = 'ms';
+  let r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: ms}}});
+  assert.equal(r.status, 422, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.code, 'invalid_value');
+  assert.equal(r.json.pointer, '/reduction/record/units/time');
+  assert.match(r.json.errors[0].expected, /within 5 % of the campaign's 600 rpm/);
+  assert.match(r.json.errors[0].got, /^600000 rpm/);
+  assert.match(r.json.detail, /likely cause: the record's time unit/);
+  let g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the wrong time unit');
+  assert.deepEqual(g.runs, []);
+
+  // A record from a 660 rpm run (10 % fast) in the 600 rpm campaign: refused too.
+  const fast = record([]);
+  fast.time = fast.time.map((t) => t / 1.1);
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: fast}}});
+  assert.equal(r.status, 422, r.text);
+  assert.equal(r.json.pointer, '/reduction/record/units/time');
+  assert.match(r.json.errors[0].got, /^660 rpm/);
+  g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the wrong speed');
+
+  // Every fifth sample: 400 Hz at 10 rev/s, 2.5 samples per 16/Rev period (160 Hz), fewer than 4.
+  const slow = record([]);
+  for (const k of ['time', 'fx', 'fy', 'mz', 'pulse']) slow[k] = slow[k].filter((_, i) => i % 5 === 0);
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: slow}}});
+  assert.equal(r.status, 422, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.code, 'out_of_range');
+  assert.equal(r.json.pointer, '/reduction/record/time');
+  assert.match(r.json.errors[0].expected, /at least 4 samples per 16\/Rev period: a sample rate of at least 640 Hz at 600 rpm/);
+  assert.match(r.json.errors[0].got, /^40[01](\.\d+)? Hz \(2\.5\d* samples per period\)/);
+  g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the slow record');
+  // The same refusal from POST /v1/reductions, which checks every record.
+  r = await call('POST', '/v1/reductions', {body: {record: slow}});
+  assert.equal(r.status, 422, r.text);
+  assert.equal(r.json.pointer, '/record/time');
+
+  // Newtons labelled kN: the thrust reads 1000 times the model's. Stored, with a warning.
+  const kn = record([]);
+  kn.units.force = 'kN';
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: kn}}});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.warnings.length, 1);
+  assert.equal(r.json.warnings[0].code, 'implausible_force');
+  assert.equal(r.json.warnings[0].pointer, '/reduction/record/units/force');
+  assert.ok(Math.abs(r.json.warnings[0].measured_thrust_n / r.json.warnings[0].model_thrust_n / 1000 - 1) < 0.05);
+  // A record in its true unit: no warning.
+  r = await call('POST', runs, {body: {kind: 'other', hhc: [], reduction: {record: record([])}}});
+  assert.equal(r.status, 201, r.text);
+  assert.deepEqual(r.json.warnings, []);
+  g = await stored();
+  assert.equal(g.run_count, 2);
+});
+
 test('campaigns persist across a restart; writes need the write scope when tokens are configured', async () => {
   const WRITE = 'w-0123456789abcdef0123', READ = 'r-0123456789abcdef0123';
   const f = path.join(tempDir(), 'tokens');

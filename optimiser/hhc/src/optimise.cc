@@ -113,7 +113,8 @@ bool OptimisationOptions::IsValid(int outputs, std::string* why) const {
 }
 
 Eigen::VectorXd single_step_inputs(const Eigen::MatrixXd& t, const Eigen::VectorXd& z0, const Eigen::VectorXd& z_ref,
-                                   const Eigen::VectorXd& wz, const Eigen::VectorXd& wu, double rank_tolerance) {
+                                   const Eigen::VectorXd& wz, const Eigen::VectorXd& wu, double rank_tolerance,
+                                   int* rank) {
   // Stack [Wz^1/2 T; Wu^1/2] u = [Wz^1/2 (z_ref - z0); 0]; the least-squares minimum-norm solution is
   // the Moore-Penrose answer u = T^+ z_e when Wz = I and Wu = 0.
   const auto m = t.rows(), k = t.cols();
@@ -127,7 +128,13 @@ Eigen::VectorXd single_step_inputs(const Eigen::MatrixXd& t, const Eigen::Vector
   const auto& s = svd.singularValues();
   const double cut = s.size() ? s[0] * rank_tolerance : 0.0;
   Eigen::VectorXd ub = svd.matrixU().transpose() * b;
-  for (Eigen::Index i = 0; i < s.size(); ++i) ub[i] = s[i] > cut && s[i] > 0 ? ub[i] / s[i] : 0.0;
+  int kept = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const bool keep = s[i] > cut && s[i] > 0;
+    ub[i] = keep ? ub[i] / s[i] : 0.0;
+    kept += keep;
+  }
+  if (rank) *rank = kept;
   return svd.matrixV() * ub;
 }
 

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "cyclo/rotor/registry.h"
+#include "cyclo/rotor/vibration.h"
 
 namespace cyclo::rotor {
 namespace {
@@ -189,14 +190,7 @@ std::vector<T> RotorModel::vibration_vector(const HubRevolution<T>& hub) const {
 }
 
 std::vector<std::string> RotorModel::vibration_labels() const {
-  std::vector<std::string> l;
-  const int nb = case_.rotor.blade_count;
-  for (int k = 1; k <= case_.model.vibration_harmonic_count; ++k) {
-    const std::string h = std::to_string(k * nb);
-    for (const char* a : {"ctx", "cty"})
-      for (const char* sc : {"s", "c"}) l.push_back(std::string(a) + "_" + sc + "_" + h);
-  }
-  return l;
+  return rotor::vibration_labels(case_.rotor.blade_count, case_.model.vibration_harmonic_count);
 }
 
 void RotorModel::require_exact_derivatives() const {

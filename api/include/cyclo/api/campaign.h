@@ -43,7 +43,21 @@ struct CampaignRun {
   json vibration;                     ///< measured {labels, z, j, v, source}
   json reduction;                     ///< the reduction document, or null when z was posted
   json model;                         ///< the model's vibration at the run's inputs
+  json warnings = json::array();      ///< plausibility warnings [{code, pointer, message, ...}] (not stored)
 };
+
+/// Record plausibility (issue 11; README "Record plausibility"). A reduced record's mean speed must be
+/// within kRecordSpeedTolerance of the campaign's rpm (else 422 invalid_value at the record's time unit,
+/// naming both speeds and the likely cause); a mean thrust outside [1/kRecordThrustFactor,
+/// kRecordThrustFactor] times the model's at the run's inputs is a warning; the sample rate is checked by
+/// every reduction (kMinSamplesPerPeriod, api/rig.h).
+inline constexpr double kRecordSpeedTolerance = 0.05;
+inline constexpr double kRecordThrustFactor = 3.0;
+
+/// Throws FieldError at `pointer` when the reduction's mean speed is not the campaign's rpm.
+void check_record_speed(const json& reduction, double case_rpm, const std::string& pointer);
+/// The warnings about a reduction's mean thrust against the model's (an empty array when plausible).
+json record_thrust_warnings(const json& reduction, double model_thrust_n);
 
 /// Reads a run document of the campaign with `case_request`. `default_calibration` (a name or an inline
 /// calibration, or null) corrects its record unless the reduction gives its own; `lookup` finds named

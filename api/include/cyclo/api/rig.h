@@ -22,6 +22,11 @@
 
 namespace cyclo::api {
 
+/// A reduction refuses a record sampled at fewer than this many samples per period of the highest harmonic
+/// of its vibration vector (vibration_harmonics x blade count; 16/Rev by default) at the measured speed:
+/// 422 out_of_range at the record's time channel.
+inline constexpr int kMinSamplesPerPeriod = 4;
+
 /// Reads a record object (units, arrays or csv); `with_rotation` false for tare records.
 rig::Record decode_record(Reader r, bool with_rotation = true);
 

@@ -123,8 +123,10 @@ struct OptimisationSummary {
 /// Never throws for solver trouble: that is a Status. Throws std::invalid_argument for invalid options.
 OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptions& options);
 
-/// u = argmin (z0 + T u - z_ref)^T Wz (..) + u^T Wu u by SVD of [Wz^1/2 T; Wu^1/2].
+/// u = argmin (z0 + T u - z_ref)^T Wz (..) + u^T Wu u by SVD of [Wz^1/2 T; Wu^1/2]; singular values at or
+/// below rank_tolerance x the largest are dropped (minimum-norm answer), and *rank (when given) counts the rest.
 Eigen::VectorXd single_step_inputs(const Eigen::MatrixXd& t, const Eigen::VectorXd& z0, const Eigen::VectorXd& z_ref,
-                                   const Eigen::VectorXd& wz, const Eigen::VectorXd& wu, double rank_tolerance);
+                                   const Eigen::VectorXd& wz, const Eigen::VectorXd& wu, double rank_tolerance,
+                                   int* rank = nullptr);
 
 }  // namespace cyclo::hhc
