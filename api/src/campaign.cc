@@ -6,6 +6,22 @@
 
 namespace cyclo::api {
 
+const char* to_string(RunKind kind) {
+  switch (kind) {
+    case RunKind::kBaseline: return "baseline";
+    case RunKind::kPerturbation: return "perturbation";
+    case RunKind::kOptimum: return "optimum";
+    case RunKind::kOther: return "other";
+  }
+  return "other";
+}
+
+std::optional<RunKind> run_kind(std::string_view name) {
+  for (RunKind k : {RunKind::kBaseline, RunKind::kPerturbation, RunKind::kOptimum, RunKind::kOther})
+    if (name == to_string(k)) return k;
+  return std::nullopt;
+}
+
 void check_campaign_case(const json& c, const std::string& pointer, const Limits& limits) {
   if (!c.is_object()) throw FieldError(code::kWrongType, pointer, "the case {operating_point, rotor, air, model}", brief(c, 64));
   if (c.contains("hhc"))
@@ -100,7 +116,7 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
   CampaignRun run;
   Reader root(body);
   if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
-  run.kind = root.string("kind", "", {"baseline", "perturbation", "optimum", "other"});
+  run.kind = *run_kind(root.string("kind", "", {"baseline", "perturbation", "optimum", "other"}));
   // The inputs, read as the case's performance request would read them (pointers /hhc/...).
   const json* hhc = root.raw("hhc");
   run.hhc = json::array();
@@ -172,8 +188,8 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
                        const json& reference_z, const Limits& limits) {
   std::vector<std::size_t> baselines, perturbations;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (runs[i].kind == "baseline") baselines.push_back(i);
-    if (runs[i].kind == "perturbation") perturbations.push_back(i);
+    if (runs[i].kind == RunKind::kBaseline) baselines.push_back(i);
+    if (runs[i].kind == RunKind::kPerturbation) perturbations.push_back(i);
   }
   if (baselines.empty())
     throw FieldError(code::kMissingField, "/runs", "exactly one run of kind baseline", "none among " + std::to_string(runs.size()) + " runs",
@@ -227,6 +243,35 @@ json single_step_cam_request(const json& case_request, const json& identificatio
   json request = case_with(case_request, hhc_components(identification.at("single_step").at("inputs")));
   request["cam"] = cam_options.is_null() ? json::object() : cam_options;
   return request;
+}
+
+IdentificationParams decode_identification_params(Reader& root) {
+  IdentificationParams p;
+  p.order_cam = root.boolean("order_cam", false);
+  const json* cam = root.raw("cam");
+  if (cam && !p.order_cam) throw FieldError(code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
+  if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", brief(*cam, 64));
+  if (cam) p.cam_options = *cam;
+  if (const json* z = root.raw("reference_z")) p.reference_z = *z;
+  return p;
+}
+
+json run_campaign_identification(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                                 const IdentificationParams& params, const Limits& limits, const CamCutter& cut) {
+  json out = identify_campaign(case_request, harmonics, runs, params.reference_z, limits);
+  if (!params.order_cam) return out;
+  const json& inputs = out["identification"].at("single_step").at("inputs");
+  const json request = single_step_cam_request(case_request, out["identification"], params.cam_options);
+  try {
+    out["cam"] = cut(request);
+  } catch (const CamCheckFailed&) {
+    throw;
+  } catch (const FieldError& e) {
+    if (e.pointer.rfind("/hhc", 0) != 0) throw;
+    throw FieldError(code::kInfeasible, "/order_cam", "single-step inputs a cam can carry", brief(inputs, 200),
+                     std::string("the single step's inputs cannot be cut: ") + e.what());
+  }
+  return out;
 }
 
 namespace {

@@ -63,12 +63,9 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   if (calibration && !calibration->is_object())
     throw api::FieldError(api::code::kWrongType, "/calibration", "an inline calibration {fx, fy, mz} (from `cyclo calibrate`)",
                           cyclo::api::brief(*calibration, 64));
-  const bool order = root.boolean("order_cam", false);
-  const api::json* cam = root.raw("cam");
-  if (cam && !order) throw api::FieldError(api::code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
-  if (order && opt.out_dir.empty())
+  const api::IdentificationParams params = api::decode_identification_params(root);
+  if (params.order_cam && opt.out_dir.empty())
     throw api::FieldError(api::code::kConflict, "/order_cam", "--out DIR to write the cam into", "no --out");
-  const api::json* reference_z = root.raw("reference_z");
   if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
   const api::json& runs = root.array("runs", 1000);
   root.finish();
@@ -82,7 +79,7 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
       return api::read_campaign_run(head.case_request, runs[i], {}, {}, calibration ? *calibration : api::json(nullptr));
     });
     refs.push_back({ptr.substr(1), run.kind, run.hhc, run.vibration.at("z")});
-    api::json doc = {{"run", ptr.substr(1)}, {"kind", run.kind}, {"hhc", run.hhc},
+    api::json doc = {{"run", ptr.substr(1)}, {"kind", api::to_string(run.kind)}, {"hhc", run.hhc},
                      {"cam_id", run.cam_id ? api::json(*run.cam_id) : api::json(nullptr)}, {"reduced", !run.reduction.is_null()},
                      {"measured", run.vibration}, {"model", run.model}};
     if (!run.reduction.is_null()) doc["reduction"] = run.reduction;
@@ -90,12 +87,10 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
     listed.push_back(doc);
   }
   api::json out = {{"runs", listed}};
-  out.update(api::identify_campaign(head.case_request, head.harmonics, refs, reference_z ? *reference_z : api::json(nullptr)));
-  if (order) {
-    const api::json request = api::single_step_cam_request(head.case_request, out["identification"], cam ? *cam : api::json(nullptr));
-    out["cam"] = cut_cam(request, opt.out_dir, opt);
-    out["cam_dir"] = opt.out_dir;
-  }
+  // The workflow is the api's (the service's stored campaigns run the same); the cam is cut into --out.
+  out.update(api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {},
+                                              [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); }));
+  if (params.order_cam) out["cam_dir"] = opt.out_dir;
   return out;
 }
 

@@ -1101,7 +1101,7 @@ void Service::Impl::add_campaign_routes() {
         metrics.count_evaluations("performance");
         if (run.cam_id && (!is_ulid(*run.cam_id) || !store.cam(*run.cam_id)))
           throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", api::brief(json(*run.cam_id)));
-        RunRecord rec{new_ulid(), c.id, now_rfc3339(), run.kind, run.hhc, run.cam_id, run.vibration, run.reduction,
+        RunRecord rec{new_ulid(), c.id, now_rfc3339(), api::to_string(run.kind), run.hhc, run.cam_id, run.vibration, run.reduction,
                       !run.reduction.is_null(), run.model};
         store.put_run(rec);
         res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
@@ -1173,37 +1173,24 @@ void Service::Impl::add_campaign_routes() {
         const CampaignRecord c = find_campaign(m);
         const json body = req.body.empty() ? json::object() : body_of(req);
         Reader root(body);
-        const bool order = root.boolean("order_cam", false);
-        const json* cam = root.raw("cam");
-        if (cam && !order) throw FieldError(code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
-        if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", api::brief(*cam, 64));
-        const json* reference_z = root.raw("reference_z");
+        const api::IdentificationParams params = api::decode_identification_params(root);
         root.finish();
         std::vector<api::CampaignRunRef> runs;
-        for (const auto& r : store.runs(c.id)) runs.push_back({r.id, r.kind, r.hhc, r.vibration.at("z")});
+        for (const auto& r : store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
+        // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
+        // The identification holds a compute slot; the cam, ordered after it, takes its own.
+        std::optional<Admission::Ticket> ticket;
+        ticket.emplace(compute_slot());
+        const auto cut = [&](const json& cam_request) {
+          ticket.reset();
+          return cam_doc(order_cams({cam_request}).front());
+        };
         json out = {{"campaign_id", c.id}};
-        {
-          auto ticket = compute_slot();
-          out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
-            return api::identify_campaign(c.request, c.harmonics, runs, reference_z ? *reference_z : json(nullptr), limits);
-          }));
-        }
+        out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
+          return api::run_campaign_identification(c.request, c.harmonics, runs, params, limits, cut);
+        }));
+        ticket.reset();
         metrics.count_evaluations("identification");
-        if (order) {
-          const json& inputs = out["identification"].at("single_step").at("inputs");
-          const json cam_request = api::single_step_cam_request(c.request, out["identification"], cam ? *cam : json(nullptr));
-          std::vector<CamSummary> ordered;
-          try {
-            ordered = order_cams({cam_request});
-          } catch (const api::CamCheckFailed&) {
-            throw;
-          } catch (const FieldError& e) {
-            if (e.pointer.rfind("/hhc", 0) != 0) throw;
-            throw FieldError(code::kInfeasible, "/order_cam", "single-step inputs a cam can carry", api::brief(inputs, 200),
-                             std::string("the single step's inputs cannot be cut: ") + e.what());
-          }
-          out["cam"] = cam_doc(ordered.front());
-        }
         send_json(res, 200, out);
       });
 

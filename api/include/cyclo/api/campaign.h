@@ -12,13 +12,22 @@
 // unless the reduction request gives its own.
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
+#include "cyclo/api/cam.h"
 #include "cyclo/api/rig.h"
 
 namespace cyclo::api {
+
+/// What a run was made for (thesis 8.4.4); stored and shown by name.
+enum class RunKind { kBaseline, kPerturbation, kOptimum, kOther };
+const char* to_string(RunKind kind);
+/// The kind of a name ("baseline", ...), or nullopt.
+std::optional<RunKind> run_kind(std::string_view name);
 
 /// Checks a campaign's case (errors point under `pointer`); an hhc member is refused.
 void check_campaign_case(const json& case_request, const std::string& pointer, const Limits& limits = {});
@@ -37,7 +46,7 @@ json campaign_model(const json& case_request, const json& hhc_resolved, const Li
 
 /// One run as read: what a campaign stores.
 struct CampaignRun {
-  std::string kind;
+  RunKind kind = RunKind::kOther;
   json hhc;                           ///< resolved inputs
   std::optional<std::string> cam_id;  ///< as given
   json vibration;                     ///< measured {labels, z, j, v, source}
@@ -68,7 +77,7 @@ CampaignRun read_campaign_run(const json& case_request, const json& run, const L
 /// A stored or listed run as identification needs it.
 struct CampaignRunRef {
   std::string id;  ///< how answers name it (a ULID in the service, "runs/3" in the CLI)
-  std::string kind;
+  RunKind kind = RunKind::kOther;
   json hhc;        ///< resolved inputs
   json z;
 };
@@ -81,6 +90,26 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
 
 /// The cam request that carries the single step: the case plus its inputs and the cam options.
 json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
+
+/// The parameters of a campaign's identification step: {"order_cam", "cam", "reference_z"} (the service's
+/// body, members of the CLI's campaign file). Reads them from `root` (does not finish it); "cam" without
+/// "order_cam" is a conflict.
+struct IdentificationParams {
+  bool order_cam = false;
+  json cam_options = nullptr;  ///< an object, or null
+  json reference_z = nullptr;  ///< as given (checked by the identification), or null
+};
+IdentificationParams decode_identification_params(Reader& root);
+
+/// Cuts the single-step cam the way the front end keeps cams (the service stores it, the CLI writes files)
+/// and returns the document the answer shows as "cam".
+using CamCutter = std::function<json(const json& cam_request)>;
+
+/// The campaign workflow's identification step, for every front end: identify_campaign on the runs and,
+/// with order_cam, the single-step cam request handed to `cut`. Single-step inputs a cam cannot carry are
+/// 422 infeasible at /order_cam. Answers {"baseline_run", "perturbation_runs", "identification", "cam"?}.
+json run_campaign_identification(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                                 const IdentificationParams& params, const Limits& limits, const CamCutter& cut);
 
 /// One cam of a set: a single-harmonic input on top of the case.
 struct CamSetItem {
