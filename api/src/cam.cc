@@ -333,4 +333,14 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   return out;
 }
 
+CamArtifacts run_cam_preview(const json& body, const Limits& limits) {
+  json draft = body;
+  if (draft.is_object()) {
+    json& cam = draft["cam"];
+    if (cam.is_null()) cam = json::object();
+    if (cam.is_object()) cam["draft"] = true;
+  }
+  return run_cam(draft, limits);
+}
+
 }  // namespace cyclo::api

@@ -31,6 +31,29 @@ void check_campaign_case(const json& c, const std::string& pointer, const Limits
   r.finish();
 }
 
+CampaignRequest decode_campaign_request(const json& body, const Limits& limits,
+                                        const std::function<bool(const std::string&)>& exists) {
+  CampaignRequest out;
+  Reader root(body);
+  if (!root.has("name")) throw FieldError(code::kMissingField, "/name", "the campaign's name", "absent");
+  out.name = root.string("name", "");
+  if (out.name.empty() || out.name.size() > 200)
+    throw FieldError(code::kOutOfRange, "/name", "1 to 200 characters", std::to_string(out.name.size()) + " characters");
+  const json* c = root.raw("case");
+  if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
+  check_campaign_case(*c, "/case", limits);
+  out.case_request = *c;
+  out.harmonics = read_campaign_harmonics(root, "harmonics", limits);
+  if (root.has("calibration")) {
+    out.calibration = root.string("calibration", "");
+    if (!valid_calibration_name(*out.calibration) || !exists(*out.calibration))
+      throw FieldError(code::kInvalidValue, "/calibration", "the name of a stored calibration (GET /v1/calibrations lists them)",
+                       brief(json(*out.calibration)));
+  }
+  root.finish();
+  return out;
+}
+
 json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits) {
   return json(decode_harmonic_list(
       root, member, {.fallback = {3}, .max_items = 8, .top = limits.max_harmonic, .empty_is_fallback = true}));
@@ -253,6 +276,13 @@ IdentificationParams decode_identification_params(Reader& root) {
   if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", brief(*cam, 64));
   if (cam) p.cam_options = *cam;
   if (const json* z = root.raw("reference_z")) p.reference_z = *z;
+  return p;
+}
+
+IdentificationParams decode_identification_params(const json& body) {
+  Reader root(body);
+  const IdentificationParams p = decode_identification_params(root);
+  root.finish();
   return p;
 }
 

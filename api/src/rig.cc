@@ -300,9 +300,11 @@ Calibration decode_calibration(Reader& root, const CalibrationLookup& lookup) {
 
 }  // namespace
 
-json run_calibration(const json& body, const Limits&) {
+json run_calibration(const json& body, const Limits&, bool name_required) {
   Reader root(body);
   json out;
+  if (name_required && !root.has("name"))
+    throw FieldError(code::kMissingField, "/name", "the calibration's name (1-64 of A-Z a-z 0-9 . _ -)", "absent");
   if (root.has("name")) {
     const std::string name = root.string("name", "");
     if (!valid_calibration_name(name))

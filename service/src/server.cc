@@ -911,15 +911,10 @@ void Service::Impl::add_cam_routes() {
   // Preview before ordering: the same document, generated as a draft (checks reported, not enforced),
   // nothing stored. The web form shows its groove preview and check list.
   add("POST", "/v1/cam-previews", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
-    json body = body_of(req);
-    if (body.is_object()) {
-      json& cam = body["cam"];
-      if (cam.is_null()) cam = json::object();
-      if (cam.is_object()) cam["draft"] = true;
-    }
+    const json body = body_of(req);
     api::CamArtifacts art = [&] {
       auto ticket = compute_slot();
-      return budgeted(cam_advice(), [&](const api::Limits& limits) { return api::run_cam(body, limits); });
+      return budgeted(cam_advice(), [&](const api::Limits& limits) { return api::run_cam_preview(body, limits); });
     }();
     metrics.count_evaluations("cam");
     send_json(res, 200, {{"manifest", art.manifest}, {"preview_svg", art.svg}, {"departure_svg", art.departure_svg}});
@@ -1048,25 +1043,9 @@ void Service::Impl::add_campaign_routes() {
     return *c;
   };
   add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc](const auto& req, auto& res, const auto&) {
-    const json body = body_of(req);
-    Reader root(body);
-    if (!root.has("name")) throw FieldError(code::kMissingField, "/name", "the campaign's name", "absent");
-    const std::string name = root.string("name", "");
-    if (name.empty() || name.size() > 200)
-      throw FieldError(code::kOutOfRange, "/name", "1 to 200 characters", std::to_string(name.size()) + " characters");
-    const json* c = root.raw("case");
-    if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
-    api::check_campaign_case(*c, "/case", limits);
-    const json harmonics = api::read_campaign_harmonics(root, "harmonics", limits);
-    std::optional<std::string> calibration;
-    if (root.has("calibration")) {
-      calibration = root.string("calibration", "");
-      if (!api::valid_calibration_name(*calibration) || !store.calibration(*calibration))
-        throw FieldError(code::kInvalidValue, "/calibration", "the name of a stored calibration (GET /v1/calibrations lists them)",
-                         api::brief(json(*calibration)));
-    }
-    root.finish();
-    CampaignRecord rec{new_ulid(), now_rfc3339(), name, *c, harmonics, 0, calibration};
+    const api::CampaignRequest c = api::decode_campaign_request(
+        body_of(req), limits, [this](const std::string& name) { return store.calibration(name).has_value(); });
+    CampaignRecord rec{new_ulid(), now_rfc3339(), c.name, c.case_request, c.harmonics, 0, c.calibration};
     store.put_campaign(rec);
     res.set_header("Location", "/v1/campaigns/" + rec.id);
     send_json(res, 201, campaign_doc(rec));
@@ -1171,10 +1150,8 @@ void Service::Impl::add_campaign_routes() {
   add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
       [this, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
-        const json body = req.body.empty() ? json::object() : body_of(req);
-        Reader root(body);
-        const api::IdentificationParams params = api::decode_identification_params(root);
-        root.finish();
+        const api::IdentificationParams params =
+            api::decode_identification_params(req.body.empty() ? json::object() : body_of(req));
         std::vector<api::CampaignRunRef> runs;
         for (const auto& r : store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
         // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
@@ -1240,11 +1217,9 @@ void Service::Impl::add_calibration_routes() {
   };
   add("POST", "/v1/calibrations", Access::kWrite, [this, calibration_doc](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
-    if (body.is_object() && !body.contains("name"))
-      throw api::FieldError(api::code::kMissingField, "/name", "the calibration's name (1-64 of A-Z a-z 0-9 . _ -)", "absent");
     const json resolved = [&] {
       auto ticket = compute_slot();
-      return api::run_calibration(body, config.limits);
+      return api::run_calibration(body, config.limits, true);
     }();
     CalibrationRecord rec{new_ulid(), resolved.at("name").get<std::string>(), now_rfc3339(),
                           resolved.at("description").get<std::string>(), body, resolved.at("axes")};

@@ -63,4 +63,7 @@ CamSizeEstimate estimate_cam_size(const CamRequest& request);
 /// up front from estimate_cam_size, and again from the generated mesh and files.
 CamArtifacts run_cam(const json& body, const Limits& limits = {});
 
+/// A preview before ordering: the same request cut as a draft (checks reported, not enforced).
+CamArtifacts run_cam_preview(const json& body, const Limits& limits = {});
+
 }  // namespace cyclo::api

@@ -29,6 +29,17 @@ const char* to_string(RunKind kind);
 /// The kind of a name ("baseline", ...), or nullopt.
 std::optional<RunKind> run_kind(std::string_view name);
 
+/// A new campaign as posted: {"name", "case", "harmonics"?, "calibration"?}.
+struct CampaignRequest {
+  std::string name;                        ///< 1 to 200 characters
+  json case_request;                       ///< checked as a performance request without hhc
+  json harmonics;                          ///< read_campaign_harmonics
+  std::optional<std::string> calibration;  ///< a stored calibration's name, found with `exists`
+};
+/// Reads and checks the whole document; `exists(name)` says whether a stored calibration of that name is there.
+CampaignRequest decode_campaign_request(const json& body, const Limits& limits,
+                                        const std::function<bool(const std::string&)>& exists);
+
 /// Checks a campaign's case (errors point under `pointer`); an hhc member is refused.
 void check_campaign_case(const json& case_request, const std::string& pointer, const Limits& limits = {});
 
@@ -100,6 +111,8 @@ struct IdentificationParams {
   json reference_z = nullptr;  ///< as given (checked by the identification), or null
 };
 IdentificationParams decode_identification_params(Reader& root);
+/// The same from a whole body (the service's; an empty body is {}), finished.
+IdentificationParams decode_identification_params(const json& body);
 
 /// Cuts the single-step cam the way the front end keeps cams (the service stores it, the CLI writes files)
 /// and returns the document the answer shows as "cam".

@@ -45,7 +45,8 @@ bool valid_calibration_name(const std::string& name);
 /// "axes": {axis: {"source": "table"|"shaker", "min_hz", "max_hz", "near_resonance_hz": [...],
 /// "points": [{"frequency_hz", "magnitude", "phase_deg"}]}}}; the phase is unwrapped. The "axes" object
 /// is what the service stores, and it can be given inline as a reduction's "calibration".
-json run_calibration(const json& body, const Limits& limits = {});
+/// With `name_required` (the service, which stores it under its name) a body without "name" is 422 at /name.
+json run_calibration(const json& body, const Limits& limits = {}, bool name_required = false);
 
 /// Finds a stored calibration by name: its "axes" object, or nullopt when there is none of that name.
 using CalibrationLookup = std::function<std::optional<json>(const std::string& name)>;
