@@ -52,9 +52,16 @@ add_library(cyclo_service
   src/auth.cc
   src/config.cc
   src/connections.cc
+  src/http.cc
   src/ids.cc
   src/jobs.cc
   src/metrics.cc
+  src/router.cc
+  src/routes/calibrations.cc
+  src/routes/campaigns.cc
+  src/routes/cams.cc
+  src/routes/jobs.cc
+  src/routes/model.cc
   src/server.cc
   src/store.cc
 )

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "cyclo/api/campaign.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
 
@@ -47,6 +48,66 @@ TEST(RigCodec, ReductionRecoversTheSignalInAnyStatedUnits) {
     EXPECT_EQ(r["vibration"]["labels"][0], "ctx_s_4");
     EXPECT_EQ(r["vibration"]["z"].size(), 16u);
   }
+}
+
+// Record plausibility (README "Record plausibility"). The expected speeds are the record's construction
+// (10 rev/s), the limits the documented constants.
+TEST(RigCodec, ARecordSampledBelowFourSamplesPerSixteenPerRevPeriodIsRefused) {
+  // Every 7th sample of the 4 kHz record: 571 Hz, 3.57 samples per 16/Rev period at 600 rpm (160 Hz).
+  json slow = record();
+  for (const char* k : {"time", "fx", "fy", "mz", "pulse"}) {
+    json kept = json::array();
+    for (std::size_t i = 0; i < slow[k].size(); i += 7) kept.push_back(slow[k][i]);
+    slow[k] = kept;
+  }
+  try {
+    run_reduction({{"record", slow}});
+    FAIL() << "a record at 3.6 samples per 16/Rev period was reduced";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.code, code::kOutOfRange);
+    EXPECT_EQ(e.pointer, "/record/time");
+    EXPECT_NE(e.expected.find("at least 4 samples per 16/Rev period"), std::string::npos) << e.expected;
+    EXPECT_EQ(e.got.rfind("571.4", 0), 0u) << e.got;  // 1142 intervals in 1.9985 s
+  }
+  // Every 6th: 667 Hz, 4.17 samples per period: reduced.
+  json ok = record();
+  for (const char* k : {"time", "fx", "fy", "mz", "pulse"}) {
+    json kept = json::array();
+    for (std::size_t i = 0; i < ok[k].size(); i += 6) kept.push_back(ok[k][i]);
+    ok[k] = kept;
+  }
+  EXPECT_NO_THROW(run_reduction({{"record", ok}}));
+}
+
+TEST(RigCodec, ARecordsSpeedMustBeTheCampaignsWithinFivePercent) {
+  const json r = run_reduction({{"record", record()}});  // 600 rpm
+  EXPECT_NO_THROW(check_record_speed(r, 600.0 * (1 + 0.04), "/p"));
+  EXPECT_NO_THROW(check_record_speed(r, 600.0 * (1 - 0.04), "/p"));
+  for (double campaign_rpm : {600.0 * 1.07, 600.0 / 1.07, 0.6}) {
+    try {
+      check_record_speed(r, campaign_rpm, "/reduction/record/units/time");
+      FAIL() << campaign_rpm;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.code, code::kInvalidValue);
+      EXPECT_EQ(e.pointer, "/reduction/record/units/time");
+      // A ratio near 1000 names the time unit as the cause, with the fix.
+      const bool unit = std::string(e.what()).find("labelled \"ms\" read 1000 times too fast") != std::string::npos;
+      EXPECT_EQ(unit, campaign_rpm == 0.6) << e.what();
+    }
+  }
+}
+
+TEST(RigCodec, AThrustFarFromTheModelsIsAWarning) {
+  const json r = run_reduction({{"record", record()}});  // mean thrust hypot(0.1, 0.56) = 0.5689 N
+  const double thrust = std::hypot(0.1, 0.56);
+  EXPECT_TRUE(record_thrust_warnings(r, thrust * 2.9).empty());
+  EXPECT_TRUE(record_thrust_warnings(r, thrust / 2.9).empty());
+  const json w = record_thrust_warnings(r, thrust / 1000);  // a record in N read as kN
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0]["code"], "implausible_force");
+  constexpr double kResampledMeanN = 1e-5;  // the mean over whole resampled revolutions of the 4 kHz record
+  EXPECT_NEAR(w[0]["measured_thrust_n"].get<double>(), thrust, kResampledMeanN);
+  EXPECT_EQ(record_thrust_warnings(r, thrust * 3.1).size(), 1u);
 }
 
 TEST(RigCodec, CalibrationCorrectsAndRefusesUncoveredFrequencies) {

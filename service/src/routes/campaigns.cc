@@ -1,0 +1,220 @@
+// Stored campaigns (the experimental loop, thesis 8.4.4): campaigns, their runs, identification and the
+// campaign's cam sets. The workflow is api/campaign.h's; these routes read and write the store.
+#include "cyclo/api/campaign.h"
+#include "../service_impl.h"
+
+namespace cyclo::service {
+
+namespace {
+
+using api::FieldError;
+namespace code = api::code;
+
+}  // namespace
+
+void Service::Impl::add_campaign_routes() {
+  const api::Limits& limits = config.limits;
+
+  const auto campaign_doc = [](const CampaignRecord& c) {
+    const std::string base = "/v1/campaigns/" + c.id;
+    return json{{"id", c.id},
+                {"created_at", c.created_at},
+                {"name", c.name},
+                {"case", c.request},
+                {"harmonics", c.harmonics},
+                {"calibration", c.calibration ? json(*c.calibration) : json(nullptr)},
+                {"run_count", c.run_count},
+                {"links",
+                 {{"self", base},
+                  {"runs", base + "/runs"},
+                  {"identification", base + "/identification"},
+                  {"perturbation_cams", base + "/perturbation-cams"},
+                  {"confirmation_cams", base + "/confirmation-cams"}}}};
+  };
+  const auto run_doc = [](const RunRecord& r, const json& model) {
+    return json{{"id", r.id},
+                {"created_at", r.created_at},
+                {"kind", r.kind},
+                {"hhc", r.hhc},
+                {"cam_id", r.cam_id ? json(*r.cam_id) : json(nullptr)},
+                {"reduced", r.reduced},
+                {"measured", r.vibration},
+                {"model", model}};
+  };
+  // The model's vibration at a run's inputs (the campaign's case plus the run's hhc), as stored with the
+  // run when it was posted. Reads never run the model: a run stored before schema 4 has its prediction
+  // computed at start (backfill_run_models); should that have failed, it is computed here once and stored.
+  const auto model_at = [this](const CampaignRecord& c, const RunRecord& r) {
+    if (!r.model.is_null()) return r.model;
+    auto ticket = compute_slot();
+    json out = budgeted(smaller_advice(), [&](const api::Limits& limits) { return api::campaign_model(c.request, r.hhc, limits); });
+    metrics.count_evaluations("performance");
+    store.set_run_model(r.id, out);
+    return out;
+  };
+  const auto find_campaign = [this](const std::smatch& m) {
+    const std::string id = id_param(m, "campaign");
+    auto c = store.campaign(id);
+    if (!c) throw HttpError(404, "not_found", "no campaign " + id);
+    return *c;
+  };
+  add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc](const auto& req, auto& res, const auto&) {
+    const api::CampaignRequest c = api::decode_campaign_request(
+        body_of(req), limits, [this](const std::string& name) { return store.calibration(name).has_value(); });
+    CampaignRecord rec{new_ulid(), now_rfc3339(), c.name, c.case_request, c.harmonics, 0, c.calibration};
+    store.put_campaign(rec);
+    res.set_header("Location", "/v1/campaigns/" + rec.id);
+    send_json(res, 201, campaign_doc(rec));
+  });
+
+  add("GET", "/v1/campaigns", Access::kRead, [this, campaign_doc](const auto& req, auto& res, const auto&) {
+    send_page(req, res, "/v1/campaigns", "campaign", [this](int n, const auto& c) { return store.list_campaigns(n, c); },
+              campaign_doc);
+  });
+
+  add("GET", "/v1/campaigns/{id}", Access::kRead,
+      [this, campaign_doc, run_doc, model_at, find_campaign](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        json out = campaign_doc(c);
+        json runs = json::array();
+        for (const auto& r : store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r)));
+        out["runs"] = runs;
+        send_json(res, 200, out);
+      });
+
+  add("POST", "/v1/campaigns/{id}/runs", Access::kWrite,
+      [this, run_doc, find_campaign](const auto& req, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const json body = body_of(req);
+        api::CampaignRun run = [&] {
+          auto ticket = compute_slot();
+          return budgeted(smaller_advice(), [&](const api::Limits& limits) {
+            return api::read_campaign_run(c.request, body, limits, calibration_lookup(),
+                                          c.calibration ? json(*c.calibration) : json(nullptr));
+          });
+        }();
+        metrics.count_evaluations("performance");
+        if (run.cam_id && (!is_ulid(*run.cam_id) || !store.cam(*run.cam_id)))
+          throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", api::brief(json(*run.cam_id)));
+        RunRecord rec{new_ulid(), c.id, now_rfc3339(), api::to_string(run.kind), run.hhc, run.cam_id, run.vibration, run.reduction,
+                      !run.reduction.is_null(), run.model};
+        store.put_run(rec);
+        res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
+        json out = run_doc(rec, run.model);
+        out["warnings"] = run.warnings;
+        send_json(res, 201, out);
+      });
+
+  const auto run_id_param = [](const std::smatch& m) {
+    const std::string run_id = m[2].str();
+    if (!is_ulid(run_id))
+      throw HttpError(400, "invalid_id", "'" + api::message_text(run_id, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
+    return run_id;
+  };
+  // A run posted by mistake (the wrong kind, a second baseline) is removed; identification then uses the rest.
+  add("DELETE", "/v1/campaigns/{id}/runs/{run_id}", Access::kWrite,
+      [this, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const std::string run_id = run_id_param(m);
+        if (!store.delete_run(c.id, run_id)) throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+        log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "run deleted"}, {"campaign", c.id}, {"run", run_id}});
+        res.status = 204;
+      });
+  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
+      [this, run_doc, model_at, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const std::string run_id = run_id_param(m);
+        for (const auto& r : store.runs(c.id, true)) {
+          if (r.id != run_id) continue;
+          json out = run_doc(r, model_at(c, r));
+          out["reduction"] = r.reduction;
+          send_json(res, 200, out);
+          return;
+        }
+        throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+      });
+
+  // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction; the set
+  // shares one budget (the request's deadline).
+  const auto order_cams = [this](const std::vector<json>& requests) {
+    std::vector<CamRecord> recs;
+    hhc::Budget budget;
+    budget.deadline = Clock::now() + std::chrono::seconds(config.request_deadline_s);
+    budget.max_evaluations = config.request_max_evaluations;
+    budget.cancelled = client_gone();
+    api::Limits cam_limits = config.limits;
+    cam_limits.budget = &budget;
+    for (const auto& body : requests) {
+      api::CamArtifacts art = [&] {
+        auto ticket = compute_slot();
+        try {
+          return api::run_cam(body, cam_limits);
+        } catch (const hhc::Interrupted& e) {
+          budget_stopped(e, "order fewer cams at once");
+        }
+      }();
+      metrics.count_evaluations("cam");
+      recs.push_back({new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
+                      std::move(art.svg), std::move(art.departure_svg)});
+    }
+    store.put_cams(recs);
+    std::vector<CamSummary> out;
+    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest});
+    return out;
+  };
+
+  add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
+      [this, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
+        const CampaignRecord c = find_campaign(m);
+        const api::IdentificationParams params =
+            api::decode_identification_params(req.body.empty() ? json::object() : body_of(req));
+        std::vector<api::CampaignRunRef> runs;
+        for (const auto& r : store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
+        // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
+        // The identification holds a compute slot; the cam, ordered after it, takes its own.
+        std::optional<Admission::Ticket> ticket;
+        ticket.emplace(compute_slot());
+        const auto cut = [&](const json& cam_request) {
+          ticket.reset();
+          return cam_doc(order_cams({cam_request}).front());
+        };
+        json out = {{"campaign_id", c.id}};
+        out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
+          return api::run_campaign_identification(c.request, c.harmonics, runs, params, limits, cut);
+        }));
+        ticket.reset();
+        metrics.count_evaluations("identification");
+        send_json(res, 200, out);
+      });
+
+  // A set of cams (perturbations, or confirmations around the optimum): all generated and checked, then
+  // stored in one transaction; items in the set's order.
+  using SetReader = std::vector<api::CamSetItem> (*)(const json&, const json&, const json&, const api::Limits&);
+  const auto add_cam_set = [this, &limits, find_campaign, order_cams](const std::string& path, SetReader read, bool components) {
+    add("POST", path, Access::kWrite, [this, &limits, find_campaign, order_cams, read, components](const auto& req, auto& res, const auto& m) {
+      const CampaignRecord c = find_campaign(m);
+      const json body = body_of(req);
+      const auto set = read(c.request, c.harmonics, body, limits);
+      std::vector<json> requests;
+      for (const auto& p : set) requests.push_back(p.cam_request);
+      const auto ordered = order_cams(requests);
+      json items = json::array();
+      for (std::size_t i = 0; i < ordered.size(); ++i) {
+        json item = json::object();
+        if (components) item["component"] = set[i].component;
+        item["amplitude_deg"] = set[i].amplitude_deg;
+        item["hhc"] = set[i].hhc;
+        item["cam"] = cam_doc(ordered[i]);
+        items.push_back(item);
+      }
+      json out = {{"campaign_id", c.id}, {"harmonic", body.at("harmonic")}};
+      if (!components) out["phase_deg"] = body.at("phase_deg");
+      out["items"] = items;
+      send_json(res, 201, out);
+    });
+  };
+  add_cam_set("/v1/campaigns/{id}/perturbation-cams", &api::perturbation_cam_requests, true);
+  add_cam_set("/v1/campaigns/{id}/confirmation-cams", &api::confirmation_cam_requests, false);
+}
+
+}  // namespace cyclo::service
