@@ -2257,7 +2257,7 @@ components:
         model_thrust_n: {type: number}
     CampaignDetail:
       type: object
-      required: [id, created_at, name, case, harmonics, calibration, run_count, links, runs]
+      required: [id, created_at, name, case, harmonics, calibration, run_count, links, runs, cams]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -2269,6 +2269,35 @@ components:
         run_count: {type: integer, minimum: 0}
         links: {$ref: '#/components/schemas/CampaignLinks'}
         runs: {type: array, items: {$ref: '#/components/schemas/CampaignRun'}}
+        cams:
+          type: array
+          description: The cams ordered from the campaign (perturbation and confirmation sets, the single step), in the order they were ordered.
+          items: {$ref: '#/components/schemas/CampaignCam'}
+    CampaignCam:
+      type: object
+      additionalProperties: false
+      required: [position, kind, cam_id, created_at, stored, hhc]
+      properties:
+        position: {type: integer, minimum: 0, description: '0, 1, ... in the order the cams were ordered.'}
+        kind: {type: string, enum: [perturbation, confirmation, single_step]}
+        cam_id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        created_at: {type: string, format: date-time}
+        stored: {type: boolean, description: 'False once the cam was deleted (DELETE /v1/cams/{id}); the entry stays.'}
+        hhc: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}, description: The inputs the cam carries.}
+        component: {type: string, enum: [sine, cosine], description: A perturbation cam's component.}
+        amplitude_deg: {type: number, description: The set's amplitude (perturbation and confirmation cams).}
+        phase_deg: {type: number, description: A confirmation cam's constant phase.}
+        links:
+          type: object
+          additionalProperties: false
+          description: Present while the cam is stored.
+          required: [self, stl, dxf, preview, departure]
+          properties:
+            self: {type: string}
+            stl: {type: string}
+            dxf: {type: string}
+            preview: {type: string}
+            departure: {type: string}
     CampaignIdentificationRequest:
       type: object
       additionalProperties: false

@@ -66,6 +66,14 @@ json hhc_components(const json& resolved) {
   return out;
 }
 
+json decode_case_hhc(const json& request, const Limits& limits) {
+  json body = request;
+  if (body.is_object()) body.erase("cam");
+  json out = json::array();
+  for (const auto& h : decode_performance_request(body, limits).rotor_case.harmonics) out.push_back(encode_hhc_input(h));
+  return out;
+}
+
 json case_with(const json& case_request, const json& hhc) {
   json body = case_request;
   body["hhc"] = hhc;

@@ -74,6 +74,20 @@ ALTER TABLE campaigns ADD COLUMN calibration TEXT REFERENCES calibrations (name)
 ALTER TABLE runs ADD COLUMN model TEXT;
 CREATE INDEX runs_by_cam ON runs (cam_id);
 )sql",
+    // 5: the cams ordered from a campaign, in order (perturbation and confirmation sets, the single step),
+    // with what each is for: they stay listed with the campaign after a reload. cam_id is not a foreign key:
+    // a deleted cam stays listed (as deleted) so that the campaign's history keeps which cam was which.
+    R"sql(
+CREATE TABLE campaign_cams (
+  campaign_id TEXT NOT NULL REFERENCES campaigns (id),
+  position    INTEGER NOT NULL,
+  cam_id      TEXT NOT NULL,
+  kind        TEXT NOT NULL CHECK (kind IN ('perturbation', 'confirmation', 'single_step')),
+  detail      TEXT NOT NULL,
+  created_at  TEXT NOT NULL,
+  PRIMARY KEY (campaign_id, position)
+);
+)sql",
 };
 
 class Stmt {
@@ -302,6 +316,49 @@ void Store::put_cams(const std::vector<CamRecord>& cams) {
   transaction([&] {
     for (const auto& c : cams) insert_cam(c);
   });
+}
+
+void Store::put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
+                              const std::vector<CampaignCamRecord>& links) {
+  std::lock_guard lock(mu_);
+  std::size_t bytes = 0;
+  for (const auto& c : cams) bytes += cam_bytes(c);
+  for (const auto& l : links) bytes += api::json_text(l.detail).size() + 64;
+  check_quota(bytes);
+  transaction([&] {
+    for (const auto& c : cams) insert_cam(c);
+    long long position = 0;
+    {
+      Stmt s(db_, "SELECT COALESCE(MAX(position) + 1, 0) FROM campaign_cams WHERE campaign_id = ?1");
+      s.text(1, campaign_id);
+      if (s.step()) position = s.col_int(0);
+    }
+    for (const auto& l : links) {
+      Stmt(db_, "INSERT INTO campaign_cams (campaign_id, position, cam_id, kind, detail, created_at) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6)")
+          .text(1, campaign_id).integer(2, position++).text(3, l.cam_id).text(4, l.kind)
+          .text(5, api::json_text(l.detail)).text(6, l.created_at).step();
+    }
+  });
+}
+
+std::vector<CampaignCamRecord> Store::campaign_cams(const std::string& campaign_id) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "SELECT l.position, l.cam_id, l.kind, l.detail, l.created_at, c.id IS NOT NULL FROM campaign_cams l "
+              "LEFT JOIN cams c ON c.id = l.cam_id WHERE l.campaign_id = ?1 ORDER BY l.position");
+  s.text(1, campaign_id);
+  std::vector<CampaignCamRecord> out;
+  while (s.step()) {
+    CampaignCamRecord r;
+    r.position = s.col_int(0);
+    r.cam_id = s.col_text(1);
+    r.kind = s.col_text(2);
+    r.detail = parse_stored(s.col_text(3));
+    r.created_at = s.col_text(4);
+    r.stored = s.col_int(5) != 0;
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 CamDeletion Store::delete_cam(const std::string& id, std::string* user) {

@@ -190,6 +190,21 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   assert.equal(noPhase.status, 422);
   assertContract('POST', '/v1/campaigns/{id}/confirmation-cams', noPhase);
   assert.equal(noPhase.json.pointer, '/phase_deg');
+
+  // Issue 11 item 5: every cam ordered from the campaign is listed with it, in order, with its kind and inputs
+  // (the perturbation set, the single step, the confirmation set); a refused set adds nothing.
+  const listed = await call('GET', '/v1/campaigns/' + c.id);
+  assertContract('GET', '/v1/campaigns/{id}', listed);
+  const cams = listed.json.cams;
+  assert.deepEqual(cams.map((k) => k.kind), ['perturbation', 'perturbation', 'perturbation', 'perturbation', 'single_step',
+                                             'confirmation', 'confirmation', 'confirmation']);
+  assert.deepEqual(cams.map((k) => k.position), [0, 1, 2, 3, 4, 5, 6, 7]);
+  assert.deepEqual(cams.map((k) => k.cam_id), [...p.json.items.map((i) => i.cam.id), o.json.cam.id, ...cc.json.items.map((i) => i.cam.id)]);
+  assert.deepEqual(cams.slice(0, 4).map((k) => [k.component, k.amplitude_deg]), [['sine', 3], ['cosine', 3], ['sine', 6], ['cosine', 6]]);
+  assert.ok(Math.abs(cams[4].hhc[0].amplitude_deg - a) < 1e-9, JSON.stringify(cams[4].hhc));
+  assert.deepEqual(cams.slice(5).map((k) => k.amplitude_deg), amplitudes);
+  assert.ok(cams.slice(5).every((k) => Math.abs(k.phase_deg - phase) < 1e-12));
+  assert.ok(cams.every((k) => k.stored && k.links.stl === `/v1/cams/${k.cam_id}/cam.stl`));
 });
 
 test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {
@@ -374,7 +389,7 @@ test('campaigns persist across a restart; writes need the write scope when token
   fs.writeFileSync(f, `${WRITE} write\n${READ} read\n`);
   const dataDir = tempDir();
   let s = await startService({dataDir, args: ['--tokens-file', f]});
-  let id;
+  let id, orderedCams;
   try {
     const body = {name: 'auth', case: CASE};
     const none = await request(s.base, 'POST', '/v1/campaigns', {body});
@@ -391,6 +406,9 @@ test('campaigns persist across a restart; writes need the write scope when token
     assert.equal(runRo.status, 403);
     assertContract('POST', '/v1/campaigns/{id}/runs', runRo);
     assert.equal((await request(s.base, 'POST', `/v1/campaigns/${id}/runs`, {body: {kind: 'baseline', vibration: {z}}, token: WRITE})).status, 201);
+    const pc = await request(s.base, 'POST', `/v1/campaigns/${id}/perturbation-cams`, {body: {harmonic: 3, amplitudes_deg: [2]}, token: WRITE});
+    assert.equal(pc.status, 201, pc.text);
+    orderedCams = pc.json.items.map((i) => i.cam.id);
     const read = await request(s.base, 'GET', '/v1/campaigns/' + id, {token: READ});
     assert.equal(read.status, 200);
     const table = {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 200, magnitude: 1.2, phase_deg: -20}]};
@@ -406,6 +424,9 @@ test('campaigns persist across a restart; writes need the write scope when token
     assertContract('GET', '/v1/campaigns/{id}', g);
     assert.equal(g.json.runs.length, 1);
     assert.equal(g.json.runs[0].kind, 'baseline');
+    // The campaign's cams after the restart: which cam is which (issue 11 item 5).
+    assert.deepEqual(g.json.cams.map((k) => [k.kind, k.component, k.amplitude_deg, k.cam_id]),
+                     [['perturbation', 'sine', 2, orderedCams[0]], ['perturbation', 'cosine', 2, orderedCams[1]]]);
     const cal = await request(s.base, 'GET', '/v1/calibrations/kept');
     assert.equal(cal.status, 200);
     assert.equal(cal.json.axes.fx.points[1].magnitude, 1.2);

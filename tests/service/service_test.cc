@@ -286,6 +286,38 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
   std::filesystem::remove_all(dir);
 }
 
+// Version 5: the cams ordered from a campaign are listed with it, in order, and stay listed (as deleted)
+// when a cam is deleted; a set is stored whole or not at all.
+TEST(Store, CampaignCamsKeepTheirOrderAndOutliveTheirCams) {
+  const auto dir = temp_dir("store-campaign-cams");
+  Store s(dir);
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  s.put_campaign(c);
+  CamRecord a{new_ulid(), now_rfc3339(), json::object(), json::object(), "a", "a", "a", "a"};
+  CamRecord b{new_ulid(), now_rfc3339(), json::object(), json::object(), "b", "b", "b", "b"};
+  s.put_campaign_cams(c.id, {a, b},
+                      {{0, a.id, "perturbation", json{{"component", "sine"}}, a.created_at, true},
+                       {0, b.id, "perturbation", json{{"component", "cosine"}}, b.created_at, true}});
+  CamRecord d{new_ulid(), now_rfc3339(), json::object(), json::object(), "d", "d", "d", "d"};
+  s.put_campaign_cams(c.id, {d}, {{0, d.id, "single_step", json{{"hhc", json::array()}}, d.created_at, true}});
+  // A bad kind stores neither the cam nor its entry.
+  CamRecord e{new_ulid(), now_rfc3339(), json::object(), json::object(), "e", "e", "e", "e"};
+  EXPECT_THROW(s.put_campaign_cams(c.id, {e}, {{0, e.id, "guess", json::object(), e.created_at, true}}), StoreError);
+  EXPECT_FALSE(s.cam(e.id));
+  EXPECT_EQ(s.delete_cam(b.id), CamDeletion::kDeleted);
+  const auto cams = s.campaign_cams(c.id);
+  ASSERT_EQ(cams.size(), 3u);
+  EXPECT_EQ(cams[0].cam_id, a.id);
+  EXPECT_EQ(cams[1].cam_id, b.id);
+  EXPECT_EQ(cams[2].cam_id, d.id);
+  EXPECT_EQ(cams[2].position, 2);
+  EXPECT_EQ(cams[1].detail["component"], "cosine");
+  EXPECT_TRUE(cams[0].stored);
+  EXPECT_FALSE(cams[1].stored);
+  EXPECT_EQ(cams[2].kind, "single_step");
+  std::filesystem::remove_all(dir);
+}
+
 // Version 3: a version-2 database keeps its campaigns; calibrations are unique by name and a campaign's
 // default calibration must be a stored one.
 TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
@@ -300,7 +332,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
-        "DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
+        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -348,12 +380,13 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; UPDATE schema_version SET version = 3;";
+    const char* down = "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
+                       "UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
   Store s(dir);
-  EXPECT_EQ(s.schema_version(), 4);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   const auto missing = s.runs_without_model();
   ASSERT_EQ(missing.size(), 1u);
   EXPECT_EQ(missing[0].id, old_run.id);

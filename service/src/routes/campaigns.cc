@@ -79,6 +79,17 @@ void Service::Impl::add_campaign_routes() {
         json runs = json::array();
         for (const auto& r : store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r)));
         out["runs"] = runs;
+        // The cams ordered from the campaign, in order, with what each was for.
+        json cams = json::array();
+        for (const auto& k : store.campaign_cams(c.id)) {
+          json e = {{"position", k.position}, {"kind", k.kind}, {"cam_id", k.cam_id}, {"created_at", k.created_at},
+                    {"stored", k.stored}};
+          for (const char* f : {"component", "amplitude_deg", "phase_deg", "hhc"})
+            if (k.detail.contains(f)) e[f] = k.detail[f];
+          if (k.stored) e["links"] = cam_doc({k.cam_id, k.created_at, json::object()}).at("links");
+          cams.push_back(e);
+        }
+        out["cams"] = cams;
         send_json(res, 200, out);
       });
 
@@ -136,7 +147,9 @@ void Service::Impl::add_campaign_routes() {
 
   // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction; the set
   // shares one budget (the request's deadline).
-  const auto order_cams = [this](const std::vector<json>& requests) {
+  // Each cam is listed with the campaign (kind and detail per cam, store.campaign_cams) in the same transaction.
+  const auto order_cams = [this](const std::string& campaign_id, const std::vector<json>& requests, const std::string& kind,
+                                 const std::vector<json>& details) {
     std::vector<CamRecord> recs;
     hhc::Budget budget;
     budget.deadline = Clock::now() + std::chrono::seconds(config.request_deadline_s);
@@ -157,7 +170,9 @@ void Service::Impl::add_campaign_routes() {
       recs.push_back({new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
                       std::move(art.svg), std::move(art.departure_svg)});
     }
-    store.put_cams(recs);
+    std::vector<CampaignCamRecord> links;
+    for (std::size_t i = 0; i < recs.size(); ++i) links.push_back({0, recs[i].id, kind, details[i], recs[i].created_at, true});
+    store.put_campaign_cams(campaign_id, recs, links);
     std::vector<CamSummary> out;
     for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest});
     return out;
@@ -176,7 +191,8 @@ void Service::Impl::add_campaign_routes() {
         ticket.emplace(compute_slot());
         const auto cut = [&](const json& cam_request) {
           ticket.reset();
-          return cam_doc(order_cams({cam_request}).front());
+          const json detail = {{"hhc", api::decode_case_hhc(cam_request, config.limits)}};
+          return cam_doc(order_cams(c.id, {cam_request}, "single_step", {detail}).front());
         };
         json out = {{"campaign_id", c.id}};
         out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
@@ -195,9 +211,15 @@ void Service::Impl::add_campaign_routes() {
       const CampaignRecord c = find_campaign(m);
       const json body = body_of(req);
       const auto set = read(c.request, c.harmonics, body, limits);
-      std::vector<json> requests;
-      for (const auto& p : set) requests.push_back(p.cam_request);
-      const auto ordered = order_cams(requests);
+      std::vector<json> requests, details;
+      for (const auto& p : set) {
+        requests.push_back(p.cam_request);
+        json d = {{"hhc", p.hhc}, {"amplitude_deg", p.amplitude_deg}};
+        if (components) d["component"] = p.component;
+        else d["phase_deg"] = body.at("phase_deg");
+        details.push_back(d);
+      }
+      const auto ordered = order_cams(c.id, requests, components ? "perturbation" : "confirmation", details);
       json items = json::array();
       for (std::size_t i = 0; i < ordered.size(); ++i) {
         json item = json::object();

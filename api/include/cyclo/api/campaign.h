@@ -49,6 +49,10 @@ json read_campaign_harmonics(Reader& root, const char* member, const Limits& lim
 /// {harmonic, sine_deg, cosine_deg} of resolved inputs (the form the decoders take).
 json hhc_components(const json& resolved);
 
+/// The resolved inputs ({harmonic, sine_deg, cosine_deg, amplitude_deg, phase_deg}) of a performance or cam
+/// request (its "cam" member aside).
+json decode_case_hhc(const json& request, const Limits& limits = {});
+
 /// The case with these inputs: a performance (or, with "cam", a cam) request.
 json case_with(const json& case_request, const json& hhc);
 

@@ -15,7 +15,8 @@
 // tables, unique by name, never changed once stored) and a campaign's default calibration
 // (campaigns.calibration references calibrations.name). Version 4 stores with each run what the model predicted
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
-// have it null until the service fills them in once (runs_without_model, set_run_model). Jobs that were
+// have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
+// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Jobs that were
 // queued or running when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
@@ -102,6 +103,16 @@ struct RunRecord {
   json model;        ///< the model's vibration at the run's inputs, stored with it (null: not yet computed)
 };
 
+/// A cam ordered from a campaign, in the campaign's order: what it is for and with which inputs.
+struct CampaignCamRecord {
+  long long position = 0;  ///< 0, 1, ... in the order the cams were ordered
+  std::string cam_id;
+  std::string kind;        ///< perturbation, confirmation, single_step
+  json detail;             ///< {hhc, component?, amplitude_deg?, phase_deg?}
+  std::string created_at;
+  bool stored = true;      ///< false once the cam itself was deleted (the entry stays)
+};
+
 class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -124,7 +135,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 4;
+  static constexpr int kSchemaVersion = 5;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -150,6 +161,12 @@ class Store {
 
   /// Several cams in one transaction: all stored or none.
   void put_cams(const std::vector<CamRecord>& cams);
+  /// Cams ordered from a campaign and their entries in its list, all in one transaction (the entries are
+  /// appended after the campaign's earlier ones, positions numbered on).
+  void put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
+                         const std::vector<CampaignCamRecord>& links);
+  /// The campaign's cams in the order they were ordered.
+  std::vector<CampaignCamRecord> campaign_cams(const std::string& campaign_id);
   /// Removes a cam unless a campaign run names it (kInUse, with that run's "campaign/run" in *user).
   CamDeletion delete_cam(const std::string& id, std::string* user = nullptr);
 
