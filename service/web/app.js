@@ -28,7 +28,7 @@ const state = {
   partCam: null,
 };
 
-const FIELD_IDS = ['rpm', 'amplitude_deg', 'phase_deg', 'radius_m', 'span_m', 'chord_m', 'blade_count',
+const FIELD_IDS = ['rpm', 'amplitude_deg', 'phase_deg', 'radius_m', 'span_m', 'chord_m', 'blade_count', 'air_pressure_pa', 'air_temperature_k',
                    'bearing_od_mm', 'clearance_mm', 'groove_depth_mm', 'plate_thickness_mm', 'bolt_count'];
 
 // ---------- the request ----------
@@ -62,6 +62,7 @@ function buildRequest({mark = false} = {}) {
   const form = {
     operating_point: {rpm: f('rpm'), pitch: {amplitude_deg: f('amplitude_deg'), phase_deg: f('phase_deg')}},
     rotor: {radius_m: f('radius_m'), span_m: f('span_m'), chord_m: f('chord_m'), blade_count: f('blade_count')},
+    air: {pressure_pa: f('air_pressure_pa'), temperature_k: f('air_temperature_k')},
     hhc,
     cam: {bearing_od_mm: f('bearing_od_mm'), clearance_mm: f('clearance_mm'), groove_depth_mm: f('groove_depth_mm'),
           plate_thickness_mm: f('plate_thickness_mm'), bolts: {count: f('bolt_count')}},
@@ -616,7 +617,8 @@ async function reopenCam(c) {
   };
   const paths = {rpm: ['operating_point', 'rpm'], amplitude_deg: ['operating_point', 'pitch', 'amplitude_deg'],
                  phase_deg: ['operating_point', 'pitch', 'phase_deg'], radius_m: ['rotor', 'radius_m'], span_m: ['rotor', 'span_m'],
-                 chord_m: ['rotor', 'chord_m'], blade_count: ['rotor', 'blade_count'], bearing_od_mm: ['cam', 'bearing_od_mm'],
+                 chord_m: ['rotor', 'chord_m'], blade_count: ['rotor', 'blade_count'], air_pressure_pa: ['air', 'pressure_pa'],
+                 air_temperature_k: ['air', 'temperature_k'], bearing_od_mm: ['cam', 'bearing_od_mm'],
                  clearance_mm: ['cam', 'clearance_mm'], groove_depth_mm: ['cam', 'groove_depth_mm'],
                  plate_thickness_mm: ['cam', 'plate_thickness_mm'], bolt_count: ['cam', 'bolts', 'count']};
   for (const [id, path] of Object.entries(paths)) {

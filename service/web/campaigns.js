@@ -77,9 +77,10 @@ function refreshButtons() {
   $('cal_create').disabled = !calName || !calFiles || busy($('cal_create'));
   why('cal_why', !calName && !calFiles ? 'Give a name and choose at least one table.' : !calName ? 'Give the calibration a name.' : !calFiles ? 'Choose at least one table (Fx, Fy or Mz).' : '');
   if (!current) return;
-  const hasFile = $('run_file').files.length > 0;
-  $('add_run').disabled = !hasFile || busy($('add_run'));
-  why('add_run_why', hasFile ? '' : 'Choose the record file first.');
+  const typedZ = runSource() === 'z';
+  const ready = typedZ ? $('run_z').value.trim() !== '' : $('run_file').files.length > 0;
+  $('add_run').disabled = !ready || busy($('add_run'));
+  why('add_run_why', ready ? '' : typedZ ? 'Type the measured z first.' : 'Choose the record file first.');
   const baselines = current.runs.filter((r) => r.kind === 'baseline').length;
   const perturbations = current.runs.filter((r) => r.kind === 'perturbation').length;
   const canIdentify = baselines > 0 && perturbations > 0;
@@ -112,6 +113,19 @@ async function loadList(reset) {
   $('campaigns_empty').hidden = $('campaign_list').tBodies[0].rows.length > 0;
 }
 
+// The typed members of an air object (pressure, temperature): a field left empty is not sent, so that the
+// service's own default (or the campaign's air) applies and the reduction says where its air came from.
+function typedAir(pressure, temperature) {
+  const air = {};
+  for (const [k, input] of [['pressure_pa', pressure], ['temperature_k', temperature]]) {
+    if (input.value.trim() === '') continue;
+    const r = readNumber(input);
+    if (r.error) throw new FieldError(input, r.error);
+    air[k] = r.value;
+  }
+  return Object.keys(air).length ? air : null;
+}
+
 async function create() {
   const name = $('new_name').value.trim();
   if (!name) throw new FieldError($('new_name'), 'give the campaign a name');
@@ -126,6 +140,8 @@ async function create() {
     case: {operating_point: {rpm: readNumber($('new_rpm')).value, pitch: {amplitude_deg: readNumber($('new_amplitude')).value}}},
     harmonics: harmonics.value,
   };
+  const air = typedAir($('new_air_pressure'), $('new_air_temperature'));
+  if (air) body.case.air = air;
   const calibration = $('new_calibration').value;
   if (calibration) body.calibration = calibration;
   const c = await call('POST', '/v1/campaigns', JSON.parse(JSON.stringify(body)));
@@ -286,6 +302,7 @@ async function show(id, {scroll = false} = {}) {
     body.appendChild(tr);
   }
   $('runs_empty').hidden = c.runs.length > 0;
+  showCampaignCams(c);
   if (selectedRun && !c.runs.some((r) => r.id === selectedRun)) { selectedRun = null; $('run_detail').hidden = true; }
   markSelected();
   fillZRunSelect();
@@ -295,6 +312,51 @@ async function show(id, {scroll = false} = {}) {
   refreshConfirmation();  // not awaited: the model curve follows on its own
   if (scroll && innerWidth < 900) $('detail').scrollIntoView({block: 'start'});
   if (selectedRun) await selectRun(selectedRun);
+}
+
+// Every cam ordered from the campaign, in order (stored with it: they are here after a reload), each with
+// what it is for, its inputs, when it was ordered, its files, and a button that makes it the next run's cam.
+const CAM_KINDS = {perturbation: 'perturbation', confirmation: 'confirmation', single_step: 'single step (next cam)'};
+const RUN_KIND_OF_CAM = {perturbation: 'perturbation', confirmation: 'other', single_step: 'optimum'};
+function showCampaignCams(c) {
+  const tb = $('campaign_cams').tBodies[0];
+  tb.textContent = '';
+  for (const k of c.cams || []) {
+    const tr = tb.insertRow();
+    tr.dataset.cam = k.cam_id;
+    tr.dataset.kind = k.kind;
+    cell(tr, String(k.position + 1)).dataset.label = '#';
+    cell(tr, CAM_KINDS[k.kind] + (k.component ? ` (${k.component})` : '')).dataset.label = 'kind';
+    cell(tr, k.amplitude_deg === undefined ? '—' : String(k.amplitude_deg) + (k.phase_deg === undefined ? '' : ` at ${sig(k.phase_deg, 4)}°`)).dataset.label = 'amplitude (deg)';
+    cell(tr, hhcText(k.hhc)).dataset.label = 'hhc';
+    cell(tr, k.cam_id, 'mono').dataset.label = 'cam';
+    cell(tr, shortTime(k.created_at)).dataset.label = 'ordered';
+    const files = cell(tr, '', 'downloads');
+    files.dataset.label = 'files';
+    if (k.stored) {
+      files.append(link(k.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
+                   link(k.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
+                   link(k.links.departure, 'departure', {blank: true, cls: 'departure'}), ' ',
+                   link(k.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
+    } else {
+      files.textContent = 'deleted from the store';
+    }
+    const use = el('button', {type: 'button', class: 'small use', text: 'Use for the next run', title: 'fill the add-run form with this cam and its inputs'});
+    use.addEventListener('click', () => prefillRun({hhc: k.hhc, cam: {id: k.cam_id}}, RUN_KIND_OF_CAM[k.kind]));
+    cell(tr, '').appendChild(use);
+  }
+  $('campaign_cams').hidden = !(c.cams || []).length;
+  $('cams_empty').hidden = (c.cams || []).length > 0;
+}
+
+// After ordering cams: the campaign's list of cams as stored now.
+async function refreshCams() {
+  if (!current) return;
+  const id = current.id;
+  const c = await call('GET', '/v1/campaigns/' + id);
+  if (!current || current.id !== id) return;
+  current.cams = c.cams;
+  showCampaignCams(current);
 }
 
 function showCampaignCalibration(c) {
@@ -590,6 +652,7 @@ async function orderPerturbation() {
     camCells(tr, item, 'perturbation');
   }
   $('perturbation_items').hidden = false;
+  await refreshCams();
   status($('pert_status'), `${doc.items.length} cams stored (sine and cosine per amplitude).`, 'ok');
 }
 
@@ -673,6 +736,7 @@ async function orderConfirmation() {
     camCells(tr, item, 'other');
   }
   $('confirmation_items').hidden = false;
+  await refreshCams();
   status($('conf_status'), `${doc.items.length} confirmation cams stored.`, 'ok');
 }
 
@@ -869,6 +933,7 @@ async function identify(order) {
     $('next_stl').href = doc.cam.links.stl;
     $('next_svg').href = doc.cam.links.preview;
     $('next_departure').href = doc.cam.links.departure;
+    await refreshCams();
   }
   status($('ident_status'), order && doc.cam ? `Identified; the next cam ${doc.cam.id} is stored (see Next cam).` : 'Identified: the matrix and the single step are below.', 'ok');
 }
@@ -922,8 +987,39 @@ function parseHhc(text) {
   });
 }
 
+const runSource = () => document.querySelector('input[name=run_source]:checked').value;
+
+function showRunSource() {
+  const typedZ = runSource() === 'z';
+  $('run_z_field').hidden = !typedZ;
+  $('run_record_fields').hidden = typedZ;
+  refreshButtons();
+}
+
+// z as typed: numbers separated by commas, spaces or new lines (the service checks its length and labels).
+function parseZ(text) {
+  const parts = text.split(/[\s,;]+/).filter(Boolean);
+  if (!parts.length) throw new FieldError($('run_z'), 'type the measured z: numbers separated by commas or spaces');
+  return parts.map((t, i) => {
+    const v = csvNumber(t);
+    if (!Number.isFinite(v)) throw new FieldError($('run_z'), `entry ${i + 1}, “${t}”, is not a number`);
+    return v;
+  });
+}
+
 async function addRun() {
   if (!current) return;
+  if (runSource() === 'z') {
+    const body = {kind: $('run_kind').value, hhc: parseHhc($('run_hhc').value), vibration: {z: parseZ($('run_z').value)}};
+    const cam = $('run_cam').value.trim();
+    if (cam) body.cam_id = cam;
+    const run = await call('POST', current.links.runs, body);
+    for (const id of ['run_z', 'run_cam']) $(id).value = '';
+    await show(current.id);
+    await loadList(true);
+    status($('run_status'), `Run ${run.kind} added from the typed z (${current.runs.length} runs): J measured ${expo(run.measured.j)}, model ${expo(run.model.j)}.`, 'ok');
+    return;
+  }
   const file = $('run_file').files[0];
   if (!file) throw new FieldError($('run_file'), 'choose a record file (CSV) first');
   const units = {time: $('unit_time').value, force: $('unit_force').value, torque: $('unit_torque').value};
@@ -932,6 +1028,8 @@ async function addRun() {
     hhc: parseHhc($('run_hhc').value),
     reduction: {record: {units, csv: await file.text()}},
   };
+  const air = typedAir($('run_air_pressure'), $('run_air_temperature'));
+  if (air) body.reduction.air = air;
   for (const which of ['before', 'after']) {
     const tare = await readTareFile(which);  // a tare record has no pulse or angle: units and samples only
     if (tare) body.reduction['tare_' + which] = {units: {...units}, csv: tare.text};
@@ -941,12 +1039,14 @@ async function addRun() {
   const calibration = $('run_calibration').value;
   if (calibration) body.reduction.calibration = calibration;
   const run = await call('POST', current.links.runs, body);
+  const warned = (run.warnings || []).map((w) => w.message).join(' ');
   // Each run states its own record, tares and cam: none carries over to the next run by accident.
   for (const id of ['run_file', 'tare_before_file', 'tare_after_file', 'run_cam']) $(id).value = '';
   for (const id of ['tare_before_info', 'tare_after_info']) $(id).textContent = '';
   await show(current.id);
   await loadList(true);
-  status($('run_status'), `Run ${run.kind} added (${current.runs.length} runs): J measured ${expo(run.measured.j)}, model ${expo(run.model.j)}.`, 'ok');
+  status($('run_status'), `Run ${run.kind} added (${current.runs.length} runs): J measured ${expo(run.measured.j)}, model ${expo(run.model.j)}.` +
+    (warned ? ` Warning: ${warned}` : ''), warned ? 'warn' : 'ok');
 }
 
 // The campaign list's run count for the campaign shown, in place (the pages loaded stay loaded).
@@ -998,6 +1098,8 @@ async function init() {
   for (const which of ['before', 'after']) on(`tare_${which}_file`, 'change', () => describeTareFile(which));
   on('unit_time', 'change', () => { for (const which of ['before', 'after']) describeTareFile(which); });
   on('run_file', 'change', () => { setError($('run_file'), ''); refreshButtons(); });
+  on('run_z', 'input', () => { setError($('run_z'), ''); refreshButtons(); });
+  for (const r of document.querySelectorAll('input[name=run_source]')) r.addEventListener('change', showRunSource);
   on('more', 'click', () => guarded(() => loadList(false)));
   on('create', 'click', () => action(create, opts('create_status', 'new_box', 'create')));
   on('identify', 'click', () => action(() => identify(false), opts('ident_status', 'ident_box', 'identify', 'order_next')));
@@ -1015,7 +1117,7 @@ async function init() {
   for (const id of ['new_name', 'cal_name']) on(id, 'input', refreshButtons);
   for (const axis of AXES) on('cal_file_' + axis, 'change', () => describeCalibrationFile(axis));
   // A number typed is checked at once against the contract's range, beside its field.
-  for (const box of ['new_box', 'pert_box', 'ident_box', 'confirmation_box']) {
+  for (const box of ['new_box', 'add_run_box', 'pert_box', 'ident_box', 'confirmation_box']) {
     $(box).addEventListener('input', (ev) => {
       if (!ev.target.matches('input[data-pointer][data-type]')) return;
       const r = readField(ev.target, {what: ev.target.dataset.kind === 'list' ? (ev.target.id === 'new_harmonics' ? 'harmonic' : 'amplitude') : 'value'});

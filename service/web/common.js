@@ -60,6 +60,7 @@ export function status(elm, text, kind = 'bad') {
   elm.classList.toggle('bad', kind === 'bad');
   elm.classList.toggle('ok', kind === 'ok');
   elm.classList.toggle('busy', kind === 'busy');
+  elm.classList.toggle('warn', kind === 'warn');
 }
 
 /// An error about one field of the page (a file that is not a CSV table, a list that is not numbers):

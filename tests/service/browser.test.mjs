@@ -3,7 +3,7 @@
 // calibrations; and, each at 1280 px and at 390 px wide, the defects of issue 11 (typed text, defaults, stale
 // cam links, the optimiser's report, the checks, errors beside their fields, no horizontal scroll, ticks,
 // the groove preview, past cams, the campaign case, buttons, labels, favicon) and the comparison, exports and
-// 3D view. Expected values come from the contract file (api/openapi.yaml read by the yaml package), from the
+// 3D view; the campaign's ordered cams after a reload, a typed z as a run and the air inputs. Expected values come from the contract file (api/openapi.yaml read by the yaml package), from the
 // service's own documents fetched by the test, or from definitions (the HHC part of a schedule without HHC is 0).
 import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
@@ -1285,3 +1285,83 @@ test('exports: a plot as a standalone SVG, a table as CSV', async () => {
   assert.match(summary.text, /^,baseline,with HHC,change\r\n/);
   await context.close();
 });
+
+// Issue 11 item 5, at both widths: a campaign's ordered cams are listed with it after a reload (kind, inputs,
+// cam, when, files), a z vector typed in is a run, and the record's and the case's air are inputs. The
+// expected cams are those the service answered when they were ordered.
+for (const width of WIDTHS) {
+  test(`campaign page at ${width} px: the campaign's cams after a reload, a typed z as a run, the air of a record`, async () => {
+    const c = await post('/v1/campaigns', {name: `cams ${width}`, case: CASE, harmonics: [3]});
+    const set = await post(`/v1/campaigns/${c.id}/perturbation-cams`, {harmonic: 3, amplitudes_deg: [2]});
+    const z0 = (await post('/v1/performance', CASE)).vibration.z;
+    const {context, page, log} = await open('/campaigns#' + c.id, width);
+    await page.waitForSelector('#campaign_cams tbody tr');
+    const rows = await page.$$eval('#campaign_cams tbody tr', (trs) => trs.map((tr) => [tr.dataset.kind, tr.dataset.cam, tr.cells[1].textContent]));
+    assert.deepEqual(rows, [['perturbation', set.items[0].cam.id, 'perturbation (sine)'], ['perturbation', set.items[1].cam.id, 'perturbation (cosine)']]);
+    assert.equal(await page.getAttribute('#campaign_cams tbody tr:first-child a.stl', 'href'), set.items[0].cam.links.stl);
+    await assertNoHorizontalScroll(page, 'the campaign with its cams');
+
+    // A typed z as the baseline run: the button waits for z, the run is posted as a vibration vector.
+    await page.click('#add_run_box > summary');
+    await page.check('input[name=run_source][value=z]');
+    assert.equal(await page.isVisible('#run_file'), false);
+    assert.equal(await page.isDisabled('#add_run'), true);
+    assert.match(await page.textContent('#add_run_why'), /Type the measured z first/);
+    await page.selectOption('#run_kind', 'baseline');
+    await page.fill('#run_hhc', '');
+    await page.fill('#run_z', z0.slice(0, 3).join(', '));
+    await page.click('#add_run');
+    await page.waitForSelector('#run_z.invalid');  // the service's answer beside the field: 16 entries expected
+    assert.match(await page.textContent('#run_z + .msg'), /16/);
+    await page.fill('#run_z', z0.join('\n'));
+    await page.click('#add_run');
+    await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 1);
+    const sent = postsTo(log, `/v1/campaigns/${c.id}/runs`).at(-1).postDataJSON();
+    assert.deepEqual(sent.vibration.z, z0);
+    assert.equal(sent.reduction, undefined);
+
+    // The cam of the next run: a perturbation cam from the list, then a record with its air typed in.
+    await page.click('#campaign_cams tbody tr:first-child button.use');
+    assert.equal(await page.inputValue('#run_cam'), set.items[0].cam.id);
+    await page.check('input[name=run_source][value=record]');
+    assert.equal(await page.isVisible('#run_air_pressure'), true);
+    await page.fill('#run_air_pressure', 'nine');
+    await page.setInputFiles('#run_file', {name: 'run.csv', mimeType: 'text/csv', buffer: Buffer.from(recordCsv())});
+    await page.click('#add_run');
+    await page.waitForSelector('#run_air_pressure.invalid');
+    await page.fill('#run_air_pressure', '95000');
+    await page.fill('#run_air_temperature', '300');
+    await page.click('#add_run');
+    await page.waitForFunction(() => document.querySelectorAll('#runs tbody tr').length === 2);
+    const withAir = postsTo(log, `/v1/campaigns/${c.id}/runs`).at(-1).postDataJSON();
+    assert.deepEqual(withAir.reduction.air, {pressure_pa: 95000, temperature_k: 300});
+    assert.equal(withAir.cam_id, set.items[0].cam.id);
+
+    // After a reload the cams are still listed in order.
+    await page.reload();
+    await page.waitForSelector('body[data-ready=true]');
+    await page.waitForSelector('#campaign_cams tbody tr');
+    assert.deepEqual(await page.$$eval('#campaign_cams tbody tr', (trs) => trs.map((tr) => tr.dataset.cam)), set.items.map((i) => i.cam.id));
+    await assertNoHorizontalScroll(page, 'the campaign after a reload');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
+  test(`form at ${width} px: air pressure and temperature are inputs of the request`, async () => {
+    const {context, page, log} = await open('/', width);
+    const air = S.Air.properties;
+    assert.equal(await page.getAttribute('#air_pressure_pa', 'placeholder'), `${air.pressure_pa.default} (default)`);
+    await page.fill('#air_pressure_pa', '90000');
+    await page.fill('#air_temperature_k', '310');
+    await predictOnPage(page);
+    const sent = postsTo(log, '/v1/cam-previews').at(-1).postDataJSON();
+    assert.deepEqual(sent.air, {pressure_pa: 90000, temperature_k: 310});
+    await page.fill('#air_temperature_k', '1000');
+    await page.click('#predict');
+    await page.waitForSelector('#air_temperature_k.invalid');
+    await assertNoHorizontalScroll(page, 'the form with its air');
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+}
