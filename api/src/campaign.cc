@@ -240,31 +240,22 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
                          "a baseline without inputs at the identified harmonics " + harmonics.dump(), h.dump(),
                          "the baseline run " + base.id + " has an input at an identified harmonic; perturbations are measured from u = 0");
   }
-  json ident = {{"harmonics", harmonics}, {"baseline", {{"z", base.z}}}, {"runs", json::array()}};
-  for (std::size_t i : perturbations) ident["runs"].push_back({{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].z}});
-  if (!reference_z.is_null()) ident["reference_z"] = reference_z;
-  json request = case_request;
-  request["identification"] = ident;
-  // Pointers into the built request name the campaign's runs instead.
-  json result;
-  try {
-    result = run_identification(request, limits);
-  } catch (const FieldError& e) {
-    std::string p = e.pointer;
-    const std::string runs_prefix = "/identification/runs/", baseline_prefix = "/identification/baseline";
-    if (p.rfind(runs_prefix, 0) == 0) {
-      const std::size_t slash = p.find('/', runs_prefix.size());
-      const std::size_t k = std::stoul(p.substr(runs_prefix.size(), slash - runs_prefix.size()));
-      p = pointer_index("/runs", k < perturbations.size() ? perturbations[k] : k) + (slash == std::string::npos ? "" : p.substr(slash));
-    } else if (p == "/identification/runs") {
-      p = "/runs";
-    } else if (p.rfind(baseline_prefix, 0) == 0) {
-      p = pointer_index("/runs", baselines[0]) + p.substr(baseline_prefix.size());
-    } else if (p.rfind("/identification", 0) == 0) {
-      p = p.substr(std::string("/identification").size());
-    }
-    throw FieldError(e.code, p, e.expected, e.got, e.detail);
+  // The identification's parameters straight from the stored runs, each read with its pointer in the
+  // campaign (/runs/i), so that an error names the run as the campaign document lists it.
+  IdentificationRequest req;
+  req.performance = decode_performance_request(case_request, limits);
+  for (const auto& n : harmonics) req.harmonics.push_back(n.get<int>());
+  const auto labels = rotor::RotorModel(req.performance.rotor_case).vibration_labels();
+  req.baseline_z = read_baseline_z(Reader(json{{"z", base.z}}, pointer_index("/runs", baselines[0])), labels);
+  for (std::size_t i : perturbations)
+    req.runs.push_back(read_identification_run(
+        Reader(json{{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].z}}, pointer_index("/runs", i)), req.harmonics, labels));
+  {
+    const json params = reference_z.is_null() ? json::object() : json{{"reference_z", reference_z}};
+    Reader r(params);
+    req.reference_z = read_reference_z(r, labels);
   }
+  const json result = identify(req, limits, "/runs");
   json perturbation_ids = json::array();
   for (std::size_t i : perturbations) perturbation_ids.push_back(runs[i].id);
   return {{"baseline_run", base.id}, {"perturbation_runs", perturbation_ids}, {"identification", result}};

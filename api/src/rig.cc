@@ -480,82 +480,112 @@ json run_reduction(const json& body, const Limits&, const CalibrationLookup& loo
   return out;
 }
 
+namespace {
+
+// A measured z in the model's labels: exactly m entries; a reduction's vibration object passes as it is.
+Eigen::VectorXd read_z(Reader r, const std::vector<std::string>& labels) {
+  const int m = int(labels.size());
+  const std::string ptr = r.pointer_of("z");
+  if (!r.has("z")) throw FieldError(code::kMissingField, ptr, "the measured vibration vector z", "absent");
+  const json& a = r.array("z", 64);
+  if (int(a.size()) != m)
+    throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries (" + labels.front() + " .. " + labels.back() + ")",
+                     std::to_string(a.size()) + " entries");
+  Eigen::VectorXd z(m);
+  for (int i = 0; i < m; ++i) z(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
+  if (const json* l = r.raw("labels")) {
+    if (*l != json(labels)) throw FieldError(code::kInvalidValue, r.pointer_of("labels"), json(labels).dump(), l->dump());
+  }
+  for (const char* extra : {"j", "v", "source"}) r.raw(extra);
+  r.finish();
+  return z;
+}
+
+}  // namespace
+
+rig::IdentificationRun read_identification_run(Reader run, const std::vector<int>& harmonics,
+                                               const std::vector<std::string>& labels) {
+  rig::IdentificationRun r;
+  r.u = Eigen::VectorXd::Zero(2 * Eigen::Index(harmonics.size()));
+  const std::string hp = run.pointer_of("hhc");
+  const json& hh = run.array("hhc", 16);
+  for (std::size_t k = 0; k < hh.size(); ++k) {
+    Reader h(hh[k], pointer_index(hp, k));
+    const int n = Reader::check_integer(h.raw("harmonic") ? *h.raw("harmonic") : json(nullptr), h.pointer_of("harmonic"), {.min = 1});
+    int col = -1;
+    for (std::size_t q = 0; q < harmonics.size(); ++q)
+      if (harmonics[q] == n) col = int(2 * q);
+    if (col < 0) throw FieldError(code::kInvalidValue, h.pointer_of("harmonic"), "one of the identified harmonics " + json(harmonics).dump(), std::to_string(n));
+    double s, c;
+    if (h.has("amplitude_deg")) {
+      const auto hi = rotor::harmonic_from_polar(n, h.required_number("amplitude_deg", {.min = 0, .max = 30}) * kRadPerDeg,
+                                                 h.number("phase_deg", 0.0, {.min = -3600, .max = 3600}) * kRadPerDeg);
+      s = hi.sine_rad, c = hi.cosine_rad;
+    } else {
+      s = h.number("sine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
+      c = h.number("cosine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
+    }
+    h.finish();
+    r.u(col) = s, r.u(col + 1) = c;
+  }
+  r.z = read_z(std::move(run), labels);  // finishes the run object
+  return r;
+}
+
+Eigen::VectorXd read_baseline_z(Reader r, const std::vector<std::string>& labels) { return read_z(std::move(r), labels); }
+
+Eigen::VectorXd read_reference_z(Reader& r, const std::vector<std::string>& labels) {
+  const int m = int(labels.size());
+  Eigen::VectorXd zref = Eigen::VectorXd::Zero(m);
+  if (!r.has("reference_z")) {
+    r.raw("reference_z");
+    return zref;
+  }
+  const std::string ptr = r.pointer_of("reference_z");
+  const json& a = r.array("reference_z", 64);
+  if (int(a.size()) != m) throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries", std::to_string(a.size()));
+  for (int i = 0; i < m; ++i) zref(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
+  return zref;
+}
+
 json run_identification(const json& body, const Limits& limits) {
   Reader root(body);
-  const PerformanceRequest perf = decode_case(root, limits);
+  IdentificationRequest req;
+  req.performance = decode_case(root, limits);
   Reader id = root.object("identification");
-  const std::vector<int> harmonics = decode_harmonic_list(
+  req.harmonics = decode_harmonic_list(
       id, "harmonics", {.fallback = {3}, .max_items = 16, .top = limits.max_harmonic, .empty_is_fallback = true});
-  const rotor::RotorModel model(perf.rotor_case);
-  const auto labels = model.vibration_labels();
-  const int m = int(labels.size()), p = 2 * int(harmonics.size());
-  auto read_z = [&](Reader r) {
-    const std::string ptr = r.pointer_of("z");
-    if (!r.has("z")) throw FieldError(code::kMissingField, ptr, "the measured vibration vector z", "absent");
-    const json& a = r.array("z", 64);
-    if (int(a.size()) != m)
-      throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries (" + labels.front() + " .. " + labels.back() + ")",
-                       std::to_string(a.size()) + " entries");
-    Eigen::VectorXd z(m);
-    for (int i = 0; i < m; ++i) z(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
-    if (const json* l = r.raw("labels")) {
-      if (*l != json(labels)) throw FieldError(code::kInvalidValue, r.pointer_of("labels"), json(labels).dump(), l->dump());
-    }
-    for (const char* extra : {"j", "v", "source"}) r.raw(extra);  // a reduction's vibration object passes as it is
-    r.finish();
-    return z;
-  };
+  const auto labels = rotor::RotorModel(req.performance.rotor_case).vibration_labels();
   if (!id.has("baseline")) throw FieldError(code::kMissingField, id.pointer_of("baseline"), "the baseline run {\"z\": [...]}", "absent");
-  const Eigen::VectorXd z0 = read_z(id.object("baseline"));
-  std::vector<rig::IdentificationRun> runs;
+  req.baseline_z = read_baseline_z(id.object("baseline"), labels);
   {
     const std::string ptr = id.pointer_of("runs");
     const json& a = id.array("runs", 1000);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      Reader run(a[i], pointer_index(ptr, i));
-      rig::IdentificationRun r;
-      r.u = Eigen::VectorXd::Zero(p);
-      const std::string hp = run.pointer_of("hhc");
-      const json& hh = run.array("hhc", 16);
-      for (std::size_t k = 0; k < hh.size(); ++k) {
-        Reader h(hh[k], pointer_index(hp, k));
-        const int n = Reader::check_integer(h.raw("harmonic") ? *h.raw("harmonic") : json(nullptr), h.pointer_of("harmonic"), {.min = 1});
-        int col = -1;
-        for (std::size_t q = 0; q < harmonics.size(); ++q)
-          if (harmonics[q] == n) col = int(2 * q);
-        if (col < 0) throw FieldError(code::kInvalidValue, h.pointer_of("harmonic"), "one of the identified harmonics " + json(harmonics).dump(), std::to_string(n));
-        double s, c;
-        if (h.has("amplitude_deg")) {
-          const auto hi = rotor::harmonic_from_polar(n, h.required_number("amplitude_deg", {.min = 0, .max = 30}) * kRadPerDeg,
-                                                     h.number("phase_deg", 0.0, {.min = -3600, .max = 3600}) * kRadPerDeg);
-          s = hi.sine_rad, c = hi.cosine_rad;
-        } else {
-          s = h.number("sine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
-          c = h.number("cosine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
-        }
-        h.finish();
-        r.u(col) = s, r.u(col + 1) = c;
-      }
-      r.z = read_z(run);  // finishes the run object
-      runs.push_back(std::move(r));
-    }
+    for (std::size_t i = 0; i < a.size(); ++i)
+      req.runs.push_back(read_identification_run(Reader(a[i], pointer_index(ptr, i)), req.harmonics, labels));
   }
-  Eigen::VectorXd zref = Eigen::VectorXd::Zero(m);
-  if (id.has("reference_z")) {
-    const std::string ptr = id.pointer_of("reference_z");
-    const json& a = id.array("reference_z", 64);
-    if (int(a.size()) != m) throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries", std::to_string(a.size()));
-    for (int i = 0; i < m; ++i) zref(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
-  }
-  const bool compare = id.boolean("compare_model", true);
+  req.reference_z = read_reference_z(id, labels);
+  req.compare_model = id.boolean("compare_model", true);
   id.finish();
   root.finish();
+  return identify(req, limits, "/identification/runs");
+}
 
+json identify(const IdentificationRequest& req, const Limits& limits, const std::string& runs_pointer) {
+  const PerformanceRequest& perf = req.performance;
+  const std::vector<int>& harmonics = req.harmonics;
+  const rotor::RotorModel model(perf.rotor_case);
+  const auto labels = model.vibration_labels();
+  const int m = int(labels.size());
+  const Eigen::VectorXd& z0 = req.baseline_z;
+  const Eigen::VectorXd& zref = req.reference_z;
+  const std::vector<rig::IdentificationRun>& runs = req.runs;
+  const bool compare = req.compare_model;
   const rig::Identification ident = [&] {
     try {
       return rig::identify(z0, runs);
     } catch (const std::invalid_argument& e) {
-      throw FieldError(code::kInfeasible, "/identification/runs", "independent perturbations, at least one per input", e.what());
+      throw FieldError(code::kInfeasible, runs_pointer, "independent perturbations, at least one per input", e.what());
     }
   }();
   std::vector<std::string> columns;

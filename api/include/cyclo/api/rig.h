@@ -62,4 +62,22 @@ json run_reduction(const json& body, const Limits& limits = {}, const Calibratio
 /// squares, residuals, condition number), the model's matrix beside it, and the single-step inputs.
 json run_identification(const json& body, const Limits& limits = {});
 
+/// The identification's typed parameters (what run_identification decodes; a campaign builds them from its
+/// stored runs, each read with its own pointer /runs/i).
+struct IdentificationRequest {
+  PerformanceRequest performance;
+  std::vector<int> harmonics;
+  Eigen::VectorXd baseline_z;
+  std::vector<rig::IdentificationRun> runs;  ///< inputs in rad
+  Eigen::VectorXd reference_z;               ///< zeros when not given
+  bool compare_model = true;
+};
+/// The operation on decoded parameters: too few or collinear runs are 422 infeasible at `runs_pointer`.
+json identify(const IdentificationRequest& request, const Limits& limits, const std::string& runs_pointer);
+/// One run {hhc, z} (errors under r's pointer): inputs at the identified harmonics only.
+rig::IdentificationRun read_identification_run(Reader r, const std::vector<int>& harmonics, const std::vector<std::string>& labels);
+/// A baseline {z}, and the optional "reference_z" member of `r`, in the model's labels.
+Eigen::VectorXd read_baseline_z(Reader r, const std::vector<std::string>& labels);
+Eigen::VectorXd read_reference_z(Reader& r, const std::vector<std::string>& labels);
+
 }  // namespace cyclo::api
