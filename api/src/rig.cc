@@ -588,8 +588,7 @@ json identify(const IdentificationRequest& req, const Limits& limits, const std:
       throw FieldError(code::kInfeasible, runs_pointer, "independent perturbations, at least one per input", e.what());
     }
   }();
-  std::vector<std::string> columns;
-  for (int n : harmonics) columns.push_back(std::to_string(n) + "s"), columns.push_back(std::to_string(n) + "c");
+  const std::vector<std::string> columns = hhc::input_labels(harmonics);  // 3s, 3c, ... (the core's)
   auto per_degree = [&](const Eigen::MatrixXd& T) {
     json rows = json::array();
     for (int i = 0; i < T.rows(); ++i) {
