@@ -3,6 +3,7 @@ add_library(cyclo_api
   src/campaign.cc
   src/harmonics.cc
   src/hhc.cc
+  src/operations.cc
   src/performance.cc
   src/problem.cc
   src/reader.cc

@@ -8,6 +8,7 @@
 #include "cyclo/api/cam.h"
 #include "cyclo/api/campaign.h"
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
 
@@ -38,6 +39,12 @@ api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const 
     if (!opt.quiet) std::cerr << e.report.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace) << "\n";
     throw;
   }
+}
+
+/// A command that is one of the shared operations (api/operations.h), unbounded, without stored calibrations.
+std::function<api::json(const api::json&, const Options&)> run_op(const char* name) {
+  const api::Operation& op = api::operation(name);
+  return [&op](const api::json& req, const Options&) { return op.run(req, {}).document; };
 }
 
 /// `cyclo cam`: writes the artifacts into --out DIR and returns the manifest.
@@ -142,7 +149,7 @@ and prints the response. Everything is optional; the defaults are the Bath rig a
 
 The contract is api/openapi.yaml (operation performance). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_performance(req); }},
+       false, run_op("performance")},
       {"sensitivity", "HHC sensitivity matrix dz/du of the hub vibration to harmonic pitch inputs",
        R"(usage: cyclo sensitivity [FILE|-] [--compact]
 
@@ -162,7 +169,7 @@ Example (the thesis figure 8.3 layout, 32 columns, exact):
 
 The contract is api/openapi.yaml (operation sensitivity). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_sensitivity(req); }},
+       false, run_op("sensitivity")},
       {"optimise", "HHC inputs that minimise hub vibration: single step, Ipopt or NLopt",
        R"(usage: cyclo optimise [FILE|-] [--compact]
 
@@ -197,7 +204,7 @@ Example:
 
 The contract is api/openapi.yaml (operation optimisation). Exit status: 0 on success (whatever the
 status), 2 on bad input (error document on standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_optimisation(req); }},
+       false, run_op("optimisation")},
       {"sweep", "amplitude x phase grids of single HHC harmonics: J, V and reductions",
        R"(usage: cyclo sweep [FILE|-] [--compact] [--quiet]
 
@@ -227,7 +234,7 @@ status: 0 on success, 2 on bad input (error document on standard error), 1 on an
              std::fflush(stderr);
            };
          }
-         return api::run_sweep(req, api::Limits{}, progress, nullptr);
+         return api::operation("sweep").run(req, {.progress = progress}).document;
        }},
       {"cam", "cut the pitch schedule into a face cam: STL, DXF, SVG previews and a manifest",
        R"(usage: cyclo cam [FILE|-] --out DIR [--compact] [--quiet]
@@ -291,7 +298,7 @@ header line. Malformed records (unsorted time, NaN, missing pulses, unknown unit
 with the field's JSON pointer. The "axes" that `cyclo calibrate` prints can be the "calibration" as
 they are; a calibration's name works only in the service, which stores them. Exit status: 0 ok,
 2 bad input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_reduction(req); }},
+       false, run_op("reduction")},
       {"calibrate", "resolve the rig's transfer functions (tables or shaker records) into tables",
        R"(usage: cyclo calibrate [FILE|-] [--compact]
 
@@ -308,7 +315,7 @@ Prints the tables: {"name", "description", "axes": {axis: {"source", "min_hz", "
 "near_resonance_hz", "points"}}}. The "axes" object can be given as a reduction's "calibration"
 as it is; POST /v1/calibrations stores the same document under its name for the service's
 reductions and campaigns. Exit status: 0 ok, 2 bad input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_calibration(req); }},
+       false, run_op("calibration")},
       {"identify", "identify the sensitivity matrix from perturbation runs and solve the single step",
        R"(usage: cyclo identify [FILE|-] [--compact]
 
@@ -329,7 +336,7 @@ with the identified prediction and the model's prediction at those inputs.
 
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_identification(req); }},
+       false, run_op("identification")},
       {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
        R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
 

@@ -129,17 +129,17 @@ void Service::Impl::budget_stopped(const hhc::Interrupted& e, const std::string&
                       " model evaluations a synchronous request may run (--request-max-evaluations); " + advice);
 }
 
-JobRunner::Work Service::Impl::job_work(json (*run)(const json&, const api::Limits&), std::string metric) {
-  return [this, run, metric](const json& request, const auto&, const std::atomic<bool>* cancel) {
+JobRunner::Work Service::Impl::job_work(const api::Operation& op) {
+  return [this, &op](const json& request, const auto& progress, const std::atomic<bool>* cancel) {
     hhc::Budget budget;
     budget.deadline = Clock::now() + std::chrono::seconds(config.job_deadline_s);
     budget.cancelled = [cancel] { return cancel && cancel->load(); };
-    api::Limits limits = config.limits;
-    limits.budget = &budget;
+    api::Context context{.limits = config.limits, .calibrations = {}, .progress = progress, .cancel = cancel};
+    context.limits.budget = &budget;
     try {
-      json out = run(request, limits);
-      metrics.count_evaluations(metric, model_evaluations(out));
-      return out;
+      api::Answer a = op.run(request, context);
+      metrics.count_evaluations(op.name, a.model_evaluations);
+      return a.document;
     } catch (const hhc::Interrupted& e) {
       if (e.reason == hhc::Interrupted::Reason::kCancelled) throw;
       throw HttpError(422, "too_much_work",

@@ -14,6 +14,7 @@
 #include "cyclo/api/campaign.h"
 #include "cyclo/api/cam.h"
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
 #include "cyclo/hhc/response.h"
@@ -79,12 +80,6 @@ struct Service::Impl {
 
 
   /// Model evaluations a result reports in its statistics (one when it reports none).
-  static long long model_evaluations(const json& result) {
-    if (result.contains("statistics") && result["statistics"].contains("model_evaluations") &&
-        result["statistics"]["model_evaluations"].is_number())
-      return result["statistics"]["model_evaluations"].get<long long>();
-    return 1;
-  }
 
   // ---- compute budget ----
 
@@ -132,13 +127,11 @@ struct Service::Impl {
   }
 
   /// The same work as a job: bounded by the job deadline, cancelled with the job.
-  JobRunner::Work job_work(json (*run)(const json&, const api::Limits&), std::string metric);
+  JobRunner::Work job_work(const api::Operation& op);
 
   struct ModelOperation {
-    const char* metric = nullptr;                       ///< evaluations counted under this name (none when null)
-    json (*run)(const json&, const api::Limits&) = nullptr;
-    const char* job_kind = nullptr;                     ///< runs as a job with Prefer: respond-async; null: never
-    std::function<void(const json&)> validate;          ///< decodes the request before a job is queued (422 at once)
+    const api::Operation* op = nullptr;                 ///< the api operation (its name labels the metrics)
+    bool job = false;                                   ///< runs as a job with Prefer: respond-async
     std::function<void(const json&)> sync_check;        ///< refuses up front what a synchronous request may not ask
   };
 

@@ -2,8 +2,7 @@
 // steps (reductions, identifications): each decodes, runs and encodes in api/; the route takes a compute slot
 // and a budget, or queues a job.
 #include "cyclo/api/hhc.h"
-#include "cyclo/api/performance.h"
-#include "cyclo/api/rig.h"
+#include "cyclo/api/operations.h"
 #include "../service_impl.h"
 
 namespace cyclo::service {
@@ -11,42 +10,39 @@ namespace cyclo::service {
 /// A model operation: read the body, take a compute slot, run the api function under the request's
 /// budget, count its model evaluations, answer 200 with its document. With a job kind, a request that
 /// says Prefer: respond-async is validated and queued as a job instead (202).
-void Service::Impl::add_model_operation(const std::string& path, ModelOperation op) {
-  add("POST", path, Access::kWrite, [this, op](const auto& req, auto& res, const auto&) {
+void Service::Impl::add_model_operation(const std::string& path, ModelOperation mo) {
+  add("POST", path, Access::kWrite, [this, mo](const auto& req, auto& res, const auto&) {
+    const api::Operation& op = *mo.op;
     const json body = body_of(req);
-    if (op.job_kind && prefers_async(req)) {
-      if (op.validate) op.validate(body);
-      const JobRecord job = jobs.submit(op.job_kind, body, job_work(op.run, op.metric ? op.metric : op.job_kind));
+    if (mo.job && prefers_async(req)) {
+      if (op.validate) op.validate(body, config.limits);
+      const JobRecord job = jobs.submit(op.name, body, job_work(op));
       res.set_header("Location", "/v1/jobs/" + job.id);
       res.set_header("Preference-Applied", "respond-async");
       send_json(res, 202, job_doc(job));
       return;
     }
-    if (op.sync_check) op.sync_check(body);
+    if (mo.sync_check) mo.sync_check(body);
     auto ticket = compute_slot();
-    json out = budgeted(op.job_kind ? async_advice() : smaller_advice(),
-                        [&](const api::Limits& limits) { return op.run(body, limits); });
-    if (op.metric) metrics.count_evaluations(op.metric, model_evaluations(out));
-    send_json(res, 200, out);
+    api::Answer a = budgeted(mo.job ? async_advice() : smaller_advice(),
+                             [&](const api::Limits& limits) { return op.run(body, {.limits = limits}); });
+    metrics.count_evaluations(op.name, a.model_evaluations);
+    send_json(res, 200, a.document);
   });
 }
 
 void Service::Impl::add_model_routes() {
   // -- synchronous model operations --
-  add_model_operation("/v1/performance", {.metric = "performance", .run = &api::run_performance});
-  // -- measured data (the experimental loop's stateless steps) --
+  add_model_operation("/v1/performance", {.op = &api::operation("performance")});
+  // -- measured data (the experimental loop's stateless steps; a reduction runs no model) --
   add("POST", "/v1/reductions", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
     auto ticket = compute_slot();
-    send_json(res, 200, api::run_reduction(body, config.limits, calibration_lookup()));
+    send_json(res, 200, api::operation("reduction").run(body, {.limits = config.limits, .calibrations = calibration_lookup()}).document);
   });
-  add_model_operation("/v1/identifications", {.metric = "identification", .run = &api::run_identification});
+  add_model_operation("/v1/identifications", {.op = &api::operation("identification")});
   const api::Limits& limits = config.limits;
-  add_model_operation("/v1/sensitivity",
-                      {.metric = "sensitivity",
-                       .run = &api::run_sensitivity,
-                       .job_kind = "sensitivity",
-                       .validate = [&limits](const json& body) { (void)api::decode_sensitivity_request(body, limits); }});
+  add_model_operation("/v1/sensitivity", {.op = &api::operation("sensitivity"), .job = true});
   // A synchronous optimisation may not ask for more evaluations than its budget allows: refused at once,
   // before any work, pointing at the member to lower (or at the job path).
   const auto sync_check = [this, &limits](const json& body) {
@@ -65,27 +61,24 @@ void Service::Impl::add_model_routes() {
                       std::string("/optimisation/") + member);
     }
   };
-  add_model_operation("/v1/optimisations",
-                      {.metric = "optimisation",
-                       .run = &api::run_optimisation,
-                       .job_kind = "optimisation",
-                       .validate = [&limits](const json& body) { (void)api::decode_optimisation_request(body, limits); },
-                       .sync_check = sync_check});
+  add_model_operation("/v1/optimisations", {.op = &api::operation("optimisation"), .job = true, .sync_check = sync_check});
   // A sweep is validated now (422 at once for a bad request), then run as a job within the job deadline;
   // a cancel returns the points finished so far.
+  // The sweep handles its cancel flag itself (it answers the points done), so its budget has only a deadline.
   add("POST", "/v1/sweeps", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
-    (void)api::decode_sweep_request(body, limits);
-    const JobRecord job = jobs.submit("sweep", body, [this](const json& request, const auto& progress,
-                                                            const std::atomic<bool>* cancel) {
+    const api::Operation& sweep = api::operation("sweep");
+    sweep.validate(body, limits);
+    const JobRecord job = jobs.submit("sweep", body, [this, &sweep](const json& request, const auto& progress,
+                                                                    const std::atomic<bool>* cancel) {
       hhc::Budget budget;
       budget.deadline = Clock::now() + std::chrono::seconds(config.job_deadline_s);
-      api::Limits job_limits = config.limits;
-      job_limits.budget = &budget;
+      api::Context context{.limits = config.limits, .calibrations = {}, .progress = progress, .cancel = cancel};
+      context.limits.budget = &budget;
       try {
-        json out = api::run_sweep(request, job_limits, progress, cancel);
-        metrics.count_evaluations("sweep", model_evaluations(out));
-        return out;
+        api::Answer a = sweep.run(request, context);
+        metrics.count_evaluations("sweep", a.model_evaluations);
+        return a.document;
       } catch (const hhc::Interrupted& e) {
         throw HttpError(422, "too_much_work",
                         "the sweep stopped at its deadline of " + std::to_string(config.job_deadline_s) +
