@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cyclo/api/cam.h"
+#include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/reader.h"
 #include "cyclo/camgen/cam.h"
@@ -182,3 +185,33 @@ TEST(CamSize, ACamPastTheOutputLimitsIsRefusedBeforeItIsCut) {
 
 }  // namespace
 }  // namespace cyclo::api
+
+// The operations table the CLI and the service share: every operation is found by its name, decodes before it
+// runs (validate refuses what run refuses, with the same pointer), and answers what its api function answers.
+namespace {
+
+TEST(Operations, TheTableNamesEachSharedOperationOnce) {
+  std::vector<std::string> names;
+  for (const auto& op : cyclo::api::operations()) names.push_back(op.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"performance", "sensitivity", "optimisation", "sweep", "reduction",
+                                             "calibration", "identification"}));
+  EXPECT_THROW(cyclo::api::operation("teleport"), std::out_of_range);
+  const cyclo::api::json body = cyclo::api::parse_json(R"({"operating_point": {"rpm": 600}})");
+  const cyclo::api::Answer a = cyclo::api::operation("performance").run(body, {});
+  EXPECT_EQ(a.document, cyclo::api::run_performance(body));
+  EXPECT_EQ(a.status, cyclo::api::Status::kDone);
+  EXPECT_EQ(a.model_evaluations, 1);
+  const cyclo::api::json bad = cyclo::api::parse_json(R"({"sensitivity": {"harmonics": [3, 3]}})");
+  for (const char* step : {"validate", "run"}) {
+    try {
+      const auto& op = cyclo::api::operation("sensitivity");
+      if (std::string(step) == "validate") op.validate(bad, {});
+      else op.run(bad, {});
+      FAIL() << step;
+    } catch (const cyclo::api::FieldError& e) {
+      EXPECT_EQ(e.pointer, "/sensitivity/harmonics/1") << step;
+    }
+  }
+}
+
+}  // namespace
