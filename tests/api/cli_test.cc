@@ -199,8 +199,8 @@ TEST(Cli, CampaignIdentifiesFromItsRunsAndCutsTheNextCam) {
   const Eigen::VectorXd expected = moore_penrose_step(t, z0);
   const auto& step = out["identification"]["single_step"]["inputs"][0];
   // The campaign's 3 deg secant and the 0.25 deg tangent differ by the model's curvature over 3 deg:
-  // within 0.1 deg on each component (an input of about 2 deg).
-  constexpr double kSecantVsTangentDeg = 0.1;
+  // within 0.02 deg on each component of an input of about 2 deg (measured: 0.006 deg sine, 0.0004 deg cosine).
+  constexpr double kSecantVsTangentDeg = 0.02;
   EXPECT_NEAR(step["sine_deg"].get<double>(), expected[0], kSecantVsTangentDeg);
   EXPECT_NEAR(step["cosine_deg"].get<double>(), expected[1], kSecantVsTangentDeg);
   EXPECT_LT(out["identification"]["model"]["relative_difference"].get<double>(), 0.05);
