@@ -1,8 +1,26 @@
 #include "cyclo/api/campaign.h"
 
+#include "cyclo/api/harmonics.h"
+
 #include <cmath>
 
 namespace cyclo::api {
+
+const char* to_string(RunKind kind) {
+  switch (kind) {
+    case RunKind::kBaseline: return "baseline";
+    case RunKind::kPerturbation: return "perturbation";
+    case RunKind::kOptimum: return "optimum";
+    case RunKind::kOther: return "other";
+  }
+  return "other";
+}
+
+std::optional<RunKind> run_kind(std::string_view name) {
+  for (RunKind k : {RunKind::kBaseline, RunKind::kPerturbation, RunKind::kOptimum, RunKind::kOther})
+    if (name == to_string(k)) return k;
+  return std::nullopt;
+}
 
 void check_campaign_case(const json& c, const std::string& pointer, const Limits& limits) {
   if (!c.is_object()) throw FieldError(code::kWrongType, pointer, "the case {operating_point, rotor, air, model}", brief(c, 64));
@@ -13,24 +31,46 @@ void check_campaign_case(const json& c, const std::string& pointer, const Limits
   r.finish();
 }
 
-json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits) {
-  json out = json::array();
-  const std::string ptr = root.pointer_of(member);
-  const json& a = root.array(member, 8);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const int n = Reader::check_integer(a[i], pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
-    for (const auto& m : out)
-      if (m.get<int>() == n) throw FieldError(code::kInvalidValue, pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
-    out.push_back(n);
+CampaignRequest decode_campaign_request(const json& body, const Limits& limits,
+                                        const std::function<bool(const std::string&)>& exists) {
+  CampaignRequest out;
+  Reader root(body);
+  if (!root.has("name")) throw FieldError(code::kMissingField, "/name", "the campaign's name", "absent");
+  out.name = root.string("name", "");
+  if (out.name.empty() || out.name.size() > 200)
+    throw FieldError(code::kOutOfRange, "/name", "1 to 200 characters", std::to_string(out.name.size()) + " characters");
+  const json* c = root.raw("case");
+  if (!c) throw FieldError(code::kMissingField, "/case", "the case {operating_point, rotor, air, model}", "absent");
+  check_campaign_case(*c, "/case", limits);
+  out.case_request = *c;
+  out.harmonics = read_campaign_harmonics(root, "harmonics", limits);
+  if (root.has("calibration")) {
+    out.calibration = root.string("calibration", "");
+    if (!valid_calibration_name(*out.calibration) || !exists(*out.calibration))
+      throw FieldError(code::kInvalidValue, "/calibration", "the name of a stored calibration (GET /v1/calibrations lists them)",
+                       brief(json(*out.calibration)));
   }
-  if (out.empty()) out.push_back(3);
+  root.finish();
   return out;
+}
+
+json read_campaign_harmonics(Reader& root, const char* member, const Limits& limits) {
+  return json(decode_harmonic_list(
+      root, member, {.fallback = {3}, .max_items = 8, .top = limits.max_harmonic, .empty_is_fallback = true}));
 }
 
 json hhc_components(const json& resolved) {
   json out = json::array();
   for (const auto& h : resolved)
     out.push_back({{"harmonic", h.at("harmonic")}, {"sine_deg", h.at("sine_deg")}, {"cosine_deg", h.at("cosine_deg")}});
+  return out;
+}
+
+json decode_case_hhc(const json& request, const Limits& limits) {
+  json body = request;
+  if (body.is_object()) body.erase("cam");
+  json out = json::array();
+  for (const auto& h : decode_performance_request(body, limits).rotor_case.harmonics) out.push_back(encode_hhc_input(h));
   return out;
 }
 
@@ -44,19 +84,75 @@ json campaign_model(const json& case_request, const json& hhc_resolved, const Li
   return run_performance(case_with(case_request, hhc_components(hhc_resolved)), limits).at("vibration");
 }
 
+namespace {
+
+/// The model at a run's inputs: what the run's response shows beside the measurement, and what its record
+/// is checked against.
+struct ModelAtRun {
+  json vibration;
+  double thrust_n = 0;
+  double rpm = 0;
+};
+
+ModelAtRun model_at_run(const PerformanceRequest& perf, const Limits& limits) {
+  const rotor::RotorModel model(perf.rotor_case);
+  charge(limits);
+  const json out = encode_performance(model.evaluate(), perf);
+  require_finite(out);
+  return {out.at("vibration"), out.at("mean").at("thrust_n").get<double>(), perf.rotor_case.rpm};
+}
+
+}  // namespace
+
+void check_record_speed(const json& reduction, double case_rpm, const std::string& pointer) {
+  const double measured = reduction.at("speed").at("rpm_mean").get<double>();
+  const double ratio = measured / case_rpm;
+  if (std::abs(ratio - 1.0) <= kRecordSpeedTolerance) return;
+  std::string cause;
+  // A record whose times are in seconds but labelled ms (or the reverse) runs 1000 times too fast (slow).
+  if (std::abs(std::log10(ratio) - 3.0) < 0.3)
+    cause = "the record's time unit: times in seconds labelled \"ms\" read 1000 times too fast; state \"units\": {\"time\": \"s\"}";
+  else if (std::abs(std::log10(ratio) + 3.0) < 0.3)
+    cause = "the record's time unit: times in milliseconds labelled \"s\" read 1000 times too slow; state \"units\": {\"time\": \"ms\"}";
+  else
+    cause = "the record's time unit, its once-per-revolution pulse (more than one pulse a revolution, or missed pulses), or a "
+            "record from another campaign";
+  throw FieldError(code::kInvalidValue, pointer,
+                   "a measured speed within " + format_number(100 * kRecordSpeedTolerance) + " % of the campaign's " +
+                       format_number(case_rpm) + " rpm",
+                   format_number(measured) + " rpm (" + format_number(ratio) + " times the campaign's)",
+                   "the record's measured speed is " + format_number(measured) + " rpm, the campaign runs at " +
+                       format_number(case_rpm) + " rpm; likely cause: " + cause);
+}
+
+json record_thrust_warnings(const json& reduction, double model_thrust_n) {
+  json out = json::array();
+  const double measured = reduction.at("mean").at("thrust_n").get<double>();
+  if (!(model_thrust_n > 0)) return out;
+  const double ratio = measured / model_thrust_n;
+  if (ratio >= 1.0 / kRecordThrustFactor && ratio <= kRecordThrustFactor) return out;
+  out.push_back({{"code", "implausible_force"},
+                 {"pointer", "/reduction/record/units/force"},
+                 {"message", "the record's mean thrust is " + format_number(measured) + " N, " + format_number(ratio) +
+                                 " times the model's " + format_number(model_thrust_n) + " N at these inputs (plausible: " +
+                                 format_number(1.0 / kRecordThrustFactor) + " to " + format_number(kRecordThrustFactor) +
+                                 " times); check the force unit, the balance's zero (tare) and the channel wiring"},
+                 {"measured_thrust_n", measured},
+                 {"model_thrust_n", model_thrust_n}});
+  return out;
+}
+
 CampaignRun read_campaign_run(const json& case_request, const json& body, const Limits& limits,
                               const CalibrationLookup& lookup, const json& default_calibration) {
   CampaignRun run;
   Reader root(body);
   if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
-  run.kind = root.string("kind", "", {"baseline", "perturbation", "optimum", "other"});
+  run.kind = *run_kind(root.string("kind", "", {"baseline", "perturbation", "optimum", "other"}));
   // The inputs, read as the case's performance request would read them (pointers /hhc/...).
   const json* hhc = root.raw("hhc");
   run.hhc = json::array();
-  {
-    const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
-    for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
-  }
+  const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
+  for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
   if (root.has("cam_id")) run.cam_id = root.string("cam_id", "");
   const bool has_v = root.has("vibration"), has_r = root.has("reduction");
   if (has_v && has_r) throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
@@ -77,7 +173,8 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
     if (!reduction_request.contains("calibration") && !default_calibration.is_null())
       reduction_request["calibration"] = default_calibration;
   }
-  run.model = campaign_model(case_request, run.hhc, limits);
+  const ModelAtRun model = model_at_run(perf, limits);
+  run.model = model.vibration;
   const json& labels = run.model.at("labels");
   const std::size_t n = labels.size();
   if (vib) {
@@ -104,8 +201,12 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
     run.vibration = {{"labels", labels}, {"z", zz}, {"j", j}, {"v", std::sqrt(j)}, {"source", source}};
   }
   root.finish();
+  run.warnings = json::array();
   if (!vib) {
     run.reduction = with_pointer_prefix("/reduction", [&] { return run_reduction(reduction_request, limits, lookup); });
+    // Plausibility against the campaign (README: record plausibility): the speed refuses, the force warns.
+    check_record_speed(run.reduction, model.rpm, "/reduction/record/units/time");
+    run.warnings = record_thrust_warnings(run.reduction, model.thrust_n);
     run.vibration = run.reduction.at("vibration");
     if (run.vibration.at("labels") != labels)
       throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics", "the model's vibration labels " + labels.dump(),
@@ -118,8 +219,8 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
                        const json& reference_z, const Limits& limits) {
   std::vector<std::size_t> baselines, perturbations;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (runs[i].kind == "baseline") baselines.push_back(i);
-    if (runs[i].kind == "perturbation") perturbations.push_back(i);
+    if (runs[i].kind == RunKind::kBaseline) baselines.push_back(i);
+    if (runs[i].kind == RunKind::kPerturbation) perturbations.push_back(i);
   }
   if (baselines.empty())
     throw FieldError(code::kMissingField, "/runs", "exactly one run of kind baseline", "none among " + std::to_string(runs.size()) + " runs",
@@ -139,31 +240,22 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
                          "a baseline without inputs at the identified harmonics " + harmonics.dump(), h.dump(),
                          "the baseline run " + base.id + " has an input at an identified harmonic; perturbations are measured from u = 0");
   }
-  json ident = {{"harmonics", harmonics}, {"baseline", {{"z", base.z}}}, {"runs", json::array()}};
-  for (std::size_t i : perturbations) ident["runs"].push_back({{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].z}});
-  if (!reference_z.is_null()) ident["reference_z"] = reference_z;
-  json request = case_request;
-  request["identification"] = ident;
-  // Pointers into the built request name the campaign's runs instead.
-  json result;
-  try {
-    result = run_identification(request, limits);
-  } catch (const FieldError& e) {
-    std::string p = e.pointer;
-    const std::string runs_prefix = "/identification/runs/", baseline_prefix = "/identification/baseline";
-    if (p.rfind(runs_prefix, 0) == 0) {
-      const std::size_t slash = p.find('/', runs_prefix.size());
-      const std::size_t k = std::stoul(p.substr(runs_prefix.size(), slash - runs_prefix.size()));
-      p = pointer_index("/runs", k < perturbations.size() ? perturbations[k] : k) + (slash == std::string::npos ? "" : p.substr(slash));
-    } else if (p == "/identification/runs") {
-      p = "/runs";
-    } else if (p.rfind(baseline_prefix, 0) == 0) {
-      p = pointer_index("/runs", baselines[0]) + p.substr(baseline_prefix.size());
-    } else if (p.rfind("/identification", 0) == 0) {
-      p = p.substr(std::string("/identification").size());
-    }
-    throw FieldError(e.code, p, e.expected, e.got, e.detail);
+  // The identification's parameters straight from the stored runs, each read with its pointer in the
+  // campaign (/runs/i), so that an error names the run as the campaign document lists it.
+  IdentificationRequest req;
+  req.performance = decode_performance_request(case_request, limits);
+  for (const auto& n : harmonics) req.harmonics.push_back(n.get<int>());
+  const auto labels = rotor::RotorModel(req.performance.rotor_case).vibration_labels();
+  req.baseline_z = read_baseline_z(Reader(json{{"z", base.z}}, pointer_index("/runs", baselines[0])), labels);
+  for (std::size_t i : perturbations)
+    req.runs.push_back(read_identification_run(
+        Reader(json{{"hhc", hhc_components(runs[i].hhc)}, {"z", runs[i].z}}, pointer_index("/runs", i)), req.harmonics, labels));
+  {
+    const json params = reference_z.is_null() ? json::object() : json{{"reference_z", reference_z}};
+    Reader r(params);
+    req.reference_z = read_reference_z(r, labels);
   }
+  const json result = identify(req, limits, "/runs");
   json perturbation_ids = json::array();
   for (std::size_t i : perturbations) perturbation_ids.push_back(runs[i].id);
   return {{"baseline_run", base.id}, {"perturbation_runs", perturbation_ids}, {"identification", result}};
@@ -173,6 +265,42 @@ json single_step_cam_request(const json& case_request, const json& identificatio
   json request = case_with(case_request, hhc_components(identification.at("single_step").at("inputs")));
   request["cam"] = cam_options.is_null() ? json::object() : cam_options;
   return request;
+}
+
+IdentificationParams decode_identification_params(Reader& root) {
+  IdentificationParams p;
+  p.order_cam = root.boolean("order_cam", false);
+  const json* cam = root.raw("cam");
+  if (cam && !p.order_cam) throw FieldError(code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
+  if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", brief(*cam, 64));
+  if (cam) p.cam_options = *cam;
+  if (const json* z = root.raw("reference_z")) p.reference_z = *z;
+  return p;
+}
+
+IdentificationParams decode_identification_params(const json& body) {
+  Reader root(body);
+  const IdentificationParams p = decode_identification_params(root);
+  root.finish();
+  return p;
+}
+
+json run_campaign_identification(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                                 const IdentificationParams& params, const Limits& limits, const CamCutter& cut) {
+  json out = identify_campaign(case_request, harmonics, runs, params.reference_z, limits);
+  if (!params.order_cam) return out;
+  const json& inputs = out["identification"].at("single_step").at("inputs");
+  const json request = single_step_cam_request(case_request, out["identification"], params.cam_options);
+  try {
+    out["cam"] = cut(request);
+  } catch (const CamCheckFailed&) {
+    throw;
+  } catch (const FieldError& e) {
+    if (e.pointer.rfind("/hhc", 0) != 0) throw;
+    throw FieldError(code::kInfeasible, "/order_cam", "single-step inputs a cam can carry", brief(inputs, 200),
+                     std::string("the single step's inputs cannot be cut: ") + e.what());
+  }
+  return out;
 }
 
 namespace {

@@ -77,4 +77,7 @@ std::string request_sha256(const json& body);
 /// service stores; the 3MF is not counted).
 CamArtifacts run_cam(const json& body, const Limits& limits = {}, const CamStamp& stamp = {});
 
+/// A preview before ordering: the same request cut as a draft (checks reported, not enforced).
+CamArtifacts run_cam_preview(const json& body, const Limits& limits = {});
+
 }  // namespace cyclo::api

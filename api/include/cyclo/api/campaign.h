@@ -12,13 +12,33 @@
 // unless the reduction request gives its own.
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
+#include "cyclo/api/cam.h"
 #include "cyclo/api/rig.h"
 
 namespace cyclo::api {
+
+/// What a run was made for (thesis 8.4.4); stored and shown by name.
+enum class RunKind { kBaseline, kPerturbation, kOptimum, kOther };
+const char* to_string(RunKind kind);
+/// The kind of a name ("baseline", ...), or nullopt.
+std::optional<RunKind> run_kind(std::string_view name);
+
+/// A new campaign as posted: {"name", "case", "harmonics"?, "calibration"?}.
+struct CampaignRequest {
+  std::string name;                        ///< 1 to 200 characters
+  json case_request;                       ///< checked as a performance request without hhc
+  json harmonics;                          ///< read_campaign_harmonics
+  std::optional<std::string> calibration;  ///< a stored calibration's name, found with `exists`
+};
+/// Reads and checks the whole document; `exists(name)` says whether a stored calibration of that name is there.
+CampaignRequest decode_campaign_request(const json& body, const Limits& limits,
+                                        const std::function<bool(const std::string&)>& exists);
 
 /// Checks a campaign's case (errors point under `pointer`); an hhc member is refused.
 void check_campaign_case(const json& case_request, const std::string& pointer, const Limits& limits = {});
@@ -29,6 +49,10 @@ json read_campaign_harmonics(Reader& root, const char* member, const Limits& lim
 /// {harmonic, sine_deg, cosine_deg} of resolved inputs (the form the decoders take).
 json hhc_components(const json& resolved);
 
+/// The resolved inputs ({harmonic, sine_deg, cosine_deg, amplitude_deg, phase_deg}) of a performance or cam
+/// request (its "cam" member aside).
+json decode_case_hhc(const json& request, const Limits& limits = {});
+
 /// The case with these inputs: a performance (or, with "cam", a cam) request.
 json case_with(const json& case_request, const json& hhc);
 
@@ -37,13 +61,27 @@ json campaign_model(const json& case_request, const json& hhc_resolved, const Li
 
 /// One run as read: what a campaign stores.
 struct CampaignRun {
-  std::string kind;
+  RunKind kind = RunKind::kOther;
   json hhc;                           ///< resolved inputs
   std::optional<std::string> cam_id;  ///< as given
   json vibration;                     ///< measured {labels, z, j, v, source}
   json reduction;                     ///< the reduction document, or null when z was posted
   json model;                         ///< the model's vibration at the run's inputs
+  json warnings = json::array();      ///< plausibility warnings [{code, pointer, message, ...}] (not stored)
 };
+
+/// Record plausibility (issue 11; README "Record plausibility"). A reduced record's mean speed must be
+/// within kRecordSpeedTolerance of the campaign's rpm (else 422 invalid_value at the record's time unit,
+/// naming both speeds and the likely cause); a mean thrust outside [1/kRecordThrustFactor,
+/// kRecordThrustFactor] times the model's at the run's inputs is a warning; the sample rate is checked by
+/// every reduction (kMinSamplesPerPeriod, api/rig.h).
+inline constexpr double kRecordSpeedTolerance = 0.05;
+inline constexpr double kRecordThrustFactor = 3.0;
+
+/// Throws FieldError at `pointer` when the reduction's mean speed is not the campaign's rpm.
+void check_record_speed(const json& reduction, double case_rpm, const std::string& pointer);
+/// The warnings about a reduction's mean thrust against the model's (an empty array when plausible).
+json record_thrust_warnings(const json& reduction, double model_thrust_n);
 
 /// Reads a run document of the campaign with `case_request`. `default_calibration` (a name or an inline
 /// calibration, or null) corrects its record unless the reduction gives its own; `lookup` finds named
@@ -54,7 +92,7 @@ CampaignRun read_campaign_run(const json& case_request, const json& run, const L
 /// A stored or listed run as identification needs it.
 struct CampaignRunRef {
   std::string id;  ///< how answers name it (a ULID in the service, "runs/3" in the CLI)
-  std::string kind;
+  RunKind kind = RunKind::kOther;
   json hhc;        ///< resolved inputs
   json z;
 };
@@ -67,6 +105,28 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
 
 /// The cam request that carries the single step: the case plus its inputs and the cam options.
 json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
+
+/// The parameters of a campaign's identification step: {"order_cam", "cam", "reference_z"} (the service's
+/// body, members of the CLI's campaign file). Reads them from `root` (does not finish it); "cam" without
+/// "order_cam" is a conflict.
+struct IdentificationParams {
+  bool order_cam = false;
+  json cam_options = nullptr;  ///< an object, or null
+  json reference_z = nullptr;  ///< as given (checked by the identification), or null
+};
+IdentificationParams decode_identification_params(Reader& root);
+/// The same from a whole body (the service's; an empty body is {}), finished.
+IdentificationParams decode_identification_params(const json& body);
+
+/// Cuts the single-step cam the way the front end keeps cams (the service stores it, the CLI writes files)
+/// and returns the document the answer shows as "cam".
+using CamCutter = std::function<json(const json& cam_request)>;
+
+/// The campaign workflow's identification step, for every front end: identify_campaign on the runs and,
+/// with order_cam, the single-step cam request handed to `cut`. Single-step inputs a cam cannot carry are
+/// 422 infeasible at /order_cam. Answers {"baseline_run", "perturbation_runs", "identification", "cam"?}.
+json run_campaign_identification(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+                                 const IdentificationParams& params, const Limits& limits, const CamCutter& cut);
 
 /// One cam of a set: a single-harmonic input on top of the case.
 struct CamSetItem {

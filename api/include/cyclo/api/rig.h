@@ -22,6 +22,11 @@
 
 namespace cyclo::api {
 
+/// A reduction refuses a record sampled at fewer than this many samples per period of the highest harmonic
+/// of its vibration vector (vibration_harmonics x blade count; 16/Rev by default) at the measured speed:
+/// 422 out_of_range at the record's time channel.
+inline constexpr int kMinSamplesPerPeriod = 4;
+
 /// Reads a record object (units, arrays or csv); `with_rotation` false for tare records.
 rig::Record decode_record(Reader r, bool with_rotation = true);
 
@@ -40,7 +45,8 @@ bool valid_calibration_name(const std::string& name);
 /// "axes": {axis: {"source": "table"|"shaker", "min_hz", "max_hz", "near_resonance_hz": [...],
 /// "points": [{"frequency_hz", "magnitude", "phase_deg"}]}}}; the phase is unwrapped. The "axes" object
 /// is what the service stores, and it can be given inline as a reduction's "calibration".
-json run_calibration(const json& body, const Limits& limits = {});
+/// With `name_required` (the service, which stores it under its name) a body without "name" is 422 at /name.
+json run_calibration(const json& body, const Limits& limits = {}, bool name_required = false);
 
 /// Finds a stored calibration by name: its "axes" object, or nullopt when there is none of that name.
 using CalibrationLookup = std::function<std::optional<json>(const std::string& name)>;
@@ -55,5 +61,23 @@ json run_reduction(const json& body, const Limits& limits = {}, const Calibratio
 /// POST /v1/identifications and `cyclo identify`: the sensitivity matrix from perturbation runs (least
 /// squares, residuals, condition number), the model's matrix beside it, and the single-step inputs.
 json run_identification(const json& body, const Limits& limits = {});
+
+/// The identification's typed parameters (what run_identification decodes; a campaign builds them from its
+/// stored runs, each read with its own pointer /runs/i).
+struct IdentificationRequest {
+  PerformanceRequest performance;
+  std::vector<int> harmonics;
+  Eigen::VectorXd baseline_z;
+  std::vector<rig::IdentificationRun> runs;  ///< inputs in rad
+  Eigen::VectorXd reference_z;               ///< zeros when not given
+  bool compare_model = true;
+};
+/// The operation on decoded parameters: too few or collinear runs are 422 infeasible at `runs_pointer`.
+json identify(const IdentificationRequest& request, const Limits& limits, const std::string& runs_pointer);
+/// One run {hhc, z} (errors under r's pointer): inputs at the identified harmonics only.
+rig::IdentificationRun read_identification_run(Reader r, const std::vector<int>& harmonics, const std::vector<std::string>& labels);
+/// A baseline {z}, and the optional "reference_z" member of `r`, in the model's labels.
+Eigen::VectorXd read_baseline_z(Reader r, const std::vector<std::string>& labels);
+Eigen::VectorXd read_reference_z(Reader& r, const std::vector<std::string>& labels);
 
 }  // namespace cyclo::api
