@@ -1,14 +1,17 @@
 #include "cyclo/api/rig.h"
 
-#include <Eigen/SVD>
+#include "cyclo/api/harmonics.h"
+
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
 
+#include "cyclo/hhc/optimise.h"
 #include "cyclo/hhc/response.h"
 #include "cyclo/hhc/sensitivity.h"
+#include "cyclo/rotor/vibration.h"
 
 namespace cyclo::api {
 namespace {
@@ -297,9 +300,11 @@ Calibration decode_calibration(Reader& root, const CalibrationLookup& lookup) {
 
 }  // namespace
 
-json run_calibration(const json& body, const Limits&) {
+json run_calibration(const json& body, const Limits&, bool name_required) {
   Reader root(body);
   json out;
+  if (name_required && !root.has("name"))
+    throw FieldError(code::kMissingField, "/name", "the calibration's name (1-64 of A-Z a-z 0-9 . _ -)", "absent");
   if (root.has("name")) {
     const std::string name = root.string("name", "");
     if (!valid_calibration_name(name))
@@ -380,9 +385,28 @@ json run_reduction(const json& body, const Limits&, const CalibrationLookup& loo
     }
   }();
 
+  // The sample rate: at least kMinSamplesPerPeriod samples per period of the highest harmonic in z
+  // (vibration_harmonics x blade count: 16/Rev by default), at the measured speed.
+  {
+    const auto& t = rec.record.time_s;
+    const int top = vibration_k * g.blade_count;
+    const double rate_hz = t.size() > 1 && t.back() > t.front() ? double(t.size() - 1) / (t.back() - t.front()) : 0.0;
+    const double top_hz = top * red.rpm_mean / 60.0;
+    if (rate_hz < kMinSamplesPerPeriod * top_hz)
+      throw FieldError(code::kOutOfRange, record_pointer(rec.pointer, "time_s", rec.csv),
+                       "at least " + std::to_string(kMinSamplesPerPeriod) + " samples per " + std::to_string(top) +
+                           "/Rev period: a sample rate of at least " + format_number(kMinSamplesPerPeriod * top_hz) + " Hz at " +
+                           format_number(red.rpm_mean) + " rpm",
+                       format_number(rate_hz) + " Hz (" + format_number(rate_hz / top_hz) + " samples per period)",
+                       "the record is sampled at " + format_number(rate_hz) + " Hz, " + format_number(rate_hz / top_hz) +
+                           " samples per period of the " + std::to_string(top) + "/Rev harmonic at " + format_number(red.rpm_mean) +
+                           " rpm; at least " + std::to_string(kMinSamplesPerPeriod) + " are needed (a sample rate of " +
+                           format_number(kMinSamplesPerPeriod * top_hz) + " Hz or more)");
+  }
+
   const double rho = air.density_kg_m3();
   const double omega = 2 * rotor::kPi * red.rpm_mean / 60.0;
-  const double fref = rho * g.planform_area_m2() * std::pow(omega * g.radius_m, 2);
+  const double fref = rotor::force_reference_n(rho, g, omega);
   json out;
   out["revolutions"] = red.revolutions;
   out["speed"] = {{"rpm_mean", red.rpm_mean}, {"rpm_std", red.rpm_std}, {"rpm_min", red.rpm_min}, {"rpm_max", red.rpm_max}};
@@ -443,116 +467,128 @@ json run_reduction(const json& body, const Limits&, const CalibrationLookup& loo
       if (cal[k]) axes.push_back(names[k]);
     out["calibration"] = {{"name", calibration.name}, {"axes", axes}};
   }
-  // z as the model's: sine and cosine of C_Tx and C_Ty at k Nb, corrected where a calibration was given.
-  json labels = json::array(), z = json::array();
+  // z as the model's (rotor/vibration.h): sine and cosine of C_Tx and C_Ty at k Nb, corrected where a
+  // calibration was given.
+  const std::vector<std::string> labels = rotor::vibration_labels(g.blade_count, vibration_k);
+  const std::vector<double> z =
+      rotor::vibration_from_harmonics(sine[0], cosine[0], sine[1], cosine[1], g.blade_count, vibration_k, fref);
   double j = 0;
-  for (int k = 1; k <= vibration_k; ++k) {
-    const int n = k * g.blade_count;
-    for (int c = 0; c < 2; ++c) {
-      for (int sc = 0; sc < 2; ++sc) {
-        const double v = (sc == 0 ? sine[c][n - 1] : cosine[c][n - 1]) / fref;
-        labels.push_back(std::string(c == 0 ? "ctx" : "cty") + (sc == 0 ? "_s_" : "_c_") + std::to_string(n));
-        z.push_back(v);
-        j += v * v;
-      }
-    }
-  }
+  for (double v : z) j += v * v;
   out["vibration"] = {{"labels", labels}, {"z", z}, {"j", j}, {"v", std::sqrt(j)},
                       {"source", (cal[0] && cal[1]) ? "corrected" : "measured"}};
   require_finite(out);
   return out;
 }
 
+namespace {
+
+// A measured z in the model's labels: exactly m entries; a reduction's vibration object passes as it is.
+Eigen::VectorXd read_z(Reader r, const std::vector<std::string>& labels) {
+  const int m = int(labels.size());
+  const std::string ptr = r.pointer_of("z");
+  if (!r.has("z")) throw FieldError(code::kMissingField, ptr, "the measured vibration vector z", "absent");
+  const json& a = r.array("z", 64);
+  if (int(a.size()) != m)
+    throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries (" + labels.front() + " .. " + labels.back() + ")",
+                     std::to_string(a.size()) + " entries");
+  Eigen::VectorXd z(m);
+  for (int i = 0; i < m; ++i) z(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
+  if (const json* l = r.raw("labels")) {
+    if (*l != json(labels)) throw FieldError(code::kInvalidValue, r.pointer_of("labels"), json(labels).dump(), l->dump());
+  }
+  for (const char* extra : {"j", "v", "source"}) r.raw(extra);
+  r.finish();
+  return z;
+}
+
+}  // namespace
+
+rig::IdentificationRun read_identification_run(Reader run, const std::vector<int>& harmonics,
+                                               const std::vector<std::string>& labels) {
+  rig::IdentificationRun r;
+  r.u = Eigen::VectorXd::Zero(2 * Eigen::Index(harmonics.size()));
+  const std::string hp = run.pointer_of("hhc");
+  const json& hh = run.array("hhc", 16);
+  for (std::size_t k = 0; k < hh.size(); ++k) {
+    Reader h(hh[k], pointer_index(hp, k));
+    const int n = Reader::check_integer(h.raw("harmonic") ? *h.raw("harmonic") : json(nullptr), h.pointer_of("harmonic"), {.min = 1});
+    int col = -1;
+    for (std::size_t q = 0; q < harmonics.size(); ++q)
+      if (harmonics[q] == n) col = int(2 * q);
+    if (col < 0) throw FieldError(code::kInvalidValue, h.pointer_of("harmonic"), "one of the identified harmonics " + json(harmonics).dump(), std::to_string(n));
+    double s, c;
+    if (h.has("amplitude_deg")) {
+      const auto hi = rotor::harmonic_from_polar(n, h.required_number("amplitude_deg", {.min = 0, .max = 30}) * kRadPerDeg,
+                                                 h.number("phase_deg", 0.0, {.min = -3600, .max = 3600}) * kRadPerDeg);
+      s = hi.sine_rad, c = hi.cosine_rad;
+    } else {
+      s = h.number("sine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
+      c = h.number("cosine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
+    }
+    h.finish();
+    r.u(col) = s, r.u(col + 1) = c;
+  }
+  r.z = read_z(std::move(run), labels);  // finishes the run object
+  return r;
+}
+
+Eigen::VectorXd read_baseline_z(Reader r, const std::vector<std::string>& labels) { return read_z(std::move(r), labels); }
+
+Eigen::VectorXd read_reference_z(Reader& r, const std::vector<std::string>& labels) {
+  const int m = int(labels.size());
+  Eigen::VectorXd zref = Eigen::VectorXd::Zero(m);
+  if (!r.has("reference_z")) {
+    r.raw("reference_z");
+    return zref;
+  }
+  const std::string ptr = r.pointer_of("reference_z");
+  const json& a = r.array("reference_z", 64);
+  if (int(a.size()) != m) throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries", std::to_string(a.size()));
+  for (int i = 0; i < m; ++i) zref(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
+  return zref;
+}
+
 json run_identification(const json& body, const Limits& limits) {
   Reader root(body);
-  const PerformanceRequest perf = decode_case(root, limits);
+  IdentificationRequest req;
+  req.performance = decode_case(root, limits);
   Reader id = root.object("identification");
-  std::vector<int> harmonics;
-  {
-    const std::string ptr = id.pointer_of("harmonics");
-    const json& a = id.array("harmonics", 16);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const int n = Reader::check_integer(a[i], pointer_index(ptr, i), {.min = 1, .max = double(limits.max_harmonic)});
-      for (int m : harmonics)
-        if (m == n) throw FieldError(code::kInvalidValue, pointer_index(ptr, i), "distinct harmonics", std::to_string(n) + " twice");
-      harmonics.push_back(n);
-    }
-    if (harmonics.empty()) harmonics = {3};
-  }
-  const rotor::RotorModel model(perf.rotor_case);
-  const auto labels = model.vibration_labels();
-  const int m = int(labels.size()), p = 2 * int(harmonics.size());
-  auto read_z = [&](Reader r) {
-    const std::string ptr = r.pointer_of("z");
-    if (!r.has("z")) throw FieldError(code::kMissingField, ptr, "the measured vibration vector z", "absent");
-    const json& a = r.array("z", 64);
-    if (int(a.size()) != m)
-      throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries (" + labels.front() + " .. " + labels.back() + ")",
-                       std::to_string(a.size()) + " entries");
-    Eigen::VectorXd z(m);
-    for (int i = 0; i < m; ++i) z(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
-    if (const json* l = r.raw("labels")) {
-      if (*l != json(labels)) throw FieldError(code::kInvalidValue, r.pointer_of("labels"), json(labels).dump(), l->dump());
-    }
-    for (const char* extra : {"j", "v", "source"}) r.raw(extra);  // a reduction's vibration object passes as it is
-    r.finish();
-    return z;
-  };
+  req.harmonics = decode_harmonic_list(
+      id, "harmonics", {.fallback = {3}, .max_items = 16, .top = limits.max_harmonic, .empty_is_fallback = true});
+  const auto labels = rotor::RotorModel(req.performance.rotor_case).vibration_labels();
   if (!id.has("baseline")) throw FieldError(code::kMissingField, id.pointer_of("baseline"), "the baseline run {\"z\": [...]}", "absent");
-  const Eigen::VectorXd z0 = read_z(id.object("baseline"));
-  std::vector<rig::IdentificationRun> runs;
+  req.baseline_z = read_baseline_z(id.object("baseline"), labels);
   {
     const std::string ptr = id.pointer_of("runs");
     const json& a = id.array("runs", 1000);
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      Reader run(a[i], pointer_index(ptr, i));
-      rig::IdentificationRun r;
-      r.u = Eigen::VectorXd::Zero(p);
-      const std::string hp = run.pointer_of("hhc");
-      const json& hh = run.array("hhc", 16);
-      for (std::size_t k = 0; k < hh.size(); ++k) {
-        Reader h(hh[k], pointer_index(hp, k));
-        const int n = Reader::check_integer(h.raw("harmonic") ? *h.raw("harmonic") : json(nullptr), h.pointer_of("harmonic"), {.min = 1});
-        int col = -1;
-        for (std::size_t q = 0; q < harmonics.size(); ++q)
-          if (harmonics[q] == n) col = int(2 * q);
-        if (col < 0) throw FieldError(code::kInvalidValue, h.pointer_of("harmonic"), "one of the identified harmonics " + json(harmonics).dump(), std::to_string(n));
-        double s, c;
-        if (h.has("amplitude_deg")) {
-          const auto hi = rotor::harmonic_from_polar(n, h.required_number("amplitude_deg", {.min = 0, .max = 30}) * kRadPerDeg,
-                                                     h.number("phase_deg", 0.0, {.min = -3600, .max = 3600}) * kRadPerDeg);
-          s = hi.sine_rad, c = hi.cosine_rad;
-        } else {
-          s = h.number("sine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
-          c = h.number("cosine_deg", 0.0, {.min = -30, .max = 30}) * kRadPerDeg;
-        }
-        h.finish();
-        r.u(col) = s, r.u(col + 1) = c;
-      }
-      r.z = read_z(run);  // finishes the run object
-      runs.push_back(std::move(r));
-    }
+    for (std::size_t i = 0; i < a.size(); ++i)
+      req.runs.push_back(read_identification_run(Reader(a[i], pointer_index(ptr, i)), req.harmonics, labels));
   }
-  Eigen::VectorXd zref = Eigen::VectorXd::Zero(m);
-  if (id.has("reference_z")) {
-    const std::string ptr = id.pointer_of("reference_z");
-    const json& a = id.array("reference_z", 64);
-    if (int(a.size()) != m) throw FieldError(code::kOutOfRange, ptr, std::to_string(m) + " entries", std::to_string(a.size()));
-    for (int i = 0; i < m; ++i) zref(i) = Reader::check_number(a[i], pointer_index(ptr, i), {});
-  }
-  const bool compare = id.boolean("compare_model", true);
+  req.reference_z = read_reference_z(id, labels);
+  req.compare_model = id.boolean("compare_model", true);
   id.finish();
   root.finish();
+  return identify(req, limits, "/identification/runs");
+}
 
+json identify(const IdentificationRequest& req, const Limits& limits, const std::string& runs_pointer) {
+  const PerformanceRequest& perf = req.performance;
+  const std::vector<int>& harmonics = req.harmonics;
+  const rotor::RotorModel model(perf.rotor_case);
+  const auto labels = model.vibration_labels();
+  const int m = int(labels.size());
+  const Eigen::VectorXd& z0 = req.baseline_z;
+  const Eigen::VectorXd& zref = req.reference_z;
+  const std::vector<rig::IdentificationRun>& runs = req.runs;
+  const bool compare = req.compare_model;
   const rig::Identification ident = [&] {
     try {
       return rig::identify(z0, runs);
     } catch (const std::invalid_argument& e) {
-      throw FieldError(code::kInfeasible, "/identification/runs", "independent perturbations, at least one per input", e.what());
+      throw FieldError(code::kInfeasible, runs_pointer, "independent perturbations, at least one per input", e.what());
     }
   }();
-  std::vector<std::string> columns;
-  for (int n : harmonics) columns.push_back(std::to_string(n) + "s"), columns.push_back(std::to_string(n) + "c");
+  const std::vector<std::string> columns = hhc::input_labels(harmonics);  // 3s, 3c, ... (the core's)
   auto per_degree = [&](const Eigen::MatrixXd& T) {
     json rows = json::array();
     for (int i = 0; i < T.rows(); ++i) {
@@ -569,10 +605,11 @@ json run_identification(const json& body, const Limits& limits) {
   out["fit"] = {{"runs", ident.runs}, {"residual_rms", ident.residual_rms},
                 {"residual_norm", std::vector<double>(ident.residual_norm.data(), ident.residual_norm.data() + ident.residual_norm.size())},
                 {"condition_number", ident.condition_number}};
-  // Single step on the identified matrix (minimum-norm least squares, rank tolerance 1e-10 of the largest singular value).
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(ident.T, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  svd.setThreshold(1e-10);
-  const Eigen::VectorXd u = svd.solve(zref - z0);
+  // Single step on the identified matrix: the core's (hhc::single_step_inputs), unweighted, minimum-norm
+  // least squares, rank tolerance 1e-10 of the largest singular value.
+  int rank = 0;
+  const Eigen::VectorXd u = hhc::single_step_inputs(ident.T, z0, zref, Eigen::VectorXd::Ones(m), Eigen::VectorXd::Zero(ident.T.cols()),
+                                                    1e-10, &rank);
   const Eigen::VectorXd zpred = z0 + ident.T * u;
   std::vector<rotor::HarmonicInput> inputs;
   json in = json::array();
@@ -585,7 +622,7 @@ json run_identification(const json& body, const Limits& limits) {
                         {"predicted_z", std::vector<double>(zpred.data(), zpred.data() + m)},
                         {"baseline_j", j0}, {"predicted_j", jp},
                         {"reduction", {{"j", j0 > 0 ? 1 - jp / j0 : 0.0}, {"v", j0 > 0 ? 1 - std::sqrt(jp / j0) : 0.0}}},
-                        {"rank", int(svd.rank())}};
+                        {"rank", rank}};
   if (compare) {
     hhc::SensitivityOptions so;
     so.harmonics = harmonics;

@@ -8,6 +8,7 @@
 #include "cyclo/api/cam.h"
 #include "cyclo/api/campaign.h"
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
 #include "cyclo/api/rig.h"
 
@@ -28,6 +29,7 @@ api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const 
   try {
     const api::CamArtifacts a = api::run_cam(req);
     write_file(dir / "cam.stl", a.stl);
+    if (!a.threemf.empty()) write_file(dir / "cam.3mf", a.threemf);
     write_file(dir / "cam.dxf", a.dxf);
     write_file(dir / "preview.svg", a.svg);
     write_file(dir / "departure.svg", a.departure_svg);
@@ -38,6 +40,12 @@ api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const 
     if (!opt.quiet) std::cerr << e.report.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace) << "\n";
     throw;
   }
+}
+
+/// A command that is one of the shared operations (api/operations.h), unbounded, without stored calibrations.
+std::function<api::json(const api::json&, const Options&)> run_op(const char* name) {
+  const api::Operation& op = api::operation(name);
+  return [&op](const api::json& req, const Options&) { return op.run(req, {}).document; };
 }
 
 /// `cyclo cam`: writes the artifacts into --out DIR and returns the manifest.
@@ -63,12 +71,9 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   if (calibration && !calibration->is_object())
     throw api::FieldError(api::code::kWrongType, "/calibration", "an inline calibration {fx, fy, mz} (from `cyclo calibrate`)",
                           cyclo::api::brief(*calibration, 64));
-  const bool order = root.boolean("order_cam", false);
-  const api::json* cam = root.raw("cam");
-  if (cam && !order) throw api::FieldError(api::code::kConflict, "/cam", "cam options only with \"order_cam\": true", "order_cam false");
-  if (order && opt.out_dir.empty())
+  const api::IdentificationParams params = api::decode_identification_params(root);
+  if (params.order_cam && opt.out_dir.empty())
     throw api::FieldError(api::code::kConflict, "/order_cam", "--out DIR to write the cam into", "no --out");
-  const api::json* reference_z = root.raw("reference_z");
   if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
   const api::json& runs = root.array("runs", 1000);
   root.finish();
@@ -82,19 +87,18 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
       return api::read_campaign_run(head.case_request, runs[i], {}, {}, calibration ? *calibration : api::json(nullptr));
     });
     refs.push_back({ptr.substr(1), run.kind, run.hhc, run.vibration.at("z")});
-    api::json doc = {{"run", ptr.substr(1)}, {"kind", run.kind}, {"hhc", run.hhc},
+    api::json doc = {{"run", ptr.substr(1)}, {"kind", api::to_string(run.kind)}, {"hhc", run.hhc},
                      {"cam_id", run.cam_id ? api::json(*run.cam_id) : api::json(nullptr)}, {"reduced", !run.reduction.is_null()},
                      {"measured", run.vibration}, {"model", run.model}};
     if (!run.reduction.is_null()) doc["reduction"] = run.reduction;
+    if (!run.warnings.empty()) doc["warnings"] = run.warnings;
     listed.push_back(doc);
   }
   api::json out = {{"runs", listed}};
-  out.update(api::identify_campaign(head.case_request, head.harmonics, refs, reference_z ? *reference_z : api::json(nullptr)));
-  if (order) {
-    const api::json request = api::single_step_cam_request(head.case_request, out["identification"], cam ? *cam : api::json(nullptr));
-    out["cam"] = cut_cam(request, opt.out_dir, opt);
-    out["cam_dir"] = opt.out_dir;
-  }
+  // The workflow is the api's (the service's stored campaigns run the same); the cam is cut into --out.
+  out.update(api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {},
+                                              [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); }));
+  if (params.order_cam) out["cam_dir"] = opt.out_dir;
   return out;
 }
 
@@ -146,7 +150,7 @@ and prints the response. Everything is optional; the defaults are the Bath rig a
 
 The contract is api/openapi.yaml (operation performance). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_performance(req); }},
+       false, run_op("performance")},
       {"sensitivity", "HHC sensitivity matrix dz/du of the hub vibration to harmonic pitch inputs",
        R"(usage: cyclo sensitivity [FILE|-] [--compact]
 
@@ -166,7 +170,7 @@ Example (the thesis figure 8.3 layout, 32 columns, exact):
 
 The contract is api/openapi.yaml (operation sensitivity). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_sensitivity(req); }},
+       false, run_op("sensitivity")},
       {"optimise", "HHC inputs that minimise hub vibration: single step, Ipopt or NLopt",
        R"(usage: cyclo optimise [FILE|-] [--compact]
 
@@ -201,7 +205,7 @@ Example:
 
 The contract is api/openapi.yaml (operation optimisation). Exit status: 0 on success (whatever the
 status), 2 on bad input (error document on standard error), 1 on an internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_optimisation(req); }},
+       false, run_op("optimisation")},
       {"sweep", "amplitude x phase grids of single HHC harmonics: J, V and reductions",
        R"(usage: cyclo sweep [FILE|-] [--compact] [--quiet]
 
@@ -231,9 +235,9 @@ status: 0 on success, 2 on bad input (error document on standard error), 1 on an
              std::fflush(stderr);
            };
          }
-         return api::run_sweep(req, api::Limits{}, progress, nullptr);
+         return api::operation("sweep").run(req, {.progress = progress}).document;
        }},
-      {"cam", "cut the pitch schedule into a face cam: STL, DXF, SVG previews and a manifest",
+      {"cam", "cut the pitch schedule into a face cam: STL, 3MF, DXF, SVG previews and a manifest",
        R"(usage: cyclo cam [FILE|-] --out DIR [--compact] [--quiet]
 
 Reads a cam request (JSON) from FILE, or from standard input when FILE is '-' or absent: the
@@ -242,6 +246,7 @@ Generates the face-cam groove for the schedule (the pitch-pin centre locus, MODE
 and writes into DIR:
 
   cam.stl         binary STL of the plate, mm (closed, outward normals, verified)
+  cam.3mf         the same mesh as 3MF: unit millimetre, material PA12, the cam's name, request hash, date
   cam.dxf         DXF R2000, mm: OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER,
                   CENTRELINE layers (closed polylines) and the schedule on layer TEXT
   preview.svg     plan view seen from +Z with the baseline four-bar circle dashed
@@ -295,7 +300,7 @@ header line. Malformed records (unsorted time, NaN, missing pulses, unknown unit
 with the field's JSON pointer. The "axes" that `cyclo calibrate` prints can be the "calibration" as
 they are; a calibration's name works only in the service, which stores them. Exit status: 0 ok,
 2 bad input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_reduction(req); }},
+       false, run_op("reduction")},
       {"calibrate", "resolve the rig's transfer functions (tables or shaker records) into tables",
        R"(usage: cyclo calibrate [FILE|-] [--compact]
 
@@ -312,7 +317,7 @@ Prints the tables: {"name", "description", "axes": {axis: {"source", "min_hz", "
 "near_resonance_hz", "points"}}}. The "axes" object can be given as a reduction's "calibration"
 as it is; POST /v1/calibrations stores the same document under its name for the service's
 reductions and campaigns. Exit status: 0 ok, 2 bad input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_calibration(req); }},
+       false, run_op("calibration")},
       {"identify", "identify the sensitivity matrix from perturbation runs and solve the single step",
        R"(usage: cyclo identify [FILE|-] [--compact]
 
@@ -333,7 +338,7 @@ with the identified prediction and the model's prediction at those inputs.
 
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
-       false, [](const api::json& req, const Options&) { return api::run_identification(req); }},
+       false, run_op("identification")},
       {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
        R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
 

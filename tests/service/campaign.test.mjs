@@ -190,6 +190,21 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   assert.equal(noPhase.status, 422);
   assertContract('POST', '/v1/campaigns/{id}/confirmation-cams', noPhase);
   assert.equal(noPhase.json.pointer, '/phase_deg');
+
+  // Issue 11 item 5: every cam ordered from the campaign is listed with it, in order, with its kind and inputs
+  // (the perturbation set, the single step, the confirmation set); a refused set adds nothing.
+  const listed = await call('GET', '/v1/campaigns/' + c.id);
+  assertContract('GET', '/v1/campaigns/{id}', listed);
+  const cams = listed.json.cams;
+  assert.deepEqual(cams.map((k) => k.kind), ['perturbation', 'perturbation', 'perturbation', 'perturbation', 'single_step',
+                                             'confirmation', 'confirmation', 'confirmation']);
+  assert.deepEqual(cams.map((k) => k.position), [0, 1, 2, 3, 4, 5, 6, 7]);
+  assert.deepEqual(cams.map((k) => k.cam_id), [...p.json.items.map((i) => i.cam.id), o.json.cam.id, ...cc.json.items.map((i) => i.cam.id)]);
+  assert.deepEqual(cams.slice(0, 4).map((k) => [k.component, k.amplitude_deg]), [['sine', 3], ['cosine', 3], ['sine', 6], ['cosine', 6]]);
+  assert.ok(Math.abs(cams[4].hhc[0].amplitude_deg - a) < 1e-9, JSON.stringify(cams[4].hhc));
+  assert.deepEqual(cams.slice(5).map((k) => k.amplitude_deg), amplitudes);
+  assert.ok(cams.slice(5).every((k) => Math.abs(k.phase_deg - phase) < 1e-12));
+  assert.ok(cams.every((k) => k.stored && k.links.stl === `/v1/cams/${k.cam_id}/cam.stl`));
 });
 
 test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {
@@ -295,13 +310,86 @@ test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored aft
   assert.equal(g.json.run_count, 2);
 });
 
+// Record plausibility (issue 11; README "Record plausibility"): the speed against the campaign's rpm (5 %),
+// the sample rate (4 samples per 16/Rev period) refuse, each storing nothing (the store is read back after
+// every refusal); a thrust outside 1/3..3 times the model's is stored with a warning.
+test('implausible records: wrong time unit and too slow sampling are refused and store nothing; a force far from the model warns', async () => {
+  const c = await newCampaign('plausibility');
+  const runs = `/v1/campaigns/${c.id}/runs`;
+  const stored = async () => {
+    const g = await call('GET', '/v1/campaigns/' + c.id);
+    assert.equal(g.status, 200, g.text);
+    assertContract('GET', '/v1/campaigns/{id}', g);
+    return g.json;
+  };
+
+  // Times in seconds labelled "ms": the record reads at 600 000 rpm in a 600 rpm campaign.
+  const ms = record([]);
+  ms.units.time = 'ms';
+  let r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: ms}}});
+  assert.equal(r.status, 422, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.code, 'invalid_value');
+  assert.equal(r.json.pointer, '/reduction/record/units/time');
+  assert.match(r.json.errors[0].expected, /within 5 % of the campaign's 600 rpm/);
+  assert.match(r.json.errors[0].got, /^600000 rpm/);
+  assert.match(r.json.detail, /likely cause: the record's time unit/);
+  let g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the wrong time unit');
+  assert.deepEqual(g.runs, []);
+
+  // A record from a 660 rpm run (10 % fast) in the 600 rpm campaign: refused too.
+  const fast = record([]);
+  fast.time = fast.time.map((t) => t / 1.1);
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: fast}}});
+  assert.equal(r.status, 422, r.text);
+  assert.equal(r.json.pointer, '/reduction/record/units/time');
+  assert.match(r.json.errors[0].got, /^660 rpm/);
+  g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the wrong speed');
+
+  // Every fifth sample: 400 Hz at 10 rev/s, 2.5 samples per 16/Rev period (160 Hz), fewer than 4.
+  const slow = record([]);
+  for (const k of ['time', 'fx', 'fy', 'mz', 'pulse']) slow[k] = slow[k].filter((_, i) => i % 5 === 0);
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: slow}}});
+  assert.equal(r.status, 422, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.code, 'out_of_range');
+  assert.equal(r.json.pointer, '/reduction/record/time');
+  assert.match(r.json.errors[0].expected, /at least 4 samples per 16\/Rev period: a sample rate of at least 640 Hz at 600 rpm/);
+  assert.match(r.json.errors[0].got, /^40[01](\.\d+)? Hz \(2\.5\d* samples per period\)/);
+  g = await stored();
+  assert.equal(g.run_count, 0, 'nothing stored after the slow record');
+  // The same refusal from POST /v1/reductions, which checks every record.
+  r = await call('POST', '/v1/reductions', {body: {record: slow}});
+  assert.equal(r.status, 422, r.text);
+  assert.equal(r.json.pointer, '/record/time');
+
+  // Newtons labelled kN: the thrust reads 1000 times the model's. Stored, with a warning.
+  const kn = record([]);
+  kn.units.force = 'kN';
+  r = await call('POST', runs, {body: {kind: 'baseline', hhc: [], reduction: {record: kn}}});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/campaigns/{id}/runs', r);
+  assert.equal(r.json.warnings.length, 1);
+  assert.equal(r.json.warnings[0].code, 'implausible_force');
+  assert.equal(r.json.warnings[0].pointer, '/reduction/record/units/force');
+  assert.ok(Math.abs(r.json.warnings[0].measured_thrust_n / r.json.warnings[0].model_thrust_n / 1000 - 1) < 0.05);
+  // A record in its true unit: no warning.
+  r = await call('POST', runs, {body: {kind: 'other', hhc: [], reduction: {record: record([])}}});
+  assert.equal(r.status, 201, r.text);
+  assert.deepEqual(r.json.warnings, []);
+  g = await stored();
+  assert.equal(g.run_count, 2);
+});
+
 test('campaigns persist across a restart; writes need the write scope when tokens are configured', async () => {
   const WRITE = 'w-0123456789abcdef0123', READ = 'r-0123456789abcdef0123';
   const f = path.join(tempDir(), 'tokens');
   fs.writeFileSync(f, `${WRITE} write\n${READ} read\n`);
   const dataDir = tempDir();
   let s = await startService({dataDir, args: ['--tokens-file', f]});
-  let id;
+  let id, orderedCams;
   try {
     const body = {name: 'auth', case: CASE};
     const none = await request(s.base, 'POST', '/v1/campaigns', {body});
@@ -318,6 +406,9 @@ test('campaigns persist across a restart; writes need the write scope when token
     assert.equal(runRo.status, 403);
     assertContract('POST', '/v1/campaigns/{id}/runs', runRo);
     assert.equal((await request(s.base, 'POST', `/v1/campaigns/${id}/runs`, {body: {kind: 'baseline', vibration: {z}}, token: WRITE})).status, 201);
+    const pc = await request(s.base, 'POST', `/v1/campaigns/${id}/perturbation-cams`, {body: {harmonic: 3, amplitudes_deg: [2]}, token: WRITE});
+    assert.equal(pc.status, 201, pc.text);
+    orderedCams = pc.json.items.map((i) => i.cam.id);
     const read = await request(s.base, 'GET', '/v1/campaigns/' + id, {token: READ});
     assert.equal(read.status, 200);
     const table = {points: [{frequency_hz: 0, magnitude: 1, phase_deg: 0}, {frequency_hz: 200, magnitude: 1.2, phase_deg: -20}]};
@@ -333,6 +424,9 @@ test('campaigns persist across a restart; writes need the write scope when token
     assertContract('GET', '/v1/campaigns/{id}', g);
     assert.equal(g.json.runs.length, 1);
     assert.equal(g.json.runs[0].kind, 'baseline');
+    // The campaign's cams after the restart: which cam is which (issue 11 item 5).
+    assert.deepEqual(g.json.cams.map((k) => [k.kind, k.component, k.amplitude_deg, k.cam_id]),
+                     [['perturbation', 'sine', 2, orderedCams[0]], ['perturbation', 'cosine', 2, orderedCams[1]]]);
     const cal = await request(s.base, 'GET', '/v1/calibrations/kept');
     assert.equal(cal.status, 200);
     assert.equal(cal.json.axes.fx.points[1].magnitude, 1.2);
