@@ -49,7 +49,9 @@ add_library(cyclo_rotor
   src/separation.cc
   # built-in models (src/builtin_models.h)
   src/aerodynamics/attached.cc
+  src/inflow/dmst.cc
   src/inflow/uniform.cc
+  src/loads/inertial.cc
 )
 add_library(cyclo::rotor ALIAS cyclo_rotor)
 target_include_directories(cyclo_rotor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -15,6 +15,8 @@ constexpr double kDerivativeRelTol = 0.01;
 // Central differences with this step: truncation O(h^2) is well below 1% (measured 0.3% worst
 // column at 1 deg), and the step is large against the inflow fixed point's 1e-4 tolerance.
 constexpr double kCentralStepRad = 0.5 * kRadPerDeg;
+// DMST inflow: a step that stays inside one smooth piece of the tube field (see its test).
+constexpr double kDmstCentralStepRad = 0.1 * kRadPerDeg;
 
 double column_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& exact, Eigen::Index col) {
   return (a.col(col) - exact.col(col)).norm() / exact.col(col).norm();
@@ -97,6 +99,62 @@ TEST(ExactDerivatives, InflowCouplingIsIncluded) {
   for (int j = 0; j < 2; ++j) {
     EXPECT_LT(column_error(central, exact, j), kDerivativeRelTol);
     EXPECT_GT(column_error(frozen, exact, j), column_error(central, exact, j));
+  }
+}
+
+TEST(ExactDerivatives, TotalHubLoadsMatchCentralDifferences) {
+  // hub_loads "total" (MODEL 11.3): the vibration vector of aerodynamic + inertial hub loads. The inertial part
+  // is carried through the same Jet pass, so the matrix stays exact; a blade with a sizeable mass moment makes
+  // the inertial part dominate (40 g, CG 4 mm aft).
+  rotor::PerformanceCase c = test::default_case();
+  c.model.hub_loads = rotor::HubLoads::kTotal;
+  c.rotor.blade_mass_kg = 0.040;
+  c.rotor.cg_behind_pitch_axis_m = 0.004;
+  c.rotor.pitch_inertia_kg_m2 = 1.2e-5;
+  const rotor::RotorModel model(c);
+  SensitivityOptions o;
+  o.harmonics = {2, 3, 5};
+  const RotorResponse response(model, o.harmonics, {.warm_start = true, .pitch_extrema = false});
+  o.scheme = Scheme::kExact;
+  const SensitivitySummary exact = compute_sensitivity(response, o);
+  o.scheme = Scheme::kCentral;
+  o.perturbation_rad = kCentralStepRad;
+  const SensitivitySummary central = compute_sensitivity(response, o);
+  for (Eigen::Index j = 0; j < exact.matrix.cols(); ++j)
+    EXPECT_LT(column_error(central.matrix, exact.matrix, j), kDerivativeRelTol) << "column " << exact.columns[j];
+  // And it differs from the aerodynamic-only matrix (the inertial part is there).
+  c.model.hub_loads = rotor::HubLoads::kAerodynamic;
+  const rotor::RotorModel aero_model(c);
+  const RotorResponse aero(aero_model, o.harmonics, {.warm_start = true, .pitch_extrema = false});
+  o.scheme = Scheme::kExact;
+  const SensitivitySummary a = compute_sensitivity(aero, o);
+  EXPECT_GT((a.matrix - exact.matrix).norm(), 0.1 * exact.matrix.norm());
+}
+
+TEST(ExactDerivatives, DmstInflowMatchesCentralDifferences) {
+  // inflow "dmst" (MODEL 11.5): 2 n + 1 inflow unknowns through the implicit function theorem. The fixed point is
+  // tightened so that where each difference's solve stopped does not enter the comparison. The DMST field is
+  // piecewise smooth in u: at 18 tubes an edge tube's half switches between loaded and unloaded (README, "unloaded
+  // halves") within 0.5 deg of u = 0, so the 0.5 deg step of the other tests straddles a kink (9-13 % off in the
+  // 3c, 5s, 5c columns). With 0.1 deg the differences converge on the exact matrix at O(h^2) (measured 3e-5 worst
+  // column; 2e-9 at 0.004 deg), so the step, not the derivative, was the difference.
+  for (auto hub : {rotor::HubLoads::kAerodynamic, rotor::HubLoads::kTotal}) {
+    rotor::PerformanceCase c = test::default_case();
+    c.model.inflow = "dmst";
+    c.model.dmst_tubes = 18;
+    c.model.hub_loads = hub;
+    c.model.inflow_tolerance = 1e-10;
+    const rotor::RotorModel model(c);
+    SensitivityOptions o;
+    o.harmonics = {3, 5};
+    const RotorResponse response(model, o.harmonics, {.warm_start = true, .pitch_extrema = false});
+    o.scheme = Scheme::kExact;
+    const SensitivitySummary exact = compute_sensitivity(response, o);
+    o.scheme = Scheme::kCentral;
+    o.perturbation_rad = kDmstCentralStepRad;
+    const SensitivitySummary central = compute_sensitivity(response, o);
+    for (Eigen::Index j = 0; j < exact.matrix.cols(); ++j)
+      EXPECT_LT(column_error(central.matrix, exact.matrix, j), kDerivativeRelTol) << "column " << exact.columns[j];
   }
 }
 

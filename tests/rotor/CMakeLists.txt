@@ -2,7 +2,7 @@ cyclo_test(rotor_tests
   SOURCES kinematics_test.cc indicial_test.cc model_test.cc jet_test.cc registry_test.cc
   LIBS cyclo::rotor)
 cyclo_test(rotor_loads_tests
-  SOURCES blade_mass_test.cc inertial_loads_test.cc pin_loads_test.cc dmst_test.cc
+  SOURCES blade_mass_test.cc inertial_loads_test.cc inertial_wiring_test.cc pin_loads_test.cc dmst_test.cc dmst_wiring_test.cc
   LIBS cyclo::rotor)
 
 # Aerofoil tables and dynamic stall (MODEL 11.1, 11.2). Golden data: tests/data/ua/ (OpenFAST v4.0.5's

@@ -228,21 +228,21 @@ DmstUpdateInfo DmstInflow::update(std::span<const T> x, std::span<const DmstForc
     const double two_rho_a = 2.0 * rho * area_[k];
     const T& tu = loads.upstream_n[k];
     const T& td = loads.downstream_n[k];
-    T gu = sqrt(abs(tu) / two_rho_a);
-    if (value(tu) < 0.0) {
-      gu = -gu;
-      ++info.reversed_tubes;
+    // An upstream half whose load does not push the air along -e_T induces nothing (header: "Unloaded halves").
+    T gu = 0.0;
+    if (value(tu) > 0.0) {
+      gu = sqrt(tu / two_rho_a);
+    } else {
+      ++info.unloaded_upstream_halves;
     }
     const T ve = 2.0 * gu;
-    T gd;
+    T gd = 0.0;
     if (value(ve) == 0.0) {
-      gd = sqrt(abs(td) / two_rho_a);
-      if (value(td) < 0.0) gd = -gd;
+      if (value(td) > 0.0) gd = sqrt(td / two_rho_a);
     } else {
-      const double sign = value(ve) > 0.0 ? 1.0 : -1.0;  // mirrored for a reversed upstream half
-      const T disc = ve * ve / 4.0 + sign * td / two_rho_a;
+      const T disc = ve * ve / 4.0 + td / two_rho_a;
       if (value(disc) >= 0.0) {
-        gd = -ve / 2.0 + sign * sqrt(disc);
+        gd = -ve / 2.0 + sqrt(disc);
       } else {
         gd = -ve / 2.0;
         ++info.unsolvable_tubes;
@@ -266,8 +266,16 @@ void DmstInflow::residual(std::span<const T> x, std::span<const DmstForces<T>> b
     const double two_rho_a = 2.0 * rho * area_[k];
     const T& wu = x[upstream_index(k)];
     const T& wd = x[downstream_index(k)];
-    r[upstream_index(k)] = loads.upstream_n[k] - two_rho_a * abs(wu) * wu;
-    r[downstream_index(k)] = loads.downstream_n[k] - two_rho_a * abs(2.0 * wu + wd) * wd;
+    // An unloaded half's balance is w = 0 (the update's rule), written with its load taken as zero.
+    const T& tu = loads.upstream_n[k];
+    const T& td = loads.downstream_n[k];
+    r[upstream_index(k)] = (value(tu) > 0.0 ? tu : T(0.0)) - two_rho_a * abs(wu) * wu;
+    const bool unloaded_down = !(value(tu) > 0.0) && !(value(td) > 0.0);
+    // Where the downstream relation has no root the update takes its least load, -2 rho A w_u^2 at w_d = -w_u:
+    // the residual with the load clamped there has the update's clamped value as its root.
+    const T least = -two_rho_a * wu * wu;
+    const T td_eff = unloaded_down ? T(0.0) : (value(td) < value(least) ? least : td);
+    r[downstream_index(k)] = td_eff - two_rho_a * abs(2.0 * wu + wd) * wd;
   }
   const T thrust = sqrt(loads.mean_fx_n * loads.mean_fx_n + loads.mean_fy_n * loads.mean_fy_n);
   r[direction_index()] = value(thrust) <= g_.zero_thrust_n

@@ -22,9 +22,9 @@ bool InflowProblem::exact_jacobians() const { return model_.supports_exact_deriv
 template <typename T>
 RotorLoads<T> InflowProblem::loads(const AirField<T>& air) const {
   if constexpr (std::is_same_v<T, double>) {
-    return model_.loads<double>(kin_, air);
+    return model_.aerodynamic_loads<double>(kin_, air);
   } else {
-    return model_.loads<T>(lift<T>(kin_), air);
+    return model_.aerodynamic_loads<T>(lift<T>(kin_), air);
   }
 }
 

@@ -116,26 +116,32 @@ const InflowModel<T>& RotorModel::inflow_model() const {
 }
 
 template <typename T>
-RotorLoads<T> RotorModel::loads(const Kinematics<T>& kin, const AirField<T>& air, TimeHistory* trace) const {
-  const RotorAerodynamics<T>& aero = aerodynamics_model<T>();
+void RotorModel::add_extra_loads(const Kinematics<T>& kin, RotorLoads<T>* out) const {
   const LoadPtrs<T>& extra = extra_loads_.get<T>();
   if (extra.size() != extra_load_names_.size())
     throw UnsupportedScalarError("load contribution", extra_load_names_[extra.size()], scalar_name<T>());
+  out->contributions.resize(1);
+  out->contributions.resize(1 + extra.size());
+  for (std::size_t i = 0; i < extra.size(); ++i) {
+    HubContribution<T>& c = out->contributions[1 + i];
+    c.name = extra_load_names_[i];
+    c.blades.resize(layout_.grids.size());
+    extra[i]->evaluate({layout_, kin, out->forces}, &c.blades);
+    c.hub = sum_over_blades<T>(layout_, c.blades);
+  }
+  if (out->contributions.size() > 1) out->total = sum_hubs<T>(out->contributions);
+}
+
+template <typename T>
+RotorLoads<T> RotorModel::aerodynamic_loads(const Kinematics<T>& kin, const AirField<T>& air, TimeHistory* trace) const {
+  const RotorAerodynamics<T>& aero = aerodynamics_model<T>();
   RotorLoads<T> out;
   aero.evaluate({layout_, kin, air, trace != nullptr}, &out.forces);
-  out.contributions.resize(1 + extra.size());
+  out.contributions.resize(1);
   HubContribution<T>& a = out.contributions[0];
   a.name = "aerodynamic";
   aerodynamic_blade_loads<T>(layout_, kin, case_.rotor.radius_m, out.forces, &a.blades);
   a.hub = sum_over_blades<T>(layout_, a.blades);
-  for (std::size_t i = 0; i < extra.size(); ++i) {
-    HubContribution<T>& c = out.contributions[1 + i];
-    c.name = extra_load_names_[i];
-    c.blades.resize(layout_.grids.size());
-    extra[i]->evaluate({layout_, kin, out.forces}, &c.blades);
-    c.hub = sum_over_blades<T>(layout_, c.blades);
-  }
-  if (out.contributions.size() > 1) out.total = sum_hubs<T>(out.contributions);
   if (trace) {  // blade 1
     const int n = layout_.samples;
     auto channel = [&](const std::string& name) -> const std::vector<double>* {
@@ -160,6 +166,8 @@ RotorLoads<T> RotorModel::loads(const Kinematics<T>& kin, const AirField<T>& air
     trace->alpha_e_rad = ae && ae->size() == static_cast<std::size_t>(n) ? *ae : trace->alpha_rad;
     trace->blade_fx_n = values(a.blades[0].fx);
     trace->blade_fy_n = values(a.blades[0].fy);
+    const auto& mp = out.forces.grids[0].m_p;
+    trace->blade_moment_n_m = mp.size() == static_cast<std::size_t>(n) ? values(mp) : std::vector<double>(n, 0.0);
     trace->channels = out.forces.trace;
   }
   return out;
@@ -210,7 +218,9 @@ void RotorModel::require_exact_derivatives() const {
 
 InflowSolution RotorModel::solve(const Kinematics<double>& kin, const InflowState* start) const {
   const InflowProblem problem(*this, kin);
-  return inflow_model<double>().solve(problem, start);
+  InflowSolution s = inflow_model<double>().solve(problem, start);
+  add_extra_loads<double>(kin, &s.loads);  // the iterations ran on the aerodynamic contribution alone
+  return s;
 }
 
 InflowState RotorModel::solve_inflow(const Kinematics<double>& kin, HubRevolution<double>* hub,
@@ -245,6 +255,10 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
     AirField<double> air;
     inflow_model<double>().air_velocity(r.inflow.state, layout_, &air);
     loads = this->loads<double>(kin, air, &r.history);
+    for (int j = 0; j < n; ++j) {
+      r.history.inflow_x_m_s.push_back(air.uniform ? air.x : air.grid_x[0][j]);
+      r.history.inflow_y_m_s.push_back(air.uniform ? air.y : air.grid_y[0][j]);
+    }
   }
   const HubRevolution<double>& aero = loads.aerodynamic();
   const HubRevolution<double>& hub = loads.hub(opt.hub_loads);
@@ -292,6 +306,25 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
   r.ctx = fourier(ctx, count, trig_);
   r.cty = fourier(cty, count, trig_);
   r.cq = fourier(cq, count, trig_);
+  auto harmonics_of = [&](const std::string& name, const HubRevolution<double>& h) {
+    HubLoadHarmonics out;
+    out.name = name;
+    out.mean_ctx = h.mean_fx / force_ref_;
+    out.mean_cty = h.mean_fy / force_ref_;
+    out.mean_cq = -h.mean_qz / (force_ref_ * g.radius_m);
+    std::vector<double> x(h.fx.size()), y(h.fx.size()), q(h.fx.size());
+    for (std::size_t j = 0; j < h.fx.size(); ++j) {
+      x[j] = h.fx[j] / force_ref_;
+      y[j] = h.fy[j] / force_ref_;
+      q[j] = -h.qz[j] / (force_ref_ * g.radius_m);
+    }
+    out.ctx = fourier(x, count, trig_);
+    out.cty = fourier(y, count, trig_);
+    out.cq = fourier(q, count, trig_);
+    return out;
+  };
+  for (const HubContribution<double>& c : loads.contributions) r.hub_loads.push_back(harmonics_of(c.name, c.hub));
+  if (loads.contributions.size() > 1) r.hub_loads.push_back(harmonics_of("total", loads.total));
 
   r.vibration.labels = vibration_labels();
   r.vibration.z = vibration_vector(hub);
@@ -305,7 +338,9 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
 #define CYCLO_INSTANTIATE_MODEL(T)                                                                        \
   template Kinematics<T> RotorModel::kinematics<T>(std::span<const HarmonicInputT<T>>) const;            \
   template const InflowModel<T>& RotorModel::inflow_model<T>() const;                                    \
-  template RotorLoads<T> RotorModel::loads<T>(const Kinematics<T>&, const AirField<T>&, TimeHistory*) const; \
+  template RotorLoads<T> RotorModel::aerodynamic_loads<T>(const Kinematics<T>&, const AirField<T>&,             \
+                                                          TimeHistory*) const;                                   \
+  template void RotorModel::add_extra_loads<T>(const Kinematics<T>&, RotorLoads<T>*) const;                     \
   template HubRevolution<T> RotorModel::revolution<T>(const Kinematics<T>&, const T&, const T&,          \
                                                       TimeHistory*) const;                              \
   template std::vector<T> RotorModel::vibration_vector<T>(const HubRevolution<T>&) const;

@@ -29,6 +29,7 @@ bool RotorGeometry::IsValid(std::string* why) const {
   if (!(lift_slope_2d_per_rad > 0)) return fail("lift slope must be > 0");
   if (!(drag_d0 >= 0 && drag_d1 >= 0 && drag_d2 >= 0)) return fail("drag coefficients must be >= 0");
   if (!(pin_offset_m() < radius_m)) return fail("pin offset must be smaller than the radius");
+  if (!blade_mass().IsValid(why)) return false;
   return true;
 }
 
@@ -53,6 +54,7 @@ bool ModelOptions::IsValid(std::string* why) const {
   if (harmonic_count < 1) return fail("harmonic count must be >= 1");
   if (aerodynamics.empty()) return fail("an aerodynamics model name is needed (e.g. \"attached\")");
   if (inflow.empty()) return fail("an inflow model name is needed (e.g. \"uniform\")");
+  if (dmst_tubes < 1 || dmst_tubes > 1000) return fail("dmst tubes must lie in [1, 1000] (got " + std::to_string(dmst_tubes) + ")");
   for (std::size_t i = 0; i < extra_loads.size(); ++i) {
     if (extra_loads[i].empty() || extra_loads[i] == "aerodynamic")
       return fail("extra load " + std::to_string(i) + " must name a registered contribution other than \"aerodynamic\"");

@@ -60,10 +60,19 @@
 //
 // Update g(x) (b), solving each relation for its induction at the loads T_w(x):
 //
-//   g_u,k = sign(T_u,k) sqrt(|T_u,k| / (2 rho A_k))
+//   g_u,k = sqrt(T_u,k / (2 rho A_k))  for T_u,k > 0,  0 otherwise (unloaded halves, below)
 //   g_d,k = -V_e/2 + sqrt(V_e^2/4 + T_d,k / (2 rho A_k)),  V_e = 2 g_u,k  (the root continuous with g_d = 0 at T_d = 0;
-//           mirrored for V_e < 0; where the square root's argument is negative the downstream half would have to
-//           stop its incoming wake: momentum theory has no solution there, g_d = -V_e/2 and the update counts it)
+//           with V_e = 0 the same rule as upstream; where the square root's argument is negative the downstream half
+//           would have to stop its incoming wake: momentum theory has no solution there, g_d = -V_e/2 and the update
+//           counts it)
+//
+// Unloaded halves (choice). Near the tube edges the blades' force along e_T is their drag-like tangential force and
+// can point along +e_T: the half pushes the air against the induced flow. In hover there is no free stream to carry
+// a tube through such an actuator, and a reversed upstream flow (w_u < 0) fed into a downstream half that pushes
+// along -e_T leaves that half without a momentum solution, so the field has no fixed point (the first wiring of this
+// model into the rotor met exactly that at 40 deg with 2 to 36 tubes). As blade-element momentum theory does for a
+// hovering rotor's negatively loaded sections, a half whose load is not positive induces nothing (w = 0; its
+// residual below is w = 0); its load still counts in the mean thrust and in the axis.
 //   g_psi = psi_T + wrap(atan2(F_bar) - psi_T)
 //
 // A mean thrust at or below zero_thrust_n gives zero inductions (MODEL 5: zero thrust, zero inflow).
@@ -137,7 +146,7 @@ struct DmstTubeLoads {
 /// What an update met: tubes outside momentum theory's range, or zero thrust.
 struct DmstUpdateInfo {
   bool zero_thrust = false;
-  int reversed_tubes = 0;   ///< upstream halves with negative thrust (flow reversed through the tube)
+  int unloaded_upstream_halves = 0;  ///< upstream halves with a load <= 0 along e_T: no induction (header)
   int unsolvable_tubes = 0; ///< downstream halves past the point where their wake would stop (clamped)
 };
 
@@ -178,7 +187,8 @@ class DmstInflow {
   template <typename T>
   DmstUpdateInfo update(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> g) const;
 
-  /// (c) Momentum residuals: r[k] = T_u,k - 2 rho A_k |w_u| w_u, r[n + k] = T_d,k - 2 rho A_k |V_d| w_d (N),
+  /// (c) Momentum residuals: r[k] = T_u,k - 2 rho A_k |w_u| w_u, r[n + k] = T_d,k - 2 rho A_k |V_d| w_d (N) (an
+  /// unloaded half's load taken as 0; a downstream load below the relation's least, -2 rho A_k w_u^2, taken as that),
   /// r[2n] = wrap(atan2(F_bar) - psi_T) (rad; 0 at zero thrust).
   template <typename T>
   void residual(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> r) const;

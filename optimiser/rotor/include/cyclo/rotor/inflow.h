@@ -81,7 +81,8 @@ class InflowProblem {
   /// True when the aerodynamics (and loads) support Jets, i.e. exact Jacobians are available.
   bool exact_jacobians() const;
 
-  /// One revolution at the air field. For a Jet scalar the kinematics enter as constants, so the
+  /// One revolution at the air field, the aerodynamic contribution only (RotorModel::solve adds the others to
+  /// the converged revolution). For a Jet scalar the kinematics enter as constants, so the
   /// derivatives are those with respect to whatever the air field was seeded with.
   template <typename T>
   RotorLoads<T> loads(const AirField<T>& air) const;

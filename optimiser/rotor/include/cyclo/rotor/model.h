@@ -91,8 +91,22 @@ struct TimeHistory {
   // alpha_e_rad is the aerodynamics model's "alpha_e" channel; a model without one (no lag) reports
   // the quasi-steady alpha there.
   std::vector<double> theta_rad, dtheta_rad_s, alpha_rad, alpha_e_rad, cl, cd, speed_m_s, blade_fx_n, blade_fy_n;
+  /// The inflow along the orbit: the air velocity the inflow model gives at blade 1 (m/s, inertial X and Y;
+  /// the same vector everywhere for uniform inflow, varying with azimuth for "dmst").
+  std::vector<double> inflow_x_m_s, inflow_y_m_s;
+  /// Blade 1's aerodynamic moment about the pitch axis (N m, nose-up positive; zero for a model without one,
+  /// such as "attached", whose forces act at the pitch axis): M_aero of MODEL 11.4.
+  std::vector<double> blade_moment_n_m;
   /// Every trace channel of the aerodynamics model for blade 1 ("alpha_e", ...), in its order.
   std::vector<TraceChannel> channels;
+};
+
+/// One hub-load series of the converged revolution as coefficients (MODEL 7, 11.3): "aerodynamic", each
+/// extra contribution by its name ("inertial"), and "total" (their sum) when there is more than one.
+struct HubLoadHarmonics {
+  std::string name;
+  double mean_ctx = 0, mean_cty = 0, mean_cq = 0;  ///< means (an inertial load of a periodic motion: zero)
+  std::vector<Harmonic> ctx, cty, cq;              ///< n = 1..max(harmonic_count, K Nb), like PerformanceResult's
 };
 
 struct PerformanceResult {
@@ -101,7 +115,9 @@ struct PerformanceResult {
   Extremum peak, trough;
   MeanLoads mean;
   InflowState inflow;
-  std::vector<Harmonic> ctx, cty, cq;  ///< n = 1..max(harmonic_count, K Nb)
+  std::vector<Harmonic> ctx, cty, cq;  ///< n = 1..max(harmonic_count, K Nb), of the hub series hub_loads names
+  /// Every hub series side by side: aerodynamic, each extra contribution, total (when there are extras).
+  std::vector<HubLoadHarmonics> hub_loads;
   Vibration vibration;
   TimeHistory history;  ///< filled when ModelOptions::time_history
   AeroStatistics aerodynamics;  ///< how the aerodynamics model reached the converged revolution
@@ -140,7 +156,18 @@ class RotorModel {
   /// (the hub part is filled by evaluate()). Throws UnsupportedScalarError for a Jet when a selected
   /// model is double-only.
   template <typename T>
-  RotorLoads<T> loads(const Kinematics<T>& kin, const AirField<T>& air, TimeHistory* trace = nullptr) const;
+  RotorLoads<T> loads(const Kinematics<T>& kin, const AirField<T>& air, TimeHistory* trace = nullptr) const {
+    RotorLoads<T> l = aerodynamic_loads<T>(kin, air, trace);
+    add_extra_loads<T>(kin, &l);
+    return l;
+  }
+  /// The aerodynamic contribution alone (what an inflow iteration needs: MODEL 5 and 11.5 are driven by the air
+  /// loads), and the extra contributions with their total added to such loads afterwards. The inflow solve runs
+  /// its iterations on the first and solve() adds the second once, at the converged revolution.
+  template <typename T>
+  RotorLoads<T> aerodynamic_loads(const Kinematics<T>& kin, const AirField<T>& air, TimeHistory* trace = nullptr) const;
+  template <typename T>
+  void add_extra_loads(const Kinematics<T>& kin, RotorLoads<T>* loads) const;
 
   /// Hub loads (ModelOptions::hub_loads) over one revolution with one air velocity (m/s, inertial)
   /// at every blade, whatever the inflow model: the kernel at a prescribed uniform inflow.

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cyclo/rotor/blade_mass.h"
+
 namespace cyclo::rotor {
 
 inline constexpr double kPi = std::numbers::pi;
@@ -26,6 +28,14 @@ struct RotorGeometry {
   double drag_d2 = 2.40;
   double end_plate_diameter_m = 0.270;
   double end_plate_thickness_m = 0.003;
+  /// Blade mass properties (MODEL 11.3-11.4; blade_mass.h): mass with fittings, pins and pin bearing; chordwise
+  /// CG offset behind the pitch axis (+ towards the trailing edge); inertia about the pitch axis. Defaults: the
+  /// documented estimate for the Bath blade (estimate_blade_mass), not a measurement.
+  double blade_mass_kg = default_blade_mass_kg();
+  double cg_behind_pitch_axis_m = default_cg_behind_pitch_axis_m();
+  double pitch_inertia_kg_m2 = default_pitch_inertia_kg_m2();
+
+  BladeMassProperties blade_mass() const { return {blade_mass_kg, cg_behind_pitch_axis_m, pitch_inertia_kg_m2}; }
 
   /// t = (x_pin - x_p) c: pitch-pin offset behind the pitch axis.
   double pin_offset_m() const { return (pitch_pin_chord_fraction - pitch_axis_chord_fraction) * chord_m; }
@@ -73,8 +83,14 @@ struct ModelOptions {
   /// Registered models by name (registry.h): "attached" is MODEL 4.2, "uniform" MODEL 5.
   std::string aerodynamics = "attached";
   std::string inflow = "uniform";
-  /// Hub-load contributions beyond the aerodynamic one, by registered name (e.g. "inertial").
-  std::vector<std::string> extra_loads;
+  /// "dmst" (MODEL 11.5): the number of stream tubes, each crossing the orbit twice (an upstream and a
+  /// downstream actuator; dmst.h's tube pairs). State size 2 dmst_tubes + 1.
+  int dmst_tubes = 18;
+  /// Hub-load contributions beyond the aerodynamic one, by registered name. "inertial" (MODEL 11.3, the
+  /// blades' -m a_G with RotorGeometry's mass properties) is on by default: it changes no default output (the
+  /// vibration vector, means and inflow use the aerodynamic contribution unless hub_loads is kTotal) and adds
+  /// the inertial and total hub harmonics to the result.
+  std::vector<std::string> extra_loads{"inertial"};
   HubLoads hub_loads = HubLoads::kAerodynamic;
   AeroModel aero = AeroModel::kIndicial; ///< "attached": indicial (Wagner) or quasi-steady
   bool apparent_mass = true;             ///< "attached": non-circulatory lift term
