@@ -306,12 +306,19 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
   r.ctx = fourier(ctx, count, trig_);
   r.cty = fourier(cty, count, trig_);
   r.cq = fourier(cq, count, trig_);
-  auto harmonics_of = [&](const std::string& name, const HubRevolution<double>& h) {
+  // Every series side by side. The DFT is linear, so the total's harmonics are the sum of the contributions'
+  // (to round-off), and the series hub_loads names is the one just computed: each series is transformed once.
+  const bool total_selected = opt.hub_loads == HubLoads::kTotal && loads.contributions.size() > 1;
+  auto harmonics_of = [&](const std::string& name, const HubRevolution<double>& h, bool transform = true) {
     HubLoadHarmonics out;
     out.name = name;
     out.mean_ctx = h.mean_fx / force_ref_;
     out.mean_cty = h.mean_fy / force_ref_;
     out.mean_cq = -h.mean_qz / (force_ref_ * g.radius_m);
+    if (&h == &hub || !transform) {
+      out.ctx = r.ctx, out.cty = r.cty, out.cq = r.cq;
+      return out;
+    }
     std::vector<double> x(h.fx.size()), y(h.fx.size()), q(h.fx.size());
     for (std::size_t j = 0; j < h.fx.size(); ++j) {
       x[j] = h.fx[j] / force_ref_;
@@ -323,8 +330,30 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
     out.cq = fourier(q, count, trig_);
     return out;
   };
-  for (const HubContribution<double>& c : loads.contributions) r.hub_loads.push_back(harmonics_of(c.name, c.hub));
-  if (loads.contributions.size() > 1) r.hub_loads.push_back(harmonics_of("total", loads.total));
+  auto add = [](std::vector<Harmonic>* to, const std::vector<Harmonic>& from, double sign) {
+    for (std::size_t i = 0; i < to->size(); ++i) {
+      Harmonic& h = (*to)[i];
+      h.sine += sign * from[i].sine, h.cosine += sign * from[i].cosine;
+      h.amplitude = std::hypot(h.sine, h.cosine);
+      h.phase_rad = std::atan2(h.sine, h.cosine);
+    }
+  };
+  for (std::size_t i = 0; i < loads.contributions.size(); ++i) {
+    if (i == 0 && total_selected) continue;  // the aerodynamic series: total minus the others, below
+    r.hub_loads.push_back(harmonics_of(loads.contributions[i].name, loads.contributions[i].hub));
+  }
+  if (loads.contributions.size() > 1) {
+    HubLoadHarmonics t = harmonics_of("total", loads.total, total_selected);  // else starts as the aerodynamic
+    if (total_selected) {  // aerodynamic = total - extras
+      HubLoadHarmonics a = harmonics_of("aerodynamic", loads.aerodynamic(), false);  // starts as the total's
+      for (const HubLoadHarmonics& e : r.hub_loads) add(&a.ctx, e.ctx, -1.0), add(&a.cty, e.cty, -1.0), add(&a.cq, e.cq, -1.0);
+      r.hub_loads.insert(r.hub_loads.begin(), std::move(a));
+    } else {
+      for (std::size_t i = 1; i < r.hub_loads.size(); ++i)
+        add(&t.ctx, r.hub_loads[i].ctx, 1.0), add(&t.cty, r.hub_loads[i].cty, 1.0), add(&t.cq, r.hub_loads[i].cq, 1.0);
+    }
+    r.hub_loads.push_back(std::move(t));
+  }
 
   r.vibration.labels = vibration_labels();
   r.vibration.z = vibration_vector(hub);
