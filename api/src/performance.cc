@@ -15,6 +15,21 @@ using rotor::kRadPerDeg;
 
 
 
+// Blade mass properties (MODEL 11.3-11.4): each >= 0, and the inertia about the pitch axis at least m x_g^2 (the
+// parallel-axis theorem: the inertia about the centre of gravity cannot be negative).
+void decode_blade_mass(Reader& r, rotor::RotorGeometry& g) {
+  g.blade_mass_kg = r.number("blade_mass_kg", g.blade_mass_kg, {.min = 0, .max = 100});
+  g.cg_behind_pitch_axis_m = r.number("cg_behind_pitch_axis_m", g.cg_behind_pitch_axis_m, {.min = 0, .max = 2});
+  g.pitch_inertia_kg_m2 = r.number("pitch_inertia_kg_m2", g.pitch_inertia_kg_m2, {.min = 0, .max = 100});
+  const double parallel_axis = g.blade_mass_kg * g.cg_behind_pitch_axis_m * g.cg_behind_pitch_axis_m;
+  if (g.pitch_inertia_kg_m2 < parallel_axis * (1.0 - 1e-12)) {
+    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_inertia_kg_m2"),
+                     "at least blade_mass_kg x cg_behind_pitch_axis_m^2 = " + format_number(parallel_axis) +
+                         " kg m^2 (the parallel-axis theorem)",
+                     format_number(g.pitch_inertia_kg_m2));
+  }
+}
+
 }  // namespace
 
 void decode_rotor(Reader r, rotor::RotorGeometry& g) {
@@ -33,6 +48,7 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g) {
   }
   g.end_plate_diameter_m = r.number("end_plate_diameter_m", g.end_plate_diameter_m, {.min = 0, .max = 20});
   g.end_plate_thickness_m = r.number("end_plate_thickness_m", g.end_plate_thickness_m, {.min = 0, .max = 1});
+  decode_blade_mass(r, g);
   r.finish();
   if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
     throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
@@ -57,6 +73,14 @@ void decode_air(Reader r, rotor::AirProperties& a) {
 
 namespace {
 
+// MODEL 11.3 and 11.5: which hub series the vibration vector uses, and the inflow model (with its tubes).
+void decode_loads_and_inflow(Reader& r, rotor::ModelOptions& m) {
+  const std::string hub = r.string("hub_loads", "aerodynamic", {"aerodynamic", "total"});
+  m.hub_loads = hub == "total" ? rotor::HubLoads::kTotal : rotor::HubLoads::kAerodynamic;
+  m.inflow = r.string("inflow", m.inflow, {"uniform", "dmst"});
+  m.dmst_tubes = r.integer("dmst_tubes", m.dmst_tubes, {.min = 1, .max = 180});
+}
+
 void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   m.steps_per_revolution = r.integer("steps_per_revolution", m.steps_per_revolution,
                                      {.min = 36, .max = double(limits.max_steps_per_revolution)});
@@ -71,6 +95,7 @@ void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.min = 1, .max = 8});
   m.harmonic_count = r.integer("harmonics", m.harmonic_count, {.min = 1, .max = double(limits.max_harmonic)});
   m.time_history = r.boolean("time_history", m.time_history);
+  decode_loads_and_inflow(r, m);
   r.finish();
 }
 
@@ -121,6 +146,16 @@ json encode_harmonics(const std::vector<rotor::Harmonic>& hs) {
                  {"phase_deg", h.phase_rad * kDegPerRad}});
   }
   return a;
+}
+
+// Every hub series side by side (MODEL 11.3): aerodynamic, inertial, total, and which one the vibration uses.
+json encode_hub_loads(const rotor::PerformanceResult& r, const rotor::ModelOptions& m) {
+  json out = {{"vibration_from", m.hub_loads == rotor::HubLoads::kTotal ? "total" : "aerodynamic"}};
+  for (const auto& h : r.hub_loads) {
+    out[h.name] = {{"mean_ctx", h.mean_ctx}, {"mean_cty", h.mean_cty}, {"mean_cq", h.mean_cq},
+                   {"ctx", encode_harmonics(h.ctx)}, {"cty", encode_harmonics(h.cty)}, {"cq", encode_harmonics(h.cq)}};
+  }
+  return out;
 }
 
 }  // namespace
@@ -255,6 +290,9 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
   out["mean"] = encode_mean(r);
   out["inflow"] = {{"velocity_m_s", r.inflow.velocity_m_s}, {"direction_deg", r.inflow.direction_rad * kDegPerRad}};
   out["harmonics"] = {{"ctx", encode_harmonics(r.ctx)}, {"cty", encode_harmonics(r.cty)}, {"cq", encode_harmonics(r.cq)}};
+  out["hub_loads"] = encode_hub_loads(r, c.model);
+  out["inflow"]["model"] = c.model.inflow;
+  if (c.model.inflow == "dmst") out["inflow"]["dmst_tubes"] = c.model.dmst_tubes;
   out["vibration"] = encode_vibration(r.vibration);
   out["convergence"] = {{"converged", r.inflow.converged},
                         {"inflow_iterations", r.inflow.iterations},
@@ -278,6 +316,7 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
         {"blade", {{"theta_deg", theta_deg}, {"pitch_rate_rad_s", h.dtheta_rad_s}, {"alpha_deg", alpha_deg},
                    {"alpha_effective_deg", alpha_e_deg}, {"cl", h.cl}, {"cd", h.cd}, {"speed_m_s", h.speed_m_s},
                    {"fx_n", h.blade_fx_n}, {"fy_n", h.blade_fy_n}}}};
+    out["time_history"]["inflow"] = {{"x_m_s", h.inflow_x_m_s}, {"y_m_s", h.inflow_y_m_s}};
   }
   return out;
 }

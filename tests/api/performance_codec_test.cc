@@ -82,6 +82,19 @@ INSTANTIATE_TEST_SUITE_P(
                    code::kOutOfRange, "/model/steps_per_revolution"},
         BadRequest{"model_aero_enum", R"({"model": {"aerodynamics": "cfd"}})", code::kInvalidValue, "/model/aerodynamics"},
         BadRequest{"model_bool", R"({"model": {"time_history": "yes"}})", code::kWrongType, "/model/time_history"},
+        BadRequest{"rotor_blade_mass_negative", R"({"rotor": {"blade_mass_kg": -0.01}})", code::kOutOfRange,
+                   "/rotor/blade_mass_kg"},
+        BadRequest{"rotor_cg_negative", R"({"rotor": {"cg_behind_pitch_axis_m": -0.001}})", code::kOutOfRange,
+                   "/rotor/cg_behind_pitch_axis_m"},
+        BadRequest{"rotor_pitch_inertia_negative", R"({"rotor": {"pitch_inertia_kg_m2": -1e-6}})", code::kOutOfRange,
+                   "/rotor/pitch_inertia_kg_m2"},
+        BadRequest{"rotor_pitch_inertia_below_parallel_axis",
+                   R"({"rotor": {"blade_mass_kg": 0.04, "cg_behind_pitch_axis_m": 0.02, "pitch_inertia_kg_m2": 1e-6}})",
+                   code::kOutOfRange, "/rotor/pitch_inertia_kg_m2"},
+        BadRequest{"model_hub_loads_enum", R"({"model": {"hub_loads": "inertial"}})", code::kInvalidValue, "/model/hub_loads"},
+        BadRequest{"model_inflow_enum", R"({"model": {"inflow": "vortex"}})", code::kInvalidValue, "/model/inflow"},
+        BadRequest{"model_dmst_tubes_zero", R"({"model": {"inflow": "dmst", "dmst_tubes": 0}})", code::kOutOfRange,
+                   "/model/dmst_tubes"},
         BadRequest{"escaped_pointer", R"({"a/b~c": 1})", code::kUnknownField, "/a~1b~0c"}),
     [](const ::testing::TestParamInfo<BadRequest>& i) { return std::string(i.param.name); });
 
@@ -103,6 +116,37 @@ TEST(PerformanceCodec, MinimumRequestGivesTheDocumentedFields) {
   EXPECT_EQ(labels[4], "ctx_s_8");
   EXPECT_NEAR(r["pitch"]["peak_deg"].get<double>(), 40.0, 1e-9);
   EXPECT_TRUE(r["convergence"]["converged"].get<bool>());
+}
+
+TEST(PerformanceCodec, HubLoadsAndInflowMembers) {
+  // Default: hub_loads aerodynamic, uniform inflow; the response carries the three hub series side by side, and
+  // "harmonics" is the aerodynamic one.
+  const json a = run_performance(parse_json(R"({"model": {"time_history": true}})"));
+  EXPECT_EQ(a["hub_loads"]["vibration_from"], "aerodynamic");
+  for (const char* k : {"aerodynamic", "inertial", "total"}) {
+    ASSERT_TRUE(a["hub_loads"].contains(k)) << k;
+    EXPECT_EQ(a["hub_loads"][k]["ctx"].size(), 16u) << k;
+  }
+  EXPECT_EQ(a["hub_loads"]["aerodynamic"]["ctx"], a["harmonics"]["ctx"]);
+  EXPECT_EQ(a["inflow"]["model"], "uniform");
+  EXPECT_EQ(a["time_history"]["inflow"]["x_m_s"].size(), 360u);
+  // The inertial 4/Rev is the total's minus the aerodynamic one, and scales with the mass moment m x_g.
+  auto four = [](const json& r, const char* s) { return r["hub_loads"][s]["ctx"][3]["amplitude"].get<double>(); };
+  const json heavy = run_performance(parse_json(
+      R"({"rotor": {"blade_mass_kg": 0.04, "cg_behind_pitch_axis_m": 0.004, "pitch_inertia_kg_m2": 1.2e-5},
+          "model": {"hub_loads": "total"}})"));
+  const json light = run_performance(parse_json(
+      R"({"rotor": {"blade_mass_kg": 0.02, "cg_behind_pitch_axis_m": 0.004, "pitch_inertia_kg_m2": 1.2e-5}})"));
+  EXPECT_EQ(heavy["hub_loads"]["vibration_from"], "total");
+  EXPECT_EQ(heavy["hub_loads"]["total"]["ctx"], heavy["harmonics"]["ctx"]);
+  EXPECT_NEAR(four(heavy, "inertial"), 2.0 * four(light, "inertial"), 1e-12 * four(heavy, "inertial"));
+  EXPECT_NE(heavy["vibration"]["z"], light["vibration"]["z"]);
+  // DMST inflow: the model and its tubes are echoed; the inflow varies along the orbit.
+  const json d = run_performance(parse_json(R"({"model": {"inflow": "dmst", "dmst_tubes": 12, "time_history": true}})"));
+  EXPECT_EQ(d["inflow"]["model"], "dmst");
+  EXPECT_EQ(d["inflow"]["dmst_tubes"], 12);
+  const auto& y = d["time_history"]["inflow"]["y_m_s"];
+  EXPECT_NE(y[90].get<double>(), y[270].get<double>());
 }
 
 TEST(PerformanceCodec, EmptyRequestIsTheDefaultCase) {
