@@ -1119,6 +1119,12 @@ components:
             d2: {type: number, minimum: 0, maximum: 100, default: 2.4}
         end_plate_diameter_m: {type: number, minimum: 0, maximum: 20, default: 0.27}
         end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
+        blade_mass_kg: {type: number, minimum: 0, maximum: 100, default: 0.0207,
+                        description: 'Blade mass with end fittings, pins and pin bearing (MODEL 11.3). Default: an estimate for the Bath blade (README), not a measurement; weigh your own.'}
+        cg_behind_pitch_axis_m: {type: number, minimum: 0, maximum: 2, default: 0.0107,
+                                 description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge). Default: the estimate.'}
+        pitch_inertia_kg_m2: {type: number, minimum: 0, maximum: 100, default: 6.0e-6,
+                              description: 'Moment of inertia about the pitch axis; at least blade_mass_kg x cg_behind_pitch_axis_m^2 (parallel-axis theorem). Default: the estimate.'}
     Air:
       type: object
       additionalProperties: false
@@ -1145,6 +1151,12 @@ components:
         vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4, description: 'K: z holds k Nb/Rev, k = 1..K.'}
         harmonics: {type: integer, minimum: 1, maximum: 64, default: 16, description: 'Harmonics reported, n = 1..this.'}
         time_history: {type: boolean, default: false, description: 'Include the periodic revolution, hub and blade 1.'}
+        hub_loads: {type: string, enum: [aerodynamic, total], default: aerodynamic,
+                    description: 'Hub series the harmonics and the vibration vector use (MODEL 11.3): the aerodynamic load alone (the thesis), or aerodynamic plus the blades'' inertial load (what a force balance measures).'}
+        inflow: {type: string, enum: [uniform, dmst], default: uniform,
+                 description: 'Inflow model: uniform momentum in one stream tube (MODEL 5) or double multiple stream tube (MODEL 11.5, README).'}
+        dmst_tubes: {type: integer, minimum: 1, maximum: 180, default: 18,
+                     description: 'dmst: stream tubes along the mean thrust, each crossing the orbit twice (upstream and downstream).'}
     PerformanceRequest:
       type: object
       additionalProperties: false
@@ -1218,9 +1230,30 @@ components:
           items: {type: number}
         j: {type: number, minimum: 0, description: 'J = z^T z'}
         v: {type: number, minimum: 0, description: 'V = sqrt(J)'}
+    HubLoadSeries:
+      type: object
+      required: [mean_ctx, mean_cty, mean_cq, ctx, cty, cq]
+      additionalProperties: false
+      properties:
+        mean_ctx: {type: number}
+        mean_cty: {type: number}
+        mean_cq: {type: number}
+        ctx: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+        cty: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+        cq: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+    HubLoads:
+      type: object
+      description: 'Hub-load harmonics in C_T units by contribution (MODEL 11.3): the aerodynamic load, the blades'' inertial load -m a_G, and their sum.'
+      required: [vibration_from, aerodynamic, inertial, total]
+      additionalProperties: false
+      properties:
+        vibration_from: {type: string, enum: [aerodynamic, total], description: 'The series `harmonics` and `vibration` report (model.hub_loads).'}
+        aerodynamic: {$ref: '#/components/schemas/HubLoadSeries'}
+        inertial: {$ref: '#/components/schemas/HubLoadSeries'}
+        total: {$ref: '#/components/schemas/HubLoadSeries'}
     PerformanceResponse:
       type: object
-      required: [operating_point, pitch, mean, inflow, harmonics, vibration, convergence]
+      required: [operating_point, pitch, mean, inflow, harmonics, hub_loads, vibration, convergence]
       additionalProperties: false
       properties:
         operating_point:
@@ -1240,8 +1273,10 @@ components:
           required: [velocity_m_s, direction_deg]
           additionalProperties: false
           properties:
-            velocity_m_s: {type: number, minimum: 0}
+            velocity_m_s: {type: number, minimum: 0, description: 'Uniform: V_i. dmst: the orbit mean of the inflow speed at the blades.'}
             direction_deg: {type: number, description: 'Direction the induced flow moves (opposite the mean thrust).'}
+            model: {type: string, enum: [uniform, dmst]}
+            dmst_tubes: {type: integer, description: 'dmst only.'}
         harmonics:
           type: object
           required: [ctx, cty, cq]
@@ -1250,6 +1285,7 @@ components:
             ctx: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
             cty: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
             cq: {type: array, items: {$ref: '#/components/schemas/Harmonic'}}
+        hub_loads: {$ref: '#/components/schemas/HubLoads'}
         vibration: {$ref: '#/components/schemas/Vibration'}
         convergence:
           type: object
@@ -1289,6 +1325,12 @@ components:
                 speed_m_s: {type: array, items: {type: number}}
                 fx_n: {type: array, items: {type: number}}
                 fy_n: {type: array, items: {type: number}}
+            inflow:
+              type: object
+              description: The inflow along the orbit, the air velocity at blade 1 (constant for uniform inflow).
+              properties:
+                x_m_s: {type: array, items: {type: number}}
+                y_m_s: {type: array, items: {type: number}}
     CamOptions:
       type: object
       additionalProperties: false
@@ -1314,6 +1356,11 @@ components:
         min_wall_mm: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1.5}
         chord_tolerance_mm: {type: number, minimum: 0.0001, maximum: 1, default: 0.01, description: Largest chord-to-curve distance of every exported polyline.}
         pressure_angle_limit_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90, default: 65, description: A warning is given above 45 deg.}
+        bearing_width_mm: {type: number, exclusiveMinimum: 0, maximum: 100, default: 4, description: 'Width of the pin bearing''s outer ring in contact with the groove wall (Hertz line contact, MODEL 11.4).'}
+        allowable_contact_pressure_mpa: {type: number, exclusiveMinimum: 0, maximum: 10000, default: 40,
+                                         description: 'Largest Hertz contact pressure the groove wall may carry. Default for SLS PA12: half the first-yield pressure 1.67 Y at Y = 48 MPa (README).'}
+        bearing_load_rating_n: {type: number, exclusiveMinimum: 0, maximum: 10000000, description: 'The pin bearing''s load rating (e.g. its basic static rating C_0); the largest groove force is checked against it when given.'}
+        friction_coefficient: {type: number, minimum: 0, maximum: 1, default: 0, description: 'Pin-groove friction coefficient; the mean power it absorbs is reported.'}
         draft: {type: boolean, default: false, description: Cut the cam even when a check fails (the manifest lists the failures).}
     CamRequest:
       description: |
@@ -1342,7 +1389,10 @@ components:
         undercut), groove_walls_simple, wall_outer_edge, wall_bore, wall_bolt_holes, wall_notch,
         floor_thickness, pressure_angle (groove normal vs the pin's free direction, normal to the
         pivot-to-pin arm), pin_load_factor (1 / cos of it), peak_pitch, pitch_rate (deg per deg of azimuth),
-        pitch_rate_at_rpm (deg/s), solid_valid (closed, 2-manifold, outward, no self-intersection).
+        pitch_rate_at_rpm (deg/s), solid_valid (closed, 2-manifold, outward, no self-intersection),
+        contact_pressure (Hertz pressure of the pin bearing on the groove wall vs the allowable, MPa),
+        bearing_load (largest groove force vs bearing_load_rating_n, when given), groove_wall_change (a warning:
+        the contact force changes wall, the pin crosses the running clearance), pin_self_locking.
       required: [name, value, limit, margin, unit, passed, severity, where, azimuth_deg, advice]
       properties:
         name: {type: string}
@@ -1368,9 +1418,9 @@ components:
       description: |
         Written as manifest.json beside cam.stl (binary, mm), cam.dxf (R2000, $INSUNITS = 4; closed polylines
         on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE; parameters on TEXT),
-        preview.svg and departure.svg. Frame: MODEL.md 1's XY seen from +Z, grooved face at
+        preview.svg, departure.svg and loads.svg. Frame: MODEL.md 1's XY seen from +Z, grooved face at
         z = plate_thickness_mm with the rotor on its +Z side, index notch on +X (psi = 0).
-      required: [format, units, passed, draft, failed, inputs, pitch, kinematics, checks, geometry, performance, files]
+      required: [format, units, passed, draft, failed, inputs, pitch, kinematics, checks, geometry, performance, loads, files]
       properties:
         format: {type: string, const: cyclo-cam/1}
         units: {type: object}
@@ -1432,6 +1482,25 @@ components:
                 volume_mm3: {type: number}
                 analytic_volume_mm3: {type: number}
                 message: {type: string}
+        loads:
+          type: object
+          description: |
+            Pitch-pin and groove loads (MODEL 11.4) of blade 1 over the revolution, from the rotor model's periodic
+            revolution and the blade mass properties: M_pin (N m, positive increasing pitch), the groove force on the
+            pin (N) and the wall carrying it (outer, inner), the pivot bearing force, the Hertz contact pressure
+            (MPa), their peaks with azimuths, the azimuths where the force changes wall, and the mean power the
+            pitch mechanism absorbs (friction, W, whole rotor).
+          required: [blade, options, peak, wall_changes, mean_absorbed_power_w, mean_pitch_power_w, per_azimuth]
+          properties:
+            blade: {type: object, properties: {blade_mass_kg: {type: number}, cg_behind_pitch_axis_m: {type: number}, pitch_inertia_kg_m2: {type: number}}}
+            options: {type: object}
+            peak: {type: object}
+            wall_changes:
+              type: array
+              items: {type: object, properties: {azimuth_deg: {type: number}, from: {type: string}, to: {type: string}}}
+            mean_absorbed_power_w: {type: number}
+            mean_pitch_power_w: {type: number}
+            per_azimuth: {type: object}
         performance:
           type: object
           description: The schedule's predicted performance and hub vibration from the rotor model.
@@ -1447,6 +1516,7 @@ components:
             dxf: {type: string}
             svg: {type: string}
             departure_svg: {type: string}
+            loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service does not store it.'}
             manifest: {type: string}
     HarmonicList:
       type: array

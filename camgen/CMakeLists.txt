@@ -12,6 +12,7 @@ add_library(cyclo_camgen
   src/dxf.cc
   src/geometry.cc
   src/layout.cc
+  src/loads.cc
   src/stl.cc
   src/svg.cc
 )

@@ -27,7 +27,59 @@ json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr
 
 json optional_number(const std::optional<double>& v) { return v ? finite_or_null(*v) : json(nullptr); }
 
-void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft) {
+// Pin and groove loads (MODEL 11.4): the bearing's ring width, the wall's allowable contact pressure, the bearing's
+// rating (checked when given) and the pin-groove friction coefficient.
+void decode_cam_loads(Reader& cam, camgen::CamLoadOptions& l) {
+  l.bearing_width_mm = cam.number("bearing_width_mm", l.bearing_width_mm, {.min = 0, .max = 100, .min_exclusive = true});
+  l.allowable_contact_pressure_mpa = cam.number("allowable_contact_pressure_mpa", l.allowable_contact_pressure_mpa,
+                                                {.min = 0, .max = 10000, .min_exclusive = true});
+  if (auto v = cam.optional_number("bearing_load_rating_n", {.min = 0, .max = 1e7, .min_exclusive = true})) l.bearing_load_rating_n = *v;
+  l.friction_coefficient = cam.number("friction_coefficient", l.friction_coefficient, {.min = 0, .max = 1});
+}
+
+json encode_cam_loads(const camgen::CamLoads& l, const camgen::CamLoadOptions& o, const rotor::RotorGeometry& g) {
+  json psi = json::array(), m_pin = json::array(), m_in = json::array(), m_aero = json::array(), force = json::array(),
+       wall = json::array(), pivot = json::array(), pressure = json::array();
+  for (std::size_t j = 0; j < l.pin.samples.size(); ++j) {
+    const auto& s = l.pin.samples[j];
+    psi.push_back(s.psi_rad * kDegPerRad);
+    m_pin.push_back(s.m_pin_n_m), m_in.push_back(s.m_pin_inertial_n_m), m_aero.push_back(s.m_pin_aero_n_m);
+    force.push_back(s.contact_force_magnitude_n);
+    wall.push_back(rotor::to_string(s.wall));
+    pivot.push_back(s.pivot_force_magnitude_n);
+    pressure.push_back(j < l.contact.samples.size() ? l.contact.samples[j].contact.max_pressure_pa * 1e-6 : 0.0);
+  }
+  json changes = json::array();
+  for (const auto& w : l.pin.wall_changes)
+    changes.push_back({{"azimuth_deg", w.psi_rad * kDegPerRad}, {"from", rotor::to_string(w.from)}, {"to", rotor::to_string(w.to)}});
+  const auto& pk = l.contact.peak;
+  return {{"blade", {{"blade_mass_kg", g.blade_mass_kg}, {"cg_behind_pitch_axis_m", g.cg_behind_pitch_axis_m},
+                     {"pitch_inertia_kg_m2", g.pitch_inertia_kg_m2}}},
+          {"options", {{"bearing_width_mm", o.bearing_width_mm},
+                       {"allowable_contact_pressure_mpa", o.allowable_contact_pressure_mpa},
+                       {"bearing_load_rating_n", optional_number(o.bearing_load_rating_n)},
+                       {"friction_coefficient", o.friction_coefficient},
+                       {"wall", "SLS PA12, E 1.7 GPa, nu 0.4"},
+                       {"ring", "bearing steel, E 210 GPa, nu 0.3"}}},
+          {"peak", {{"m_pin_n_m", l.pin.peak_m_pin.value}, {"m_pin_azimuth_deg", l.pin.peak_m_pin.psi_rad * kDegPerRad},
+                    {"contact_force_n", l.pin.peak_contact_force.value},
+                    {"contact_force_azimuth_deg", l.pin.peak_contact_force.psi_rad * kDegPerRad},
+                    {"pivot_force_n", l.pin.peak_pivot_force.value},
+                    {"pivot_force_azimuth_deg", l.pin.peak_pivot_force.psi_rad * kDegPerRad},
+                    {"contact_pressure_mpa", pk.contact.max_pressure_pa * 1e-6},
+                    {"contact_pressure_azimuth_deg", pk.psi_rad * kDegPerRad},
+                    {"contact_pressure_wall", rotor::to_string(pk.wall)},
+                    {"bearing_load_n", l.contact.max_bearing_load_n},
+                    {"bearing_load_azimuth_deg", l.contact.max_bearing_load_psi_rad * kDegPerRad}}},
+          {"wall_changes", changes},
+          {"mean_absorbed_power_w", l.mean_absorbed_power_w},
+          {"mean_pitch_power_w", l.pin.mean_pitch_power_w},
+          {"per_azimuth", {{"azimuth_deg", psi}, {"m_pin_n_m", m_pin}, {"m_pin_inertial_n_m", m_in},
+                           {"m_pin_aero_n_m", m_aero}, {"contact_force_n", force}, {"wall", wall},
+                           {"pivot_force_n", pivot}, {"contact_pressure_mpa", pressure}}}};
+}
+
+void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft, camgen::CamLoadOptions* loads) {
   o.bearing_od_mm = cam.number("bearing_od_mm", o.bearing_od_mm, {.min = 0, .max = 100, .min_exclusive = true});
   o.clearance_mm = cam.number("clearance_mm", o.clearance_mm, {.min = 0, .max = 5});
   o.groove_depth_mm = cam.number("groove_depth_mm", o.groove_depth_mm, {.min = 0, .max = 200, .min_exclusive = true});
@@ -48,6 +100,7 @@ void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft) {
       cam.number("pressure_angle_limit_deg", o.pressure_angle_limit_deg, {.min = 0, .max = 90, .min_exclusive = true, .max_exclusive = true});
   o.pressure_angle_warning_deg = std::min(o.pressure_angle_warning_deg, o.pressure_angle_limit_deg);
   *draft = cam.boolean("draft", false);
+  decode_cam_loads(cam, *loads);
   cam.finish();
   if (!(o.groove_depth_mm < o.plate_thickness_mm)) {
     throw FieldError(code::kOutOfRange, cam.pointer_of("groove_depth_mm"),
@@ -156,7 +209,7 @@ CamRequest decode_cam_request(const json& body, const Limits& limits) {
   Reader root(body);
   CamRequest req;
   req.performance = decode_case(root, limits);
-  decode_cam(root.object("cam"), req.cam, &req.draft);
+  decode_cam(root.object("cam"), req.cam, &req.draft, &req.loads);
   root.finish();
   return req;
 }
@@ -260,7 +313,17 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   const auto& c = req.performance.rotor_case;
   const rotor::EccentricLinkage linkage(c.rotor);
   const rotor::PitchSchedule schedule(linkage, c.eccentricity_m, c.eccentric_rotation_rad, c.harmonics);
-  const camgen::CamResult cam = camgen::generate_cam(schedule, req.cam, c.rpm);
+  camgen::CamResult cam = camgen::generate_cam(schedule, req.cam, c.rpm);
+  // The pin and groove loads (MODEL 11.4) need the model's revolution of blade 1: evaluated before the checks.
+  rotor::PerformanceCase with_history = c;
+  with_history.model.time_history = true;
+  const rotor::RotorModel model(with_history);
+  charge(limits);
+  const rotor::PerformanceResult perf = model.evaluate();
+  const auto& hist = perf.history;
+  const camgen::CamLoads loads = camgen::cam_loads(
+      schedule, c.rotor, c.rpm, {hist.psi_rad, hist.blade_moment_n_m, hist.blade_fx_n, hist.blade_fy_n}, req.cam, req.loads);
+  for (const camgen::Check& k : loads.contact.checks) cam.checks.push_back(k);
 
   json failed = json::array();
   std::string failed_text;
@@ -278,9 +341,6 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
                          {{"passed", false}, {"failed", failed}, {"checks", checks}});
   }
 
-  const rotor::RotorModel model(c);
-  charge(limits);
-  const rotor::PerformanceResult perf = model.evaluate();
 
   CamArtifacts out;
   json& m = out.manifest;
@@ -319,8 +379,9 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
                       {"vibration", encode_vibration(perf.vibration)},
                       {"converged", perf.inflow.converged},
                       {"inflow_iterations", perf.inflow.iterations}};
+  m["loads"] = encode_cam_loads(loads, req.loads, c.rotor);
   m["files"] = {{"stl", "cam.stl"}, {"dxf", "cam.dxf"}, {"svg", "preview.svg"}, {"departure_svg", "departure.svg"},
-                {"manifest", "manifest.json"}};
+                {"loads_svg", "loads.svg"}, {"manifest", "manifest.json"}};
   require_finite(m);  // before anything is written: a cam is never stored with a manifest of nulls
 
   const std::string cap = caption(req, cam);
@@ -328,6 +389,7 @@ CamArtifacts run_cam(const json& body, const Limits& limits) {
   out.dxf = camgen::dxf_r2000(cam.geometry, text_lines(req, cam));
   out.svg = camgen::preview_svg(cam.geometry, cap);
   out.departure_svg = camgen::departure_svg(cam.geometry, "Groove departure from the baseline circle: " + cap);
+  out.loads_svg = camgen::loads_svg(loads, "Pitch-pin and groove loads over the revolution: " + cap);
   check_cam_size(static_cast<long>(cam.mesh.triangles.size()),
                  out.stl.size() + out.dxf.size() + out.svg.size() + out.departure_svg.size(), req, limits, false);
   return out;

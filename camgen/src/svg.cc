@@ -1,9 +1,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "cyclo/camgen/export.h"
+#include "cyclo/camgen/loads.h"
 
 namespace cyclo::camgen {
 namespace {
@@ -171,6 +174,85 @@ std::string departure_svg(const CamGeometry& g, std::string_view caption) {
        escape(caption) + "</text>\n";
   s += "<text x=\"" + f(left + pw / 2) + "\" y=\"" + f(top - 7) + "\" font-size=\"12\" text-anchor=\"middle\" fill=\"#555\">" +
        buf + "</text>\n";
+  s += "</svg>\n";
+  return s;
+}
+
+std::string loads_svg(const CamLoads& loads, std::string_view caption) {
+  // Three panels over the revolution: M_pin (N m), the groove force (N, coloured by the wall carrying it) and the
+  // Hertz contact pressure (MPa) with the allowable dashed.
+  const double W = 760, panel = 190, left = 90, right = 20, top = 50, gap = 34, bottom = 50;
+  const double H = top + 3 * panel + 2 * gap + bottom, pw = W - left - right;
+  const auto& ps = loads.pin.samples;
+  const auto& cs = loads.contact.samples;
+  std::string s;
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + f(W) + "\" height=\"" + f(H) + "\" viewBox=\"0 0 " +
+       f(W) + " " + f(H) + "\" font-family=\"sans-serif\">\n";
+  s += "<title>" + escape(caption) + "</title>\n";
+  s += "<rect width=\"" + f(W) + "\" height=\"" + f(H) + "\" fill=\"white\"/>\n";
+  s += "<text x=\"" + f(W / 2) + "\" y=\"22\" font-size=\"13\" text-anchor=\"middle\">" + escape(caption) + "</text>\n";
+  auto X = [&](double psi_rad) { return left + pw * psi_rad / (2 * kPi); };
+  // One panel: values v[j] at psi[j], symmetric or one-sided scale, colour per sample.
+  auto draw = [&](int k, const std::string& label, const std::vector<double>& v, bool symmetric,
+                  const std::vector<const char*>& colour, std::optional<double> limit) {
+    const double y0 = top + k * (panel + gap);
+    double vmax = limit.value_or(0.0);
+    for (double x : v) vmax = std::max(vmax, std::abs(x));
+    vmax = nice_ceil(std::max(vmax * 1.05, 1e-9));
+    const double lo = symmetric ? -vmax : 0.0;
+    auto Y = [&](double x) { return y0 + panel * (1.0 - (x - lo) / (vmax - lo)); };
+    for (int t = 0; t <= 8; ++t) {
+      const double x = left + pw * t / 8.0;
+      s += "<line x1=\"" + f(x) + "\" y1=\"" + f(y0) + "\" x2=\"" + f(x) + "\" y2=\"" + f(y0 + panel) +
+           "\" stroke=\"#ddd\"/>\n";
+      if (k == 2)
+        s += "<text x=\"" + f(x) + "\" y=\"" + f(y0 + panel + 16) + "\" font-size=\"12\" text-anchor=\"middle\">" +
+             std::to_string(45 * t) + "</text>\n";
+    }
+    for (int t = 0; t <= 4; ++t) {
+      const double x = lo + (vmax - lo) * t / 4.0, y = Y(x);
+      s += "<line x1=\"" + f(left) + "\" y1=\"" + f(y) + "\" x2=\"" + f(left + pw) + "\" y2=\"" + f(y) + "\" stroke=\"" +
+           (x == 0.0 ? "#888" : "#ddd") + "\"/>\n";
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.4g", x);
+      s += "<text x=\"" + f(left - 6) + "\" y=\"" + f(y + 4) + "\" font-size=\"11\" text-anchor=\"end\">" + buf + "</text>\n";
+    }
+    s += "<rect x=\"" + f(left) + "\" y=\"" + f(y0) + "\" width=\"" + f(pw) + "\" height=\"" + f(panel) +
+         "\" fill=\"none\" stroke=\"#333\"/>\n";
+    for (std::size_t j = 0; j + 1 < v.size(); ++j) {
+      s += "<line x1=\"" + f(X(ps[j].psi_rad)) + "\" y1=\"" + f(Y(v[j])) + "\" x2=\"" + f(X(ps[j + 1].psi_rad)) +
+           "\" y2=\"" + f(Y(v[j + 1])) + "\" stroke=\"" + colour[j] + "\" stroke-width=\"1.6\"/>\n";
+    }
+    if (limit) {
+      s += "<line x1=\"" + f(left) + "\" y1=\"" + f(Y(*limit)) + "\" x2=\"" + f(left + pw) + "\" y2=\"" + f(Y(*limit)) +
+           "\" stroke=\"#c0392b\" stroke-width=\"1.2\" stroke-dasharray=\"6,4\"/>\n";
+    }
+    for (const rotor::WallChange& w : loads.pin.wall_changes) {
+      s += "<line x1=\"" + f(X(w.psi_rad)) + "\" y1=\"" + f(y0) + "\" x2=\"" + f(X(w.psi_rad)) + "\" y2=\"" +
+           f(y0 + panel) + "\" stroke=\"#e67e22\" stroke-width=\"1\" stroke-dasharray=\"3,3\"/>\n";
+    }
+    s += "<text transform=\"translate(24," + f(y0 + panel / 2) + ") rotate(-90)\" font-size=\"12\" text-anchor=\"middle\">" +
+         escape(label) + "</text>\n";
+  };
+  std::vector<double> m, force, pressure;
+  std::vector<const char*> plain, by_wall;
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    m.push_back(ps[j].m_pin_n_m);
+    force.push_back(ps[j].contact_force_magnitude_n);
+    pressure.push_back(j < cs.size() ? cs[j].contact.max_pressure_pa * 1e-6 : 0.0);
+    plain.push_back("#1f4e9c");
+    by_wall.push_back(ps[j].wall == rotor::GrooveWall::kOuter ? "#1f4e9c" : ps[j].wall == rotor::GrooveWall::kInner ? "#27ae60" : "#999");
+  }
+  // The allowable is the contact_pressure check's limit.
+  std::optional<double> allowable;
+  for (const Check& c : loads.contact.checks)
+    if (c.name == "contact_pressure") allowable = c.limit;
+  draw(0, "M_pin (N m)", m, true, plain, std::nullopt);
+  draw(1, "groove force (N)", force, false, by_wall, std::nullopt);
+  draw(2, "contact pressure (MPa)", pressure, false, by_wall, allowable);
+  const double yl = top + 3 * panel + 2 * gap + 36;
+  s += "<text x=\"" + f(left) + "\" y=\"" + f(yl) + "\" font-size=\"12\">rotor azimuth psi (deg); " +
+       "blue: outer wall, green: inner wall, orange dashed: wall change, red dashed: allowable</text>\n";
   s += "</svg>\n";
   return s;
 }

@@ -31,6 +31,7 @@ api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const 
     write_file(dir / "cam.dxf", a.dxf);
     write_file(dir / "preview.svg", a.svg);
     write_file(dir / "departure.svg", a.departure_svg);
+    write_file(dir / "loads.svg", a.loads_svg);
     write_file(dir / "manifest.json", a.manifest.dump(2, ' ', false, cyclo::api::json::error_handler_t::replace) + "\n");
     return a.manifest;
   } catch (const api::CamCheckFailed& e) {
@@ -246,6 +247,7 @@ and writes into DIR:
                   CENTRELINE layers (closed polylines) and the schedule on layer TEXT
   preview.svg     plan view seen from +Z with the baseline four-bar circle dashed
   departure.svg   the groove's radial departure from that circle against azimuth (magnified)
+  loads.svg       M_pin, the groove force (by wall) and the contact pressure against azimuth
   manifest.json   every input, the checks, predicted performance and vibration (also printed)
 
 "cam" members, all optional (defaults for SLS PA12 and a 623 bearing on the pitch pin):
@@ -253,12 +255,15 @@ and writes into DIR:
   outer_diameter_mm / bore_diameter_mm (default: from the groove plus min_wall_mm),
   bolts {count 6, diameter_mm 3.4, pitch_circle_mm (default: just outside the groove)},
   min_wall_mm 1.5, chord_tolerance_mm 0.01, pressure_angle_limit_deg 65 (warning above 45),
+  bearing_width_mm 4, allowable_contact_pressure_mpa 40 (PA12), bearing_load_rating_n (checked
+  when given), friction_coefficient 0 (pin and groove loads, MODEL.md 11.4),
   draft false.
 
 Checks: centreline closed and simple, radius of curvature > groove half-width (no undercut),
 groove walls simple, wall thickness to the outer edge, bore, holes and notch, floor thickness,
 pressure angle (groove normal vs the pin's free direction) and pin-load factor, peak pitch and
-pitch rate. A failing check stops the cut: the check report goes to standard error and to
+pitch rate; contact pressure against the allowable, bearing load against its rating, groove wall
+changes (warning) and pin self-locking. A failing check stops the cut: the check report goes to standard error and to
 DIR/checks.json, and the exit status is 2, unless "cam": {"draft": true}. Example:
 
   echo '{"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},

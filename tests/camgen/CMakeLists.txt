@@ -5,5 +5,5 @@ cyclo_test(cam_api_tests
   SOURCES cam_api_test.cc
   LIBS cyclo::api)
 cyclo_test(camgen_contact_tests
-  SOURCES contact_test.cc
+  SOURCES cam_loads_test.cc contact_test.cc
   LIBS cyclo::camgen)

@@ -41,6 +41,13 @@ TEST(CamApi, InvalidFieldsNameTheirPointer) {
       {R"({"cam": 3})", code::kWrongType, "/cam"},
       {R"({"cams": {}})", code::kUnknownField, "/cams"},
       {R"({"operating_point": {"rpm": -5}})", code::kOutOfRange, "/operating_point/rpm"},
+      {R"({"cam": {"allowable_contact_pressure_mpa": -40}})", code::kOutOfRange, "/cam/allowable_contact_pressure_mpa"},
+      {R"({"cam": {"allowable_contact_pressure_mpa": 0}})", code::kOutOfRange, "/cam/allowable_contact_pressure_mpa"},
+      {R"({"cam": {"bearing_width_mm": 0}})", code::kOutOfRange, "/cam/bearing_width_mm"},
+      {R"({"cam": {"bearing_load_rating_n": -1}})", code::kOutOfRange, "/cam/bearing_load_rating_n"},
+      {R"({"cam": {"friction_coefficient": -0.1}})", code::kOutOfRange, "/cam/friction_coefficient"},
+      {R"({"rotor": {"blade_mass_kg": -0.02}})", code::kOutOfRange, "/rotor/blade_mass_kg"},
+      {R"({"rotor": {"pitch_inertia_kg_m2": -1}})", code::kOutOfRange, "/rotor/pitch_inertia_kg_m2"},
   };
   for (const auto& c : cases) {
     try {
@@ -93,6 +100,54 @@ TEST(CamApi, HhcCamManifest) {
   EXPECT_NE(a.departure_svg.find("<svg"), std::string::npos);
 }
 
+TEST(CamApi, ManifestCarriesThePinAndGrooveLoads) {
+  const auto a = run_cam(parse_json(R"({"hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]})"));
+  const json& l = a.manifest["loads"];
+  EXPECT_EQ(l["per_azimuth"]["azimuth_deg"].size(), 360u);
+  EXPECT_GT(l["peak"]["contact_force_n"].get<double>(), 0.0);
+  EXPECT_GT(l["peak"]["contact_pressure_mpa"].get<double>(), 0.0);
+  EXPECT_EQ(l["options"]["allowable_contact_pressure_mpa"], 40.0);
+  EXPECT_EQ(l["mean_absorbed_power_w"], 0.0);  // frictionless by default
+  bool saw = false;
+  for (const auto& c : a.manifest["checks"])
+    if (c["name"] == "contact_pressure") saw = c["passed"].get<bool>();
+  EXPECT_TRUE(saw);
+  EXPECT_EQ(a.manifest["files"]["loads_svg"], "loads.svg");
+  EXPECT_NE(a.loads_svg.find("<svg"), std::string::npos);
+  // A friction coefficient costs power.
+  const auto f = run_cam(parse_json(R"({"cam": {"friction_coefficient": 0.1}})"));
+  EXPECT_GT(f.manifest["loads"]["mean_absorbed_power_w"].get<double>(), 0.0);
+}
+
+TEST(CamApi, ContactPressureAboveTheAllowableFailsWithValueLimitAndAzimuth) {
+  const auto ok = run_cam(parse_json("{}"));
+  const double p = ok.manifest["loads"]["peak"]["contact_pressure_mpa"].get<double>();
+  const double at = ok.manifest["loads"]["peak"]["contact_pressure_azimuth_deg"].get<double>();
+  json body = parse_json("{}");
+  body["cam"]["allowable_contact_pressure_mpa"] = 0.5 * p;
+  try {
+    run_cam(body);
+    FAIL() << "a cam above its allowable contact pressure was cut";
+  } catch (const CamCheckFailed& e) {
+    EXPECT_EQ(e.code, code::kInfeasible);
+    const auto& failed = e.report["failed"];
+    EXPECT_NE(std::find(failed.begin(), failed.end(), "contact_pressure"), failed.end()) << failed.dump();
+    bool saw = false;
+    for (const auto& c : e.report["checks"]) {
+      if (c["name"] != "contact_pressure") continue;
+      saw = true;
+      EXPECT_FALSE(c["passed"].get<bool>());
+      EXPECT_EQ(c["severity"], "error");
+      EXPECT_NEAR(c["value"].get<double>(), p, 1e-9 * p);
+      EXPECT_NEAR(c["limit"].get<double>(), 0.5 * p, 1e-12 * p);
+      EXPECT_NEAR(c["azimuth_deg"].get<double>(), at, 1e-9);
+    }
+    EXPECT_TRUE(saw);
+    // The message a person reads names the value and the limit.
+    EXPECT_NE(std::string(e.what()).find("contact_pressure"), std::string::npos) << e.what();
+  }
+}
+
 constexpr const char* kUndercut =
     R"({"hhc": [{"harmonic": 16, "amplitude_deg": 10}], "cam": {"bearing_od_mm": 30}})";
 
@@ -130,7 +185,7 @@ TEST(CamApi, CliWritesEveryFile) {
   ASSERT_EQ(r.status, 0) << r.out;
   const json printed = parse_json(r.out);
   EXPECT_TRUE(printed["passed"].get<bool>());
-  for (const char* f : {"cam.stl", "cam.dxf", "preview.svg", "departure.svg", "manifest.json"}) {
+  for (const char* f : {"cam.stl", "cam.dxf", "preview.svg", "departure.svg", "loads.svg", "manifest.json"}) {
     EXPECT_TRUE(std::filesystem::is_regular_file(out / f)) << f;
     EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
   }

@@ -47,6 +47,23 @@ test('POST /v1/performance', async () => {
   assert.ok(r.json.mean.thrust_n > 0);
 });
 
+test('POST /v1/performance: blade inertia, hub_loads and DMST inflow (issue 13)', async () => {
+  const body = {rotor: {blade_mass_kg: 0.04, cg_behind_pitch_axis_m: 0.004, pitch_inertia_kg_m2: 1.2e-5},
+                model: {hub_loads: 'total', inflow: 'dmst', dmst_tubes: 12, time_history: true}};
+  const r = await call('POST', '/v1/performance', {body});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/performance', r);
+  assert.equal(r.json.hub_loads.vibration_from, 'total');
+  assert.deepEqual(r.json.hub_loads.total.ctx, r.json.harmonics.ctx);
+  assert.ok(r.json.hub_loads.inertial.ctx[3].amplitude > r.json.hub_loads.aerodynamic.ctx[3].amplitude);
+  assert.equal(r.json.inflow.model, 'dmst');
+  assert.equal(r.json.inflow.dmst_tubes, 12);
+  assert.equal(r.json.time_history.inflow.y_m_s.length, 360);
+  const d = await call('POST', '/v1/performance', {body: {}});
+  assert.equal(d.json.hub_loads.vibration_from, 'aerodynamic');
+  assert.deepEqual(d.json.hub_loads.aerodynamic.ctx, d.json.harmonics.ctx);
+});
+
 // A small synthetic record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
 function syntheticRecord() {
   const time = [], fx = [], fy = [], mz = [], pulse = [];
@@ -143,6 +160,10 @@ test('cams: preview, create (201 + Location), get, files, list newest first with
   assert.equal(g.status, 200);
   assertContract('GET', '/v1/cams/{id}', g);
   assert.ok(Array.isArray(g.json.manifest.checks));
+  // Pin and groove loads (issue 13) in the stored manifest, with the contact pressure check.
+  assert.equal(g.json.manifest.loads.per_azimuth.azimuth_deg.length, 360);
+  assert.ok(g.json.manifest.loads.peak.contact_pressure_mpa > 0);
+  assert.ok(g.json.manifest.checks.some((c) => c.name === 'contact_pressure' && c.limit === 40));
 
   const stl = await call('GET', `/v1/cams/${ids[0]}/cam.stl`);
   assert.equal(stl.status, 200);

@@ -15,12 +15,14 @@
 
 #include "cyclo/api/performance.h"
 #include "cyclo/camgen/cam.h"
+#include "cyclo/camgen/loads.h"
 
 namespace cyclo::api {
 
 struct CamRequest {
   PerformanceRequest performance;
   camgen::CamOptions cam;
+  camgen::CamLoadOptions loads;  ///< pin and groove loads (MODEL 11.4): "cam" members bearing_width_mm, ...
   bool draft = false;
 };
 
@@ -41,6 +43,7 @@ struct CamArtifacts {
   std::string dxf;            ///< DXF R2000, mm
   std::string svg;            ///< plan preview
   std::string departure_svg;  ///< radial departure from the baseline circle against azimuth
+  std::string loads_svg;      ///< M_pin, groove force and contact pressure against azimuth (MODEL 11.4)
 };
 
 /// The check list as documents (CamCheck in the contract).
