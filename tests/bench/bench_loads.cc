@@ -1,7 +1,8 @@
 // Inertial loads and the DMST update beside the evaluation they will join, in one run:
 //   build/bin/cyclo-bench-loads
 // The goals (issue 13): inertial loads under 10 % of an evaluation, DMST with 36 tube pairs within 3x the
-// uniform model's time. Until the stages are wired these are the kernels' own costs per revolution / update.
+// uniform model's time, both measured here in the same run: converged evaluations at the defaults with and
+// without the "inertial" contribution, and with uniform and "dmst" inflow; then the kernels' own costs.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -40,6 +41,44 @@ void BM_Evaluate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Evaluate)->Unit(benchmark::kMicrosecond);
+
+// Wired: a converged evaluation without and with the "inertial" contribution (the default has it).
+void BM_EvaluateAerodynamicOnly(benchmark::State& state) {
+  PerformanceCase c = default_case();
+  c.model.extra_loads.clear();
+  for (auto _ : state) {
+    RotorModel model(c);
+    benchmark::DoNotOptimize(model.evaluate());
+  }
+}
+BENCHMARK(BM_EvaluateAerodynamicOnly)->Unit(benchmark::kMicrosecond);
+
+void BM_EvaluateWithInertial(benchmark::State& state) {
+  PerformanceCase c = default_case();
+  c.model.extra_loads = {"inertial"};
+  c.model.hub_loads = HubLoads::kTotal;
+  for (auto _ : state) {
+    RotorModel model(c);
+    benchmark::DoNotOptimize(model.evaluate());
+  }
+}
+BENCHMARK(BM_EvaluateWithInertial)->Unit(benchmark::kMicrosecond);
+
+// Wired: a converged evaluation with DMST inflow, state.range(0) tube pairs (uniform: BM_Evaluate above).
+void BM_EvaluateDmst(benchmark::State& state) {
+  PerformanceCase c = default_case();
+  c.model.inflow = "dmst";
+  c.model.dmst_tubes = static_cast<int>(state.range(0));
+  int iterations = 0;
+  for (auto _ : state) {
+    RotorModel model(c);
+    const PerformanceResult r = model.evaluate();
+    iterations = r.inflow.iterations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["inflow_iterations"] = iterations;
+}
+BENCHMARK(BM_EvaluateDmst)->Arg(18)->Arg(36)->Unit(benchmark::kMicrosecond);
 
 // Reference: one aerodynamic revolution at a fixed inflow (one inflow iteration of the uniform model).
 void BM_AeroRevolution(benchmark::State& state) {

@@ -61,9 +61,14 @@ InertialUnitSample<T> inertial_unit_sample(const RotorFrame& f, double psi, cons
 template <typename T>
 BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& f, double psi,
                                              const PitchSample<T>& s) {
+  return blade_inertial_sample<T>(mass, f, std::cos(psi), std::sin(psi), s);
+}
+
+template <typename T>
+BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& f, double cp,
+                                             double sp, const PitchSample<T>& s) {
   const double w = f.omega_rad_s, R = f.radius_m;
   const double m = mass.blade_mass_kg, xg = mass.cg_behind_pitch_axis_m, ip = mass.pitch_inertia_kg_m2;
-  const double cp = std::cos(psi), sp = std::sin(psi);
   const T& st = s.sin_theta;
   const T& ct = s.cos_theta;
   const T cx = ct * -sp + st * cp, cy = ct * cp + st * sp;
@@ -176,6 +181,8 @@ HubHarmonics hub_harmonics(const HubRevolution<double>& hub, double force_ref, d
   template InertialUnitSample<T> inertial_unit_sample<T>(const RotorFrame&, double, const PitchSample<T>&);    \
   template BladeInertialSample<T> blade_inertial_sample<T>(const BladeMassProperties&, const RotorFrame&,      \
                                                            double, const PitchSample<T>&);                     \
+  template BladeInertialSample<T> blade_inertial_sample<T>(const BladeMassProperties&, const RotorFrame&,      \
+                                                           double, double, const PitchSample<T>&);             \
   template InertialHubBasis<T> inertial_hub_basis<T>(const RotorFrame&,                                        \
                                                      std::span<const std::vector<PitchSample<T>>>);           \
   template HubRevolution<T> inertial_hub_loads<T>(const InertialHubBasis<T>&, const BladeMassProperties&);

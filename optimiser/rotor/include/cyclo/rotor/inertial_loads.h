@@ -114,6 +114,10 @@ InertialUnitSample<T> inertial_unit_sample(const RotorFrame& frame, double psi_r
 template <typename T>
 BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& frame,
                                              double psi_rad, const PitchSample<T>& s);
+/// The same at an azimuth given by its cosine and sine (a grid's precomputed values: no trigonometry per sample).
+template <typename T>
+BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& frame,
+                                             double cos_psi, double sin_psi, const PitchSample<T>& s);
 
 /// Hub series of the inertial loads per unit mass property, over one revolution sampled at rotor azimuth
 /// psi_j = 2 pi j / N (blade 1 at psi_j, blade q at psi_j + 2 pi (q - 1) / Nb).
