@@ -161,6 +161,18 @@ TEST(DmstWiring, Invariant13EveryTubeBalancesMomentumAndInducedPowerIsAtLeastUni
   }
 }
 
+TEST(DmstWiring, ZeroPitchGivesZeroThrustAndZeroInflow) {
+  // MODEL 10, invariant 2, with the tube field: a symmetric rotor's round-off thrust does not seed the tubes (whose
+  // local loads at zero pitch are not zero: the blades' drag and virtual-camber lift), so the field stays zero.
+  PerformanceCase c = bath(40);
+  c.eccentricity_m = 0.0;
+  c.model.inflow = "dmst";
+  const PerformanceResult r = RotorModel(c).evaluate();
+  EXPECT_TRUE(r.inflow.converged);
+  EXPECT_LT(r.mean.ct, 1e-12);
+  for (std::size_t i = 0; i + 1 < r.inflow.state.size(); ++i) EXPECT_EQ(r.inflow.state[i], 0.0) << i;
+}
+
 TEST(DmstWiring, XAndYFourRevAmplitudesDifferAtFortyDegrees) {
   // Uniform inflow: one vector at every blade. DMST: slower inflow where the blades meet the flow first (top),
   // faster where they meet the upstream wake (bottom), so the 4/Rev levels in X and Y part.

@@ -195,7 +195,10 @@ class DmstInflowModel final : public InflowModel<T> {
       x.assign(state_size(), 0.0);
       const RotorLoads<double> still = problem.loads(AirField<double>::uniform_field(0.0, 0.0));
       const HubRevolution<double>& h = still.aerodynamic();
-      x = dmst_.uniform_start(std::hypot(h.mean_fx, h.mean_fy), std::atan2(h.mean_fy, h.mean_fx));
+      const double thrust = std::hypot(h.mean_fx, h.mean_fy);
+      // Zero thrust (MODEL 5: zero inflow; a symmetric rotor's round-off thrust must not seed the tubes, whose
+      // local loads need not vanish where the mean does): the zero field, whose update is zero.
+      x = dmst_.uniform_start(thrust > dmst_.geometry().zero_thrust_n ? thrust : 0.0, std::atan2(h.mean_fy, h.mean_fx));
       ++it;
     }
     Step s;
