@@ -37,6 +37,10 @@ void decode_cam_loads(Reader& cam, camgen::CamLoadOptions& l) {
   l.friction_coefficient = cam.number("friction_coefficient", l.friction_coefficient, {.min = 0, .max = 1});
 }
 
+json material(const camgen::ElasticMaterial& m) {
+  return {{"name", m.name}, {"youngs_modulus_pa", m.youngs_modulus_pa}, {"poisson_ratio", m.poisson_ratio}};
+}
+
 json encode_cam_loads(const camgen::CamLoads& l, const camgen::CamLoadOptions& o, const rotor::RotorGeometry& g) {
   json psi = json::array(), m_pin = json::array(), m_in = json::array(), m_aero = json::array(), force = json::array(),
        wall = json::array(), pivot = json::array(), pressure = json::array();
@@ -59,8 +63,8 @@ json encode_cam_loads(const camgen::CamLoads& l, const camgen::CamLoadOptions& o
                        {"allowable_contact_pressure_mpa", o.allowable_contact_pressure_mpa},
                        {"bearing_load_rating_n", optional_number(o.bearing_load_rating_n)},
                        {"friction_coefficient", o.friction_coefficient},
-                       {"wall", "SLS PA12, E 1.7 GPa, nu 0.4"},
-                       {"ring", "bearing steel, E 210 GPa, nu 0.3"}}},
+                       {"wall", material(camgen::pa12_sls())},
+                       {"ring", material(camgen::bearing_steel())}}},
           {"peak", {{"m_pin_n_m", l.pin.peak_m_pin.value}, {"m_pin_azimuth_deg", l.pin.peak_m_pin.psi_rad * kDegPerRad},
                     {"contact_force_n", l.pin.peak_contact_force.value},
                     {"contact_force_azimuth_deg", l.pin.peak_contact_force.psi_rad * kDegPerRad},
