@@ -52,7 +52,9 @@ add_library(cyclo_rotor
   src/aerodynamics/attached.cc
   src/aerodynamics/dynamic_stall.cc
   src/aerodynamics/quasi_steady_table.cc
+  src/inflow/dmst.cc
   src/inflow/uniform.cc
+  src/loads/inertial.cc
 )
 add_library(cyclo::rotor ALIAS cyclo_rotor)
 target_include_directories(cyclo_rotor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

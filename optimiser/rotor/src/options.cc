@@ -40,6 +40,7 @@ bool RotorGeometry::IsValid(std::string* why) const {
       return fail(std::string("rotor.aerofoil: ") + e.what());
     }
   }
+  if (!blade_mass().IsValid(why)) return false;
   return true;
 }
 
@@ -73,6 +74,7 @@ bool ModelOptions::IsValid(std::string* why) const {
     return fail(fmt("model.dynamic_stall periodic tolerance must be in (0, 1); got %g", ds.periodic_tolerance));
   if (ds.max_revolutions < 2)
     return fail(fmt("model.dynamic_stall max revolutions must be >= 2; got %g", ds.max_revolutions));
+  if (dmst_tubes < 1 || dmst_tubes > 1000) return fail("dmst tubes must lie in [1, 1000] (got " + std::to_string(dmst_tubes) + ")");
   for (std::size_t i = 0; i < extra_loads.size(); ++i) {
     if (extra_loads[i].empty() || extra_loads[i] == "aerodynamic")
       return fail("extra load " + std::to_string(i) + " must name a registered contribution other than \"aerodynamic\"");
