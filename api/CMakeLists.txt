@@ -8,6 +8,7 @@ add_library(cyclo_api
   src/problem.cc
   src/reader.cc
   src/rig.cc
+  src/simulation.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)
 target_include_directories(cyclo_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

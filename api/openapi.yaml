@@ -173,6 +173,46 @@ paths:
         '429': {$ref: '#/components/responses/TooManyJobs'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '507': {$ref: '#/components/responses/StoreFull'}
+  /v1/campaign-simulations:
+    post:
+      operationId: campaignSimulation
+      summary: Simulated closed-loop HHC campaigns (asynchronous job)
+      description: |
+        The same document as `cyclo simulate-campaign`: a plant (a performance request), a controller model (the
+        plant's document with the members given changed, a JSON merge patch; absent: the plant), the rig (noise
+        per z entry in z units, cam error, an uncorrected gain per sine-cosine pair of z), the start, the
+        controller's settings and the seeds. Validated at once (400/422 with the field's pointer: a forgetting
+        factor outside (0, 1], a negative noise, an unknown strategy); the campaigns then run as a job, which
+        reports progress and can be cancelled. The finished job's result is a `CampaignSimulationResult`.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CampaignSimulationRequest'}
+            example:
+              plant: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}}
+              controller_model: {model: {apparent_mass: false}}
+              rig: {measurement_sd: 0.00067, cam_error_deg: 0.1}
+              controller: {identification: kalman, harmonics: [3]}
+              seeds: {first: 1, count: 20}
+      responses:
+        '202':
+          description: Accepted; the job resource (its `result`, once finished, is a CampaignSimulationResult).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+          headers:
+            Location: {description: 'The job: /v1/jobs/ID.', schema: {type: string}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '429': {$ref: '#/components/responses/TooManyJobs'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
   /v1/jobs/{id}:
     parameters:
       - {$ref: '#/components/parameters/JobId'}
@@ -1752,12 +1792,194 @@ components:
                       reduction_j: {type: number}
                       reduction_v: {type: number}
         statistics: {$ref: '#/components/schemas/HhcStatistics'}
+    CaseDocument:
+      type: object
+      additionalProperties: false
+      description: A performance request's members (the plant; the controller model's merge patch).
+      properties:
+        operating_point: {$ref: '#/components/schemas/OperatingPoint'}
+        hhc: {$ref: '#/components/schemas/PerformanceRequest/properties/hhc'}
+        rotor: {$ref: '#/components/schemas/Rotor'}
+        air: {$ref: '#/components/schemas/Air'}
+        model: {$ref: '#/components/schemas/ModelOptions'}
+    NumberOrPerZ:
+      description: One number for every z entry, or one per z entry (4 x vibration_harmonics).
+      oneOf:
+        - {type: number}
+        - {type: array, items: {type: number}}
+    CampaignSimulationRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        plant: {$ref: '#/components/schemas/CaseDocument'}
+        controller_model:
+          allOf: [{$ref: '#/components/schemas/CaseDocument'}]
+          description: The plant's document with these members changed (RFC 7386); absent = the plant. Its z must be the plant's.
+        rig:
+          type: object
+          additionalProperties: false
+          properties:
+            measurement_sd:
+              allOf: [{$ref: '#/components/schemas/NumberOrPerZ'}]
+              description: 'Standard deviation of each measured z entry, z units (force coefficients), each in [0, 1]; default 0.'
+            cam_error_deg: {type: number, minimum: 0, maximum: 5, default: 0, description: Standard deviation of each applied input's error.}
+            gains:
+              type: array
+              description: 'The rig''s uncorrected transfer function: one complex gain per (sine, cosine) pair of z; default 1.'
+              items:
+                type: object
+                additionalProperties: false
+                properties:
+                  magnitude: {type: number, exclusiveMinimum: 0, maximum: 100, default: 1}
+                  phase_deg: {type: number, minimum: -360, maximum: 360, default: 0}
+            matrix_scheme: {type: string, enum: [exact, central], default: exact, description: "The plant's true matrix, for the matrix error."}
+        start:
+          type: object
+          additionalProperties: false
+          properties:
+            strategy: {type: string, enum: [model_matrix, perturbations], default: model_matrix}
+            perturbation_deg: {type: number, exclusiveMinimum: 0, maximum: 30, default: 3, description: Only with perturbations.}
+            both_signs: {type: boolean, default: false, description: Only with perturbations.}
+        controller:
+          type: object
+          additionalProperties: false
+          properties:
+            identification: {type: string, enum: [fixed, batch, rls, kalman], default: rls}
+            update: {type: string, enum: [deterministic, cautious], default: deterministic}
+            harmonics:
+              allOf: [{$ref: '#/components/schemas/HarmonicList'}]
+              maxItems: 8
+              default: [3]
+            max_amplitude_deg: {oneOf: [{type: number}, {type: array, items: {type: number}}], default: 10, description: 'Per harmonic or one for all, in (0, 30].'}
+            max_step_deg: {oneOf: [{type: number}, {type: array, items: {type: number}}], description: 'Largest change per harmonic and run; default none.'}
+            reference_z: {$ref: '#/components/schemas/NumberOrPerZ'}
+            output_weights: {$ref: '#/components/schemas/NumberOrPerZ'}
+            input_weight_per_deg2: {oneOf: [{type: number}, {type: array, items: {type: number}}]}
+            step_weight_per_deg2: {oneOf: [{type: number}, {type: array, items: {type: number}}]}
+            measurement_sd:
+              allOf: [{$ref: '#/components/schemas/NumberOrPerZ'}]
+              description: "What the controller assumes, in (0, 1]; default the rig's (1e-6 where the rig has none)."
+            start_matrix_sd_fraction: {type: number, minimum: 0, maximum: 100, default: 0.5}
+            forgetting_factor: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1, description: rls only.}
+            process_sd_matrix_fraction: {type: number, minimum: 0, maximum: 10, default: 0.02, description: kalman only.}
+            process_sd_z0_fraction: {type: number, minimum: 0, maximum: 10, default: 0.02, description: kalman only.}
+            target_reduction_j: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.99}
+            stall_iterations: {type: integer, minimum: 1, maximum: 100, default: 3}
+            stall_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.05}
+            divergence_factor: {type: number, exclusiveMinimum: 1, maximum: 1000000, default: 4}
+            max_iterations: {type: integer, minimum: 1, maximum: 100, default: 20}
+            rank_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 1.0e-10}
+        seeds:
+          type: object
+          additionalProperties: false
+          properties:
+            first: {type: integer, minimum: 0, maximum: 2147483647, default: 1}
+            count: {type: integer, minimum: 1, maximum: 1000, default: 1, description: More than one adds the Monte Carlo summary.}
+    CamsPerLevel:
+      type: object
+      description: 'Per reduction of the true V (50, 90, 99 %): cams after the baseline; null when never.'
+      required: ['50', '90', '99']
+      additionalProperties: false
+      properties:
+        '50': {type: [integer, 'null']}
+        '90': {type: [integer, 'null']}
+        '99': {type: [integer, 'null']}
+    CampaignSimulationResult:
+      type: object
+      description: The result of a campaign simulation (the document `cyclo simulate-campaign` prints).
+      required: [status, units, labels, statistics]
+      additionalProperties: false
+      properties:
+        status: {type: string, enum: [done, cancelled]}
+        units:
+          type: object
+          required: [z, force_reference_n]
+          additionalProperties: false
+          properties:
+            z: {type: string}
+            force_reference_n: {type: number, description: 'N per z unit (rho A_R (omega R)^2).'}
+        labels: {type: array, items: {type: string}}
+        campaign:
+          type: object
+          description: The campaign of the first seed (absent when cancelled during the Monte Carlo).
+          required: [status, message, runs, totals, statistics, seed]
+          additionalProperties: false
+          properties:
+            status: {type: string, enum: [target_reached, no_progress, diverged, iteration_limit, cancelled, failed]}
+            message: {type: string}
+            seed: {type: integer}
+            runs:
+              type: array
+              items:
+                type: object
+                required: [kind, inputs, applied_inputs, j_measured, v_measured, j_true, v_true, predicted_j, predicted_j_sd, matrix_error, z_measured, thrust_n, power_w, power_loading_n_per_w, converged]
+                additionalProperties: false
+                properties:
+                  kind: {type: string, enum: [baseline, perturbation, control]}
+                  inputs: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+                  applied_inputs: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+                  j_measured: {type: number}
+                  v_measured: {type: number}
+                  j_true: {type: number}
+                  v_true: {type: number}
+                  predicted_j: {type: [number, 'null'], description: The controller's prediction for a control run.}
+                  predicted_j_sd: {type: [number, 'null']}
+                  matrix_error: {type: [number, 'null'], description: "|T_est - T_plant|_F / |T_plant|_F after this run; null while not identified."}
+                  z_measured: {type: array, items: {type: number}}
+                  thrust_n: {type: number}
+                  power_w: {type: number}
+                  power_loading_n_per_w: {type: number}
+                  converged: {type: boolean}
+            totals:
+              type: object
+              required: [cams, perturbation_cams, control_iterations, cams_to_v_reduction, reduction_v_final, reduction_j_final, power_loading_change, start_matrix_error]
+              additionalProperties: false
+              properties:
+                cams: {type: integer}
+                perturbation_cams: {type: integer}
+                control_iterations: {type: integer}
+                cams_to_v_reduction: {$ref: '#/components/schemas/CamsPerLevel'}
+                reduction_v_final: {type: number}
+                reduction_j_final: {type: number}
+                power_loading_change: {type: number, description: PL_last / PL_baseline - 1 (true).}
+                start_matrix_error: {type: [number, 'null']}
+            statistics:
+              type: object
+              required: [model_evaluations, plant_evaluations, controller_model_evaluations]
+              additionalProperties: false
+              properties:
+                model_evaluations: {type: integer}
+                plant_evaluations: {type: integer}
+                controller_model_evaluations: {type: integer}
+        monte_carlo:
+          type: object
+          required: [seeds, finished, reached, median_cams, p90_cams, median_cams_printed, median_reduction_v_final, median_power_loading_change, outcomes, definition]
+          additionalProperties: false
+          properties:
+            seeds: {type: integer}
+            finished: {type: integer}
+            reached: {$ref: '#/components/schemas/CamsPerLevel'}
+            median_cams: {$ref: '#/components/schemas/CamsPerLevel'}
+            p90_cams: {$ref: '#/components/schemas/CamsPerLevel'}
+            median_cams_printed: {type: number}
+            median_reduction_v_final: {type: number}
+            median_power_loading_change: {type: number}
+            outcomes: {type: object, additionalProperties: {type: integer}}
+            definition: {type: string}
+        statistics:
+          type: object
+          required: [model_evaluations]
+          additionalProperties: false
+          properties:
+            model_evaluations: {type: integer}
     Job:
       type: object
       description: |
-        An asynchronous job: a sweep, or an optimisation or sensitivity sent with `Prefer: respond-async`.
+        An asynchronous job: a sweep, a campaign simulation, or an optimisation or sensitivity sent with
+        `Prefer: respond-async`.
         state: queued -> running -> succeeded | failed | cancelled. progress is 0..1. A succeeded job has
-        `result` (a SweepResult, OptimisationResponse or SensitivityResponse by kind); a cancelled sweep has the
+        `result` (a SweepResult, CampaignSimulationResult, OptimisationResponse or SensitivityResponse by kind); a
+        cancelled sweep has the
         partial result its work returned; a failed job has `error` (too_much_work when it passed
         --job-deadline-s). Jobs that were queued or running when the service stopped (or was killed) are failed
         with error code `interrupted` when it starts again.
@@ -1765,7 +1987,7 @@ components:
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
-        kind: {type: string, enum: [sweep, optimisation, sensitivity]}
+        kind: {type: string, enum: [sweep, optimisation, sensitivity, campaign_simulation]}
         state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         progress: {type: number, minimum: 0, maximum: 1}
         created_at: {type: string, format: date-time}
@@ -1782,6 +2004,7 @@ components:
             - {$ref: '#/components/schemas/SweepResult'}
             - {$ref: '#/components/schemas/OptimisationResponse'}
             - {$ref: '#/components/schemas/SensitivityResponse'}
+            - {$ref: '#/components/schemas/CampaignSimulationResult'}
         error:
           type: object
           required: [code, message]

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/simulation.h"
 
 namespace cyclo::api {
 namespace {
@@ -38,6 +39,8 @@ const std::vector<Operation>& operations() {
       {"reduction", {}, [](const json& b, const Context& c) { return answer(run_reduction(b, c.limits, c.calibrations)); }},
       {"calibration", {}, [](const json& b, const Context& c) { return answer(run_calibration(b, c.limits)); }},
       {"identification", {}, [](const json& b, const Context& c) { return answer(run_identification(b, c.limits)); }},
+      {"campaign_simulation", [](const json& b, const Limits& l) { (void)decode_simulation_request(b, l); },
+       [](const json& b, const Context& c) { return answer(run_simulation(b, c.limits, c.progress, c.cancel)); }},
   };
   return list;
 }

@@ -339,6 +339,41 @@ with the identified prediction and the model's prediction at those inputs.
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
        false, run_op("identification")},
+      {"simulate-campaign", "simulate closed-loop HHC campaigns: how many cams until the vibration is down",
+       R"(usage: cyclo simulate-campaign [FILE|-] [--compact] [--quiet]
+
+Simulates rig campaigns run by the closed-loop controller (Johnson 1982's T-matrix loop): a plant (the
+rotor as the rig measures it) and a controller model (the model the lab believes), a baseline run, then
+perturbation cams or the model's matrix, then one cam per control iteration until the stopping rule.
+
+  {"plant": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+   "controller_model": {"model": {"apparent_mass": false}},   the plant's document with these members
+                                                              changed; absent: the plant itself
+   "rig": {"measurement_sd": 6.7e-4, "cam_error_deg": 0.1,   noise in z units, per z entry or one for all
+           "gains": [{"magnitude": 1.05, "phase_deg": -8}, ...]},   one per (sine, cosine) pair of z
+   "start": {"strategy": "model_matrix"},                     or "perturbations", perturbation_deg 3
+   "controller": {"identification": "kalman",                 fixed, batch, rls (forgetting_factor), kalman
+                  "update": "deterministic",                  or cautious
+                  "harmonics": [3], "max_iterations": 20, "target_reduction_j": 0.99},
+   "seeds": {"first": 1, "count": 1}}                         count > 1: Monte Carlo over seeds
+
+Prints, for the first seed, every run (inputs commanded and applied, measured and true J and V, the
+controller's prediction with its standard deviation, the matrix error against the plant's) and the
+totals (cams printed, cams to 50/90/99 % of V, the final power-loading change); for several seeds the
+median and 90th percentile of the cams needed. Progress goes to standard error unless --quiet. The same
+document as POST /v1/campaign-simulations (a job). Exit status: 0 on success (whatever the loop's
+outcome), 2 on bad input (error document on standard error), 1 on an internal error.)",
+       false, [](const api::json& req, const Options& opt) {
+         std::function<void(double)> progress;
+         if (!opt.quiet) {
+           progress = [](double f) {
+             std::fprintf(stderr, "\rsimulate-campaign: %5.1f%%", 100.0 * f);
+             if (f >= 1.0) std::fprintf(stderr, "\n");
+             std::fflush(stderr);
+           };
+         }
+         return api::operation("campaign_simulation").run(req, {.progress = progress}).document;
+       }},
       {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
        R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
 

@@ -125,6 +125,54 @@ test('POST /v1/sweeps: 202 job, progress, result; cancel', async () => {
   assert.equal(again.json.code, 'job_finished');
 });
 
+test('POST /v1/campaign-simulations: 202 job, progress, result; field errors; cancel', async () => {
+  const plant = {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}, model: {steps_per_revolution: 180}};
+  const r = await call('POST', '/v1/campaign-simulations', {body: {plant, controller: {identification: 'kalman', max_iterations: 3}}});
+  assert.equal(r.status, 202, r.text);
+  assertContract('POST', '/v1/campaign-simulations', r);
+  assert.equal(r.headers.get('location'), '/v1/jobs/' + r.json.id);
+  assert.equal(r.json.kind, 'campaign_simulation');
+  const done = await waitJob(svc.base, r.json.id);
+  assert.equal(done.json.state, 'succeeded', done.text);
+  assertContract('GET', '/v1/jobs/{id}', done);
+  assert.equal(done.json.progress, 1);
+  const c = done.json.result.campaign;
+  // The plant as the controller model, no noise: the first cam gets V down by 90 %.
+  assert.equal(c.runs[0].kind, 'baseline');
+  assert.equal(c.totals.cams_to_v_reduction['90'], 1);
+
+  // Bad settings: 422 at the field, nothing queued.
+  for (const [body, pointer] of [
+    [{plant, controller: {identification: 'rls', forgetting_factor: 1.5}}, '/controller/forgetting_factor'],
+    [{plant, rig: {measurement_sd: -1e-4}}, '/rig/measurement_sd'],
+    [{plant, controller: {identification: 'pid'}}, '/controller/identification'],
+  ]) {
+    const e = await call('POST', '/v1/campaign-simulations', {body});
+    assert.equal(e.status, 422, e.text);
+    assertContract('POST', '/v1/campaign-simulations', e);
+    assert.equal(e.json.pointer, pointer);
+  }
+
+  // Many seeds, cancelled while they run: the job ends cancelled.
+  const big = {plant, rig: {measurement_sd: 7e-4, cam_error_deg: 0.1}, seeds: {count: 500}};
+  const b = await call('POST', '/v1/campaign-simulations', {body: big});
+  assert.equal(b.status, 202);
+  // It reports its progress while it runs (the seeds finished so far).
+  let running;
+  for (let i = 0; i < 600; ++i) {
+    running = await call('GET', '/v1/jobs/' + b.json.id);
+    if (running.json.progress > 0) break;
+    await new Promise((ok) => setTimeout(ok, 100));
+  }
+  assert.equal(running.json.state, 'running', running.text);
+  assert.ok(running.json.progress > 0 && running.json.progress < 1, running.text);
+  const x = await call('DELETE', '/v1/jobs/' + b.json.id);
+  assert.equal(x.status, 202);
+  const ended = await waitJob(svc.base, b.json.id);
+  assert.equal(ended.json.state, 'cancelled');
+  assertContract('GET', '/v1/jobs/{id}', ended);
+});
+
 test('cams: preview, create (201 + Location), get, files, list newest first with paging', async () => {
   const p = await call('POST', '/v1/cam-previews', {body: smallCam});
   assert.equal(p.status, 200, p.text);

@@ -89,6 +89,16 @@ void Service::Impl::add_model_routes() {
     res.set_header("Location", "/v1/jobs/" + job.id);
     send_json(res, 202, job_doc(job));
   });
+  // A simulated campaign is always a job (many campaigns of many model evaluations): validated now, run within
+  // the job deadline; a cancel stops it at the next run and the job ends cancelled.
+  add("POST", "/v1/campaign-simulations", Access::kWrite, [this, &limits](const auto& req, auto& res, const auto&) {
+    const json body = body_of(req);
+    const api::Operation& op = api::operation("campaign_simulation");
+    op.validate(body, limits);
+    const JobRecord job = jobs.submit(op.name, body, job_work(op));
+    res.set_header("Location", "/v1/jobs/" + job.id);
+    send_json(res, 202, job_doc(job));
+  });
 }
 
 }  // namespace cyclo::service
