@@ -9,6 +9,7 @@ add_library(cyclo_api
   src/reader.cc
   src/rig.cc
   src/simulation.cc
+  src/campaign_controller.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)
 target_include_directories(cyclo_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -716,6 +716,13 @@ paths:
         campaign document's run index) and every perturbation run. Errors about a run point at it (/runs/i/...).
         With "order_cam": true the single-step inputs are cut as POST /v1/cams would (options in "cam"),
         stored, and returned as `cam`.
+
+        A campaign with a controller (PUT /v1/campaigns/{id}/controller) answers a `CampaignControllerStep`
+        instead: its runs replayed in order through the closed-loop controller (the baseline first, perturbation
+        runs as perturbations, optimum and other runs as control runs; no perturbation runs are needed when it
+        starts from the model's matrix), the estimate, and the next input with the predicted J and its standard
+        deviation from the estimator's covariance. With "order_cam" the next input's cam is ordered (listed with
+        kind single_step).
       security: [{}, {bearer: []}]
       requestBody:
         required: false
@@ -727,7 +734,10 @@ paths:
           description: The identification and, when ordered, the cam.
           content:
             application/json:
-              schema: {$ref: '#/components/schemas/CampaignIdentification'}
+              schema:
+                oneOf:
+                  - {$ref: '#/components/schemas/CampaignIdentification'}
+                  - {$ref: '#/components/schemas/CampaignControllerStep'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
@@ -738,6 +748,48 @@ paths:
         '422': {$ref: '#/components/responses/Unprocessable'}
         '503': {$ref: '#/components/responses/Overloaded'}
         '507': {$ref: '#/components/responses/StoreFull'}
+  /v1/campaigns/{id}/controller:
+    parameters:
+      - {$ref: '#/components/parameters/CampaignId'}
+    put:
+      operationId: setCampaignController
+      summary: Drive the campaign's identification by the closed-loop controller
+      description: |
+        Stores the controller's settings with the campaign (checked against its case and harmonics; a bad member
+        is 422 at its pointer and stores nothing). Its identification then runs the controller (see POST
+        .../identification). Answers the campaign.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CampaignController'}
+            example: {identification: kalman, start: model_matrix, measurement_sd: 0.0001}
+      responses:
+        '200':
+          description: The campaign with its controller.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Campaign'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
+    delete:
+      operationId: clearCampaignController
+      summary: Back to the batch identification (the default)
+      responses:
+        '204': {description: The controller is removed; the runs stay.}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/campaigns/{id}/perturbation-cams:
     parameters:
       - {$ref: '#/components/parameters/CampaignId'}
@@ -2390,17 +2442,18 @@ components:
           description: A stored calibration the runs' reductions use unless a run's reduction gives its own.
     CampaignLinks:
       type: object
-      required: [self, runs, identification, perturbation_cams, confirmation_cams]
+      required: [self, runs, identification, controller, perturbation_cams, confirmation_cams]
       additionalProperties: false
       properties:
         self: {type: string}
         runs: {type: string}
         identification: {type: string}
+        controller: {type: string}
         perturbation_cams: {type: string}
         confirmation_cams: {type: string}
     Campaign:
       type: object
-      required: [id, created_at, name, case, harmonics, calibration, run_count, links]
+      required: [id, created_at, name, case, harmonics, calibration, controller, run_count, links]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -2409,6 +2462,9 @@ components:
         case: {$ref: '#/components/schemas/CampaignCase'}
         harmonics: {type: array, items: {type: integer}}
         calibration: {type: [string, 'null'], description: 'The default calibration of its runs'' reductions.'}
+        controller:
+          description: The closed-loop settings its identification runs (PUT .../controller), or null for the batch identification.
+          oneOf: [{type: 'null'}, {$ref: '#/components/schemas/CampaignController'}]
         run_count: {type: integer, minimum: 0}
         links: {$ref: '#/components/schemas/CampaignLinks'}
     CampaignList:
@@ -2480,7 +2536,7 @@ components:
         model_thrust_n: {type: number}
     CampaignDetail:
       type: object
-      required: [id, created_at, name, case, harmonics, calibration, run_count, links, runs, cams]
+      required: [id, created_at, name, case, harmonics, calibration, controller, run_count, links, runs, cams]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -2489,6 +2545,8 @@ components:
         case: {$ref: '#/components/schemas/CampaignCase'}
         harmonics: {type: array, items: {type: integer}}
         calibration: {type: [string, 'null']}
+        controller:
+          oneOf: [{type: 'null'}, {$ref: '#/components/schemas/CampaignController'}]
         run_count: {type: integer, minimum: 0}
         links: {$ref: '#/components/schemas/CampaignLinks'}
         runs: {type: array, items: {$ref: '#/components/schemas/CampaignRun'}}
@@ -2537,6 +2595,82 @@ components:
         baseline_run: {type: string, description: The baseline run's id.}
         perturbation_runs: {type: array, items: {type: string}, description: 'The perturbation runs used, in order.'}
         identification: {$ref: '#/components/schemas/IdentificationResponse'}
+        cam: {$ref: '#/components/schemas/Cam'}
+    CampaignController:
+      type: object
+      additionalProperties: false
+      description: |
+        A campaign's closed-loop settings: the CampaignSimulationRequest's `controller` members except
+        `harmonics` (the campaign's are used), plus `start`.
+      properties:
+        start: {type: string, enum: [model_matrix, perturbations], default: model_matrix}
+        identification: {type: string, enum: [fixed, batch, rls, kalman], default: rls}
+        update: {type: string, enum: [deterministic, cautious], default: deterministic}
+        max_amplitude_deg: {oneOf: [{type: number}, {type: array, items: {type: number}}], default: 10}
+        max_step_deg: {oneOf: [{type: number}, {type: array, items: {type: number}}]}
+        reference_z: {$ref: '#/components/schemas/NumberOrPerZ'}
+        output_weights: {$ref: '#/components/schemas/NumberOrPerZ'}
+        input_weight_per_deg2: {oneOf: [{type: number}, {type: array, items: {type: number}}]}
+        step_weight_per_deg2: {oneOf: [{type: number}, {type: array, items: {type: number}}]}
+        measurement_sd:
+          allOf: [{$ref: '#/components/schemas/NumberOrPerZ'}]
+          description: 'Standard deviation of a measured z entry (z units), in (0, 1]; default 1e-4.'
+        start_matrix_sd_fraction: {type: number, minimum: 0, maximum: 100, default: 0.5}
+        forgetting_factor: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1, description: rls only.}
+        process_sd_matrix_fraction: {type: number, minimum: 0, maximum: 10, default: 0.02, description: kalman only.}
+        process_sd_z0_fraction: {type: number, minimum: 0, maximum: 10, default: 0.02, description: kalman only.}
+        target_reduction_j: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.99}
+        stall_iterations: {type: integer, minimum: 1, maximum: 100, default: 3}
+        stall_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.05}
+        divergence_factor: {type: number, exclusiveMinimum: 1, maximum: 1000000, default: 4}
+        max_iterations: {type: integer, minimum: 1, maximum: 100, default: 20}
+        rank_tolerance: {type: number, minimum: 0, exclusiveMaximum: 1, default: 1.0e-10}
+    CampaignControllerStep:
+      type: object
+      additionalProperties: false
+      required: [campaign_id, controller]
+      properties:
+        campaign_id: {type: string}
+        controller:
+          type: object
+          additionalProperties: false
+          required: [identification, update, start, status, baseline_run, runs_used, control_runs, measured_j, estimate, next]
+          properties:
+            identification: {type: string, enum: [fixed, batch, rls, kalman]}
+            update: {type: string, enum: [deterministic, cautious]}
+            start: {type: string, enum: [model_matrix, perturbations]}
+            status: {type: string, enum: [running, target_reached, no_progress, diverged, iteration_limit], description: The stopping rule on the measured J of the control runs.}
+            baseline_run: {type: string}
+            runs_used: {type: integer, description: 'The runs replayed, the baseline included.'}
+            control_runs: {type: integer}
+            measured_j: {type: array, items: {type: number}, description: 'The measured J of the baseline and of each run after it, in order.'}
+            estimate:
+              type: object
+              additionalProperties: false
+              required: [identified, columns, units]
+              properties:
+                identified: {type: boolean}
+                columns: {type: array, items: {type: string}}
+                units: {type: string, enum: [per_deg]}
+                matrix: {type: array, items: {type: array, items: {type: number}}}
+                matrix_sd: {type: array, items: {type: array, items: {type: number}}}
+                z0: {type: array, items: {type: number}}
+                z0_sd: {type: array, items: {type: number}}
+            next:
+              type: object
+              additionalProperties: false
+              required: [status, message]
+              properties:
+                status: {type: string, enum: [ok, needs_runs, failed]}
+                message: {type: string}
+                inputs: {type: array, items: {$ref: '#/components/schemas/HarmonicInputResolved'}}
+                predicted_z: {type: array, items: {type: number}}
+                predicted_z_sd: {type: array, items: {type: number}}
+                predicted_j: {type: number, description: 'The expected J at the next input (the estimate''s uncertainty included).'}
+                predicted_j_sd: {type: number, description: Its standard deviation from the estimator's covariance.}
+                predicted_v: {type: number}
+                amplitude_limited: {type: boolean}
+                step_limited: {type: boolean}
         cam: {$ref: '#/components/schemas/Cam'}
     PerturbationCamsRequest:
       type: object

@@ -88,6 +88,11 @@ CREATE TABLE campaign_cams (
   PRIMARY KEY (campaign_id, position)
 );
 )sql",
+    // 6: a campaign's controller (closed-loop identification settings, JSON); null keeps the batch
+    // identification, the default.
+    R"sql(
+ALTER TABLE campaigns ADD COLUMN controller TEXT;
+)sql",
 };
 
 class Stmt {
@@ -473,12 +478,13 @@ std::vector<std::pair<std::string, long long>> Store::job_counts() {
 namespace {
 const char* const kCampaignColumns =
     "SELECT c.id, c.created_at, c.name, c.request, c.harmonics, "
-    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration FROM campaigns c ";
+    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration, c.controller FROM campaigns c ";
 
 CampaignRecord campaign_row(const Stmt& s) {
   CampaignRecord c{s.col_text(0), s.col_text(1), s.col_text(2), parse_stored(s.col_text(3)), parse_stored(s.col_text(4)),
                    s.col_int(5)};
   if (!s.col_null(6)) c.calibration = s.col_text(6);
+  if (!s.col_null(7)) c.controller = parse_stored(s.col_text(7));
   return c;
 }
 }  // namespace
@@ -487,11 +493,27 @@ void Store::put_campaign(const CampaignRecord& c) {
   std::lock_guard lock(mu_);
   check_quota(api::json_text(c.request).size() + c.name.size());
   transaction([&] {
-    Stmt s(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    Stmt s(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
     s.text(1, c.id).text(2, c.created_at).text(3, c.name).text(4, api::json_text(c.request)).text(5, api::json_text(c.harmonics));
     if (c.calibration) s.text(6, *c.calibration); else s.null(6);
+    if (!c.controller.is_null()) s.text(7, api::json_text(c.controller)); else s.null(7);
     s.step();
   });
+}
+
+bool Store::set_campaign_controller(const std::string& id, const json& controller) {
+  std::lock_guard lock(mu_);
+  if (!controller.is_null()) check_quota(api::json_text(controller).size());
+  bool found = false;
+  transaction([&] {
+    Stmt s(db_, "UPDATE campaigns SET controller = ?2 WHERE id = ?1");
+    s.text(1, id);
+    if (!controller.is_null()) s.text(2, api::json_text(controller)); else s.null(2);
+    s.step();
+    found = sqlite3_changes(db_) > 0;
+  });
+  return found;
 }
 
 std::optional<CampaignRecord> Store::campaign(const std::string& id) {

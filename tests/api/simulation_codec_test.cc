@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cyclo/api/campaign_controller.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/operations.h"
 #include "cyclo/api/simulation.h"
@@ -136,6 +137,56 @@ TEST(SimulationOperation, ProgressRisesToOneAndACancelEndsTheWork) {
   std::atomic<bool> at_once{true};
   const Answer d = operation("campaign_simulation").run(request(""), {.cancel = &at_once});
   EXPECT_EQ(d.status, Status::kCancelled);
+}
+
+}  // namespace
+}  // namespace cyclo::api
+
+// A stored campaign's controller (api/campaign_controller.h): settings checked against the campaign; runs
+// replayed in order; errors point at the run.
+namespace cyclo::api {
+namespace {
+
+TEST(CampaignController, SettingsAndRunsAreCheckedWithTheirPointers) {
+  const json case_request = parse_json(R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}, "model": {"steps_per_revolution": 180}})");
+  const json harmonics = json::array({3});
+  EXPECT_EQ(decode_campaign_controller(parse_json(R"({"identification": "kalman", "start": "perturbations"})"), case_request, harmonics).start,
+            hhc::Start::kPerturbations);
+  const auto refused = [&](const char* settings, const std::string& pointer) {
+    try {
+      (void)decode_campaign_controller(parse_json(settings), case_request, harmonics);
+      ADD_FAILURE() << "accepted " << settings;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, pointer) << e.what();
+    }
+  };
+  refused(R"({"identification": "rls", "forgetting_factor": 0})", "/forgetting_factor");
+  refused(R"({"start": "guess"})", "/start");
+  refused(R"({"harmonics": [3]})", "/harmonics");
+  refused(R"({"lambda": 1})", "/lambda");
+
+  const json settings = parse_json(R"({"identification": "rls"})");
+  const json z0 = run_performance(case_request)["vibration"]["z"];
+  const auto step = [&](const std::vector<CampaignRunRef>& runs) {
+    return run_campaign_controller(case_request, harmonics, settings, runs, {}, {}, {});
+  };
+  const auto refused_runs = [&](const std::vector<CampaignRunRef>& runs, const std::string& pointer) {
+    try {
+      (void)step(runs);
+      ADD_FAILURE() << "accepted";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, pointer) << e.what();
+    }
+  };
+  const json at5 = json::array({encode_hhc_input({5, 0.01, 0.0})});
+  refused_runs({}, "/runs");
+  refused_runs({{"a", RunKind::kBaseline, json::array(), z0}, {"b", RunKind::kBaseline, json::array(), z0}}, "/runs/1/kind");
+  refused_runs({{"a", RunKind::kBaseline, json::array(), z0}, {"b", RunKind::kOther, at5, z0}}, "/runs/1/hhc/0/harmonic");
+  // One baseline: the controller starts from the model's matrix and proposes its first input.
+  const json out = step({{"a", RunKind::kBaseline, json::array(), z0}});
+  EXPECT_EQ(out["controller"]["runs_used"], 1);
+  EXPECT_EQ(out["controller"]["next"]["status"], "ok");
+  EXPECT_EQ(out["controller"]["status"], "running");
 }
 
 }  // namespace

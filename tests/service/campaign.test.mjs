@@ -207,6 +207,85 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   assert.ok(cams.every((k) => k.stored && k.links.stl === `/v1/cams/${k.cam_id}/cam.stl`));
 });
 
+test('a campaign driven by the Kalman controller: each run updates the estimate; the next input with its confidence', async () => {
+  const c = await newCampaign('kalman loop');
+  const put = (body) => call('PUT', `/v1/campaigns/${c.id}/controller`, {body});
+  // Bad settings are field errors, and store nothing.
+  for (const [body, pointer, code] of [
+    [{identification: 'rls', forgetting_factor: 1.5}, '/forgetting_factor', 'out_of_range'],
+    [{identification: 'kalman', measurement_sd: -1}, '/measurement_sd', 'out_of_range'],
+    [{identification: 'pid'}, '/identification', 'invalid_value'],
+    [{identification: 'kalman', harmonics: [5]}, '/harmonics', 'conflicting_fields'],
+  ]) {
+    const r = await put(body);
+    assert.equal(r.status, 422, r.text);
+    assertContract('PUT', '/v1/campaigns/{id}/controller', r);
+    assert.equal(r.json.pointer, pointer);
+    assert.equal(r.json.code, code);
+  }
+  assert.equal((await call('GET', `/v1/campaigns/${c.id}`)).json.controller, null);
+  const settings = {identification: 'kalman', measurement_sd: 1e-4};
+  const p = await put(settings);
+  assert.equal(p.status, 200, p.text);
+  assertContract('PUT', '/v1/campaigns/{id}/controller', p);
+  assert.deepEqual(p.json.controller, settings);
+  assert.deepEqual((await call('GET', `/v1/campaigns/${c.id}`)).json.controller, settings);
+
+  const identify = (body = {}) => call('POST', `/v1/campaigns/${c.id}/identification`, {body});
+  const none = await identify();
+  assert.equal(none.status, 422, none.text);
+  assert.equal(none.json.pointer, '/runs');
+
+  // Model-made runs: the plant is the model, so the first input is the model's own single step (the
+  // optimisation operation's, on the exact matrix) and its run gets V down by 90 %.
+  await addRun(c.id, {kind: 'baseline', hhc: [], vibration: await modelZ([])});
+  const first = await identify({order_cam: true, cam: {bearing_od_mm: 10}});
+  assert.equal(first.status, 200, first.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', first);
+  const k1 = first.json.controller;
+  assert.equal(k1.identification, 'kalman');
+  assert.equal(k1.runs_used, 1);
+  assert.equal(k1.status, 'running');
+  assert.equal(k1.next.status, 'ok');
+  assert.ok(k1.next.predicted_j_sd > 0, 'the start matrix is uncertain');
+  const opt = await call('POST', '/v1/optimisations',
+                         {body: {...CASE, optimisation: {method: 'single_step', harmonics: [3], sensitivity_scheme: 'exact'}}});
+  assert.equal(opt.status, 200, opt.text);
+  const u = k1.next.inputs[0], uo = opt.json.inputs[0];
+  assert.ok(Math.abs(u.sine_deg - uo.sine_deg) < 1e-6 && Math.abs(u.cosine_deg - uo.cosine_deg) < 1e-6,
+            JSON.stringify([u, uo]));
+  assert.ok(first.json.cam.links.stl, 'the next cam is ordered');
+  const listed = (await call('GET', `/v1/campaigns/${c.id}`)).json.cams;
+  assert.equal(listed.at(-1).kind, 'single_step');
+  assert.equal(listed.at(-1).cam_id, first.json.cam.id);
+
+  const hhc = k1.next.inputs.map(({harmonic, sine_deg, cosine_deg}) => ({harmonic, sine_deg, cosine_deg}));
+  const measured = await modelZ(hhc);
+  await addRun(c.id, {kind: 'optimum', hhc, cam_id: first.json.cam.id, vibration: measured});
+  const second = await identify();
+  assert.equal(second.status, 200, second.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', second);
+  const k2 = second.json.controller;
+  assert.equal(k2.runs_used, 2);
+  assert.equal(k2.control_runs, 1);
+  assert.equal(k2.measured_j.length, 2);
+  assert.ok(Math.abs(k2.measured_j[1] - measured.j) <= 1e-12 * measured.j + 1e-300);
+  assert.ok(k2.measured_j[1] <= 0.01 * k2.measured_j[0], 'V down by 90 %');
+  assert.equal(k2.status, 'target_reached');
+  // The run near the proposed input makes the prediction there far more certain than the start matrix was.
+  assert.ok(k2.next.predicted_j_sd < 0.1 * k1.next.predicted_j_sd, JSON.stringify([k1.next, k2.next]));
+  assert.ok(k2.estimate.identified);
+  assert.equal(k2.estimate.matrix.length, 16);
+
+  // Back to the batch identification (the default): it needs perturbation runs.
+  const d = await call('DELETE', `/v1/campaigns/${c.id}/controller`);
+  assert.equal(d.status, 204);
+  assertContract('DELETE', '/v1/campaigns/{id}/controller', d);
+  const batch = await identify();
+  assert.equal(batch.status, 422, batch.text);
+  assert.equal((await call('GET', `/v1/campaigns/${c.id}`)).json.controller, null);
+});
+
 test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {
   const ghost = '01M9S5EW45V5B7M7RQ88JDR50T';
   for (const [m, u, tpl, body] of [['GET', `/v1/campaigns/${ghost}`, '/v1/campaigns/{id}'],

@@ -332,6 +332,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
+        "ALTER TABLE campaigns DROP COLUMN controller; "
         "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -380,7 +381,8 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
+    const char* down = "ALTER TABLE campaigns DROP COLUMN controller; "
+                       "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
                        "UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -403,6 +405,40 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   s.put_run(with);
   EXPECT_EQ(s.runs(c.id, true)[1].model, model);
   EXPECT_TRUE(s.runs_without_model().empty());
+  std::filesystem::remove_all(dir);
+}
+
+// Version 6: a campaign's controller settings. A version-5 database's campaigns come back with none (the batch
+// identification, the default); setting and clearing one survives a reopen; an unknown campaign is not found.
+TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
+  const auto dir = temp_dir("store-v5");
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  {
+    Store s(dir);
+    s.put_campaign(c);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  const json settings = {{"identification", "kalman"}, {"measurement_sd", 1e-4}};
+  {
+    Store s(dir);
+    EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+    ASSERT_TRUE(s.campaign(c.id));
+    EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
+    EXPECT_TRUE(s.set_campaign_controller(c.id, settings));
+    EXPECT_FALSE(s.set_campaign_controller(new_ulid(), settings));
+  }
+  {
+    Store s(dir);
+    EXPECT_EQ(s.campaign(c.id)->controller, settings);
+    EXPECT_TRUE(s.set_campaign_controller(c.id, nullptr));
+    EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
+  }
   std::filesystem::remove_all(dir);
 }
 

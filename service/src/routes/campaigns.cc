@@ -1,6 +1,7 @@
 // Stored campaigns (the experimental loop, thesis 8.4.4): campaigns, their runs, identification and the
 // campaign's cam sets. The workflow is api/campaign.h's; these routes read and write the store.
 #include "cyclo/api/campaign.h"
+#include "cyclo/api/campaign_controller.h"
 #include "../service_impl.h"
 
 namespace cyclo::service {
@@ -23,11 +24,13 @@ void Service::Impl::add_campaign_routes() {
                 {"case", c.request},
                 {"harmonics", c.harmonics},
                 {"calibration", c.calibration ? json(*c.calibration) : json(nullptr)},
+                {"controller", c.controller},
                 {"run_count", c.run_count},
                 {"links",
                  {{"self", base},
                   {"runs", base + "/runs"},
                   {"identification", base + "/identification"},
+                  {"controller", base + "/controller"},
                   {"perturbation_cams", base + "/perturbation-cams"},
                   {"confirmation_cams", base + "/confirmation-cams"}}}};
   };
@@ -178,6 +181,23 @@ void Service::Impl::add_campaign_routes() {
     return out;
   };
 
+  // A campaign's controller: the closed-loop identification its identification step runs (api/campaign_controller.h).
+  // PUT sets it (checked against the campaign's case and harmonics), DELETE returns to the batch default.
+  add("PUT", "/v1/campaigns/{id}/controller", Access::kWrite,
+      [this, &limits, find_campaign, campaign_doc](const auto& req, auto& res, const auto& m) {
+        CampaignRecord c = find_campaign(m);
+        const json body = body_of(req);
+        (void)api::decode_campaign_controller(body, c.request, c.harmonics, limits);
+        if (!store.set_campaign_controller(c.id, body)) throw HttpError(404, "not_found", "no campaign " + c.id);
+        c.controller = body;
+        send_json(res, 200, campaign_doc(c));
+      });
+  add("DELETE", "/v1/campaigns/{id}/controller", Access::kWrite, [this, find_campaign](const auto&, auto& res, const auto& m) {
+    const CampaignRecord c = find_campaign(m);
+    if (!store.set_campaign_controller(c.id, nullptr)) throw HttpError(404, "not_found", "no campaign " + c.id);
+    res.status = 204;
+  });
+
   add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
       [this, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
@@ -196,6 +216,8 @@ void Service::Impl::add_campaign_routes() {
         };
         json out = {{"campaign_id", c.id}};
         out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
+          if (!c.controller.is_null())
+            return api::run_campaign_controller(c.request, c.harmonics, c.controller, runs, params, limits, cut);
           return api::run_campaign_identification(c.request, c.harmonics, runs, params, limits, cut);
         }));
         ticket.reset();

@@ -16,7 +16,8 @@
 // (campaigns.calibration references calibrations.name). Version 4 stores with each run what the model predicted
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
-// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Jobs that were
+// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
+// campaign's controller (campaigns.controller, JSON; null for the batch identification). Jobs that were
 // queued or running when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
@@ -77,6 +78,7 @@ struct CampaignRecord {
   json harmonics;  ///< [3]
   long long run_count = 0;
   std::optional<std::string> calibration;  ///< the stored calibration its runs' reductions use by default
+  json controller;  ///< closed-loop settings (api/campaign_controller.h), or null: the batch identification
 };
 
 /// A stored calibration: the rig's transfer functions as tables, under a unique name.
@@ -135,7 +137,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 5;
+  static constexpr int kSchemaVersion = 6;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -171,6 +173,8 @@ class Store {
   CamDeletion delete_cam(const std::string& id, std::string* user = nullptr);
 
   void put_campaign(const CampaignRecord& campaign);
+  /// Sets a campaign's controller settings (null: back to the batch identification); false when no such campaign.
+  bool set_campaign_controller(const std::string& id, const json& controller);
   std::optional<CampaignRecord> campaign(const std::string& id);
   /// Newest first, like list_cams.
   std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before);
