@@ -1,7 +1,9 @@
 // The campaign page: stored campaigns, their runs (measured vs model, per z component and as the 4/Rev
 // magnitude), one run's reduced record, the perturbation cams, the identified matrix next to the model's,
 // the single step's predicted z, and the next cam; the confirmation cams around the optimum and their runs'
-// J against amplitude next to the model's; the rig's stored calibrations (calibrations.js). Runs are added
+// J against amplitude next to the model's; the closed-loop controller (its settings, the convergence chart with
+// the predicted next run and its band) and simulated campaigns of several strategies side by side; the rig's
+// stored calibrations (calibrations.js). Runs are added
 // from a record (with optional tare records before and after) and deleted when posted by mistake. Charts, CSV, the service calls and the field limits (the contract's) come
 // from the shared modules; every action's outcome is shown beside its button and field.
 import {$, el, cell, headCell, link, useTokenField, status, act, FieldError} from './common.js';
@@ -83,9 +85,14 @@ function refreshButtons() {
   why('add_run_why', ready ? '' : typedZ ? 'Type the measured z first.' : 'Choose the record file first.');
   const baselines = current.runs.filter((r) => r.kind === 'baseline').length;
   const perturbations = current.runs.filter((r) => r.kind === 'perturbation').length;
-  const canIdentify = baselines > 0 && perturbations > 0;
+  const k = current.controller;
+  const needsPerturbations = !k || k.start === 'perturbations';
+  const canIdentify = baselines > 0 && (!needsPerturbations || perturbations > 0);
   for (const id of ['identify', 'order_next']) $(id).disabled = !canIdentify || busy($(id));
-  why('ident_why', canIdentify ? '' : `An identification needs a baseline run and perturbation runs (this campaign has ${baselines} baseline and ${perturbations} perturbation run${perturbations === 1 ? '' : 's'}).`);
+  why('ident_why', canIdentify ? '' : !needsPerturbations ? 'The controller needs a baseline run (no HHC) first.'
+    : `An identification needs a baseline run and perturbation runs (this campaign has ${baselines} baseline and ${perturbations} perturbation run${perturbations === 1 ? '' : 's'}).`);
+  $('loop_set').disabled = busy($('loop_set'));
+  $('simulate').disabled = busy($('simulate'));
   $('order_perturbation').disabled = !current.harmonics.length || busy($('order_perturbation'));
   const confReady = $('conf_phase').value.trim() !== '' && $('conf_amplitudes').value.trim() !== '';
   $('order_confirmation').disabled = !confReady || busy($('order_confirmation'));
@@ -303,6 +310,13 @@ async function show(id, {scroll = false} = {}) {
   }
   $('runs_empty').hidden = c.runs.length > 0;
   showCampaignCams(c);
+  if (!sameCampaign) {
+    loopStep = null;
+    $('sim_result').hidden = true;
+    for (const s of ['loop_status', 'sim_status']) status($(s), '');
+  }
+  showLoopSettings(c);
+  drawLoop();
   if (selectedRun && !c.runs.some((r) => r.id === selectedRun)) { selectedRun = null; $('run_detail').hidden = true; }
   markSelected();
   fillZRunSelect();
@@ -926,7 +940,13 @@ async function identify(order) {
   if (!current) return;
   const body = order ? {order_cam: true, cam: {bearing_od_mm: numberOf($('bearing_od_mm'))}} : {};
   const doc = await call('POST', current.links.identification, body);
-  showIdentification(doc);
+  if (doc.controller) {
+    loopStep = {campaign: current.id, doc};
+    $('identification').hidden = true;
+    drawLoop();
+  } else {
+    showIdentification(doc);
+  }
   if (doc.cam) {
     $('next_cam').hidden = false;
     $('next_cam_id').textContent = 'Cam ' + doc.cam.id + ' stored.';
@@ -935,7 +955,171 @@ async function identify(order) {
     $('next_departure').href = doc.cam.links.departure;
     await refreshCams();
   }
-  status($('ident_status'), order && doc.cam ? `Identified; the next cam ${doc.cam.id} is stored (see Next cam).` : 'Identified: the matrix and the single step are below.', 'ok');
+  const what = doc.controller ? `The ${doc.controller.identification} controller (${doc.controller.runs_used} runs, ${LOOP_STATUS[doc.controller.status] || doc.controller.status}): its next input is under the convergence chart.`
+                              : 'Identified: the matrix and the single step are below.';
+  status($('ident_status'), order && doc.cam ? `${what} The next cam ${doc.cam.id} is stored (see Next cam).` : what, 'ok');
+}
+
+// ---------- the closed-loop controller: settings, convergence, the next input ----------
+
+let loopStep = null;  // {campaign, doc}: the controller's last answer for the campaign shown
+const LOOP_STATUS = {running: 'running', target_reached: 'target reached', no_progress: 'no progress', diverged: 'diverged',
+                     iteration_limit: 'iteration limit'};
+const IDENTIFICATION_NAME = {fixed: 'fixed model matrix', batch: 'batch least squares', rls: 'recursive least squares', kalman: 'Kalman filter'};
+
+function showLoopSettings(c) {
+  const k = c.controller;
+  $('loop_identification').value = k ? (k.identification || 'rls') : '';
+  if (k) {
+    $('loop_start').value = k.start || 'model_matrix';
+    $('loop_update').value = k.update || 'deterministic';
+    if (isNum(k.measurement_sd)) $('loop_sd').value = String(k.measurement_sd);
+  }
+  $('loop_current').textContent = k
+    ? `Identify runs the ${IDENTIFICATION_NAME[k.identification || 'rls']} from ${k.start === 'perturbations' ? 'perturbation runs' : "the model's matrix"} (${k.update || 'deterministic'} update).`
+    : 'Identify runs the one-pass batch identification (the default).';
+}
+
+async function setController() {
+  const id = $('loop_identification').value;
+  if (!id) {
+    await call('DELETE', current.links.controller);
+    current.controller = null;
+  } else {
+    const body = {identification: id, start: $('loop_start').value, update: $('loop_update').value};
+    const sd = numberOf($('loop_sd'));
+    if (sd !== undefined) body.measurement_sd = sd;
+    current.controller = (await call('PUT', current.links.controller, body)).controller;
+  }
+  loopStep = null;
+  showLoopSettings(current);
+  drawLoop();
+  status($('loop_status'), id ? 'Stored with the campaign: Identify now runs this controller.' : 'Back to the batch identification.', 'ok');
+}
+
+function loopNext() {
+  const k = loopStep && current && loopStep.campaign === current.id ? loopStep.doc.controller : null;
+  return k && k.next.status === 'ok' ? k.next : null;
+}
+
+function drawLoop() {
+  const runs = current ? current.runs : [];
+  $('loop_result').hidden = !runs.length;
+  if (!runs.length) return;
+  draw($('loop_plot'), drawLoopPlot);
+  const k = loopStep && loopStep.campaign === current.id ? loopStep.doc.controller : null;
+  const n = loopNext();
+  $('loop_next').textContent = !k ? 'Identify with a controller to see its predicted next run.'
+    : n ? `Next input (${IDENTIFICATION_NAME[k.identification]}, ${LOOP_STATUS[k.status] || k.status}): ` +
+          n.inputs.map((h) => `n=${h.harmonic} ${fixed(h.amplitude_deg)} deg at ${fixed(h.phase_deg, 1)} deg (sine ${fixed(h.sine_deg)}, cosine ${fixed(h.cosine_deg)})`).join(', ') +
+          ` · predicted J ${expo(n.predicted_j)} ± ${expo(n.predicted_j_sd)} (1σ), V ${expo(n.predicted_v)}` +
+          (n.amplitude_limited ? ' · amplitude limited' : '') + (n.step_limited ? ' · step limited' : '')
+        : `The controller proposes no input: ${k.next.message}`;
+}
+
+function drawLoopPlot(host) {
+  const runs = current.runs;
+  const n = loopNext();
+  const xEnd = runs.length + (n ? 1 : 0);
+  const c = new Chart(host, {title: 'Measured J and V per run, and the controller\'s predicted next run', className: 'loop', height: 360,
+                             margin: {l: 66, b: 44}, legend: [['measured', 'loop-point', 'dot'], ['predicted next, ±1σ', 'loop-next', 'dot']]});
+  const gap = 26, h = (c.ph - gap) / 2;
+  const xs = runs.map((r, i) => i + 1);
+  const ticks = Array.from({length: xEnd}, (_, i) => i + 1).filter((t) => xEnd <= 12 || t % Math.ceil(xEnd / 10) === 0);
+  const jLo = n ? Math.max(0, n.predicted_j - n.predicted_j_sd) : NaN, jHi = n ? n.predicted_j + n.predicted_j_sd : NaN;
+  const rows = [
+    {key: 'j', label: 'J = zᵀz', values: runs.map((r) => r.measured.j), next: n && n.predicted_j, lo: jLo, hi: jHi},
+    {key: 'v', label: 'V = √J', values: runs.map((r) => r.measured.v), next: n && Math.sqrt(Math.max(0, n.predicted_j)), lo: Math.sqrt(jLo), hi: Math.sqrt(jHi)},
+  ];
+  rows.forEach((row, k) => {
+    const p = c.panel({top: c.m.t + k * (h + gap), height: h}).x(0.5, xEnd + 0.5);
+    p.y(...extent(row.values.concat(n ? [row.lo, row.hi] : []), {withZero: true}));
+    p.axisY(row.label);
+    p.axisX({ticks, labels: k === 1});
+    p.line(xs, row.values, 'loop-line');
+    runs.forEach((r, i) => tip(p.dot(i + 1, row.values[i], 4.5, 'loop-point', {'data-run': r.id, ['data-' + row.key]: row.values[i]}),
+                               `run ${runName(r, i)}: measured ${row.key.toUpperCase()} ${expo(row.values[i])}`));
+    if (n) {
+      p.band([xEnd - 0.18, xEnd + 0.18], [row.lo, row.lo], [row.hi, row.hi], 'loop-band');
+      tip(p.dot(xEnd, row.next, 5, 'loop-next', {['data-' + row.key]: row.next, 'data-lo': row.lo, 'data-hi': row.hi}),
+          `predicted next run: ${row.key.toUpperCase()} ${expo(row.next)} (±1σ: ${expo(row.lo)} to ${expo(row.hi)})`);
+    }
+  });
+  c.xLabel(n ? 'run (the last: the predicted next run)' : 'run, in the order stored');
+}
+
+// ---------- simulated campaigns, strategies side by side ----------
+
+const SIM_MODELS = {same: null, no_apparent_mass: {model: {apparent_mass: false}}, quasi_steady: {model: {aerodynamics: 'quasi_steady'}}};
+const SIM_CLASSES = {fixed: 'sim-fixed', batch: 'sim-batch', rls: 'sim-rls', kalman: 'sim-kalman'};
+let simResults = [];
+
+async function waitJob(url, onProgress) {
+  for (;;) {
+    const j = await call('GET', url);
+    if (['succeeded', 'failed', 'cancelled'].includes(j.state)) return j;
+    onProgress(j.progress);
+    await new Promise((ok) => setTimeout(ok, 250));
+  }
+}
+
+async function simulate() {
+  const strategies = [...document.querySelectorAll('#sim_strategies input:checked')].map((e) => e.value);
+  if (!strategies.length) throw new FieldError($('sim_strategies'), 'Choose at least one strategy.');
+  const noise = numberOf($('sim_noise')), camError = numberOf($('sim_cam_error')), seeds = numberOf($('sim_seeds'));
+  const plant = {...current.case};
+  const rig = {};
+  if (noise !== undefined) rig.measurement_sd = noise;
+  if (camError !== undefined) rig.cam_error_deg = camError;
+  const base = {plant, rig, start: {strategy: $('sim_start').value}, seeds: {first: 1, count: seeds ?? 20}};
+  const patch = SIM_MODELS[$('sim_controller_model').value];
+  if (patch) base.controller_model = patch;
+  const out = [];
+  for (const [k, id] of strategies.entries()) {
+    const body = {...base, controller: {identification: id, harmonics: current.harmonics}};
+    const job = await call('POST', '/v1/campaign-simulations', body);
+    const done = await waitJob(job.links.self, (f) => status($('sim_status'), `Simulating ${id} (${k + 1} of ${strategies.length}): ${Math.round(100 * f)} %`, 'busy'));
+    if (done.state !== 'succeeded') throw new Error(`the ${id} simulation ${done.state}` + (done.error ? `: ${done.error.message}` : ''));
+    out.push({id, result: done.result});
+  }
+  simResults = out;
+  showSimulation();
+  status($('sim_status'), `Simulated ${strategies.length} strateg${strategies.length === 1 ? 'y' : 'ies'} over ${seeds ?? 20} seeds each.`, 'ok');
+}
+
+function showSimulation() {
+  $('sim_result').hidden = false;
+  const body = $('sim_table').tBodies[0];
+  body.textContent = '';
+  const cams = (v) => (v === null || v === undefined ? '—' : String(v));
+  for (const {id, result} of simResults) {
+    const m = result.monte_carlo, t = result.campaign.totals;
+    const tr = el('tr', {dataset: {strategy: id}});
+    cell(tr, IDENTIFICATION_NAME[id]).dataset.label = 'strategy';
+    cell(tr, m ? `${cams(m.median_cams['50'])}, ${cams(m.p90_cams['50'])}` : cams(t.cams_to_v_reduction['50'])).dataset.label = 'cams to 50 %';
+    cell(tr, m ? `${cams(m.median_cams['90'])}, ${cams(m.p90_cams['90'])}` : cams(t.cams_to_v_reduction['90'])).dataset.label = 'cams to 90 %';
+    cell(tr, m ? `${m.reached['90']} of ${m.finished}` : (t.cams_to_v_reduction['90'] === null ? 'no' : 'yes')).dataset.label = 'reached 90 %';
+    cell(tr, m ? String(m.median_cams_printed) : String(t.cams)).dataset.label = 'cams printed';
+    cell(tr, `${(100 * (m ? m.median_reduction_v_final : t.reduction_v_final)).toFixed(1)} %`).dataset.label = 'final V reduction';
+    body.appendChild(tr);
+  }
+  draw($('sim_plot'), drawSimulationPlot);
+}
+
+function drawSimulationPlot(host) {
+  const legend = simResults.map(({id}) => [id, SIM_CLASSES[id] + ' key', 'line']);
+  const c = new Chart(host, {title: 'True V per run of the first seed, per strategy', className: 'sim', height: 280, margin: {l: 66, b: 44}, legend});
+  const all = simResults.flatMap(({result}) => result.campaign.runs.map((r) => r.v_true));
+  const longest = Math.max(1, ...simResults.map(({result}) => result.campaign.runs.length - 1));
+  const p = c.panel().x(0, longest, {nice: false}).y(...extent(all, {withZero: true}));
+  p.axisY('V = √J (true)');
+  p.axisX({ticks: Array.from({length: longest + 1}, (_, i) => i).filter((t) => longest <= 12 || t % Math.ceil(longest / 10) === 0)});
+  for (const {id, result} of simResults) {
+    const vs = result.campaign.runs.map((r) => r.v_true);
+    tip(p.line(vs.map((_, i) => i), vs, SIM_CLASSES[id], {'data-strategy': id, 'data-count': vs.length}),
+        `${id}: ${result.campaign.totals.cams} cams, final V reduction ${(100 * result.campaign.totals.reduction_v_final).toFixed(1)} %`);
+  }
+  c.xLabel('run (0: the baseline; then the cams)');
 }
 
 // ---------- tare records ----------
@@ -1106,6 +1290,8 @@ async function init() {
   on('order_next', 'click', () => action(() => identify(true), opts('ident_status', 'ident_box', 'identify', 'order_next')));
   on('order_perturbation', 'click', () => action(orderPerturbation, opts('pert_status', 'pert_box', 'order_perturbation')));
   on('order_confirmation', 'click', () => action(orderConfirmation, opts('conf_status', 'confirmation_box', 'order_confirmation')));
+  on('loop_set', 'click', () => action(setController, opts('loop_status', 'loop_box', 'loop_set')));
+  on('simulate', 'click', () => action(simulate, opts('sim_status', 'sim_box', 'simulate')));
   on('conf_harmonic', 'change', refreshConfirmation);
   for (const f of ['conf_phase', 'conf_amplitudes']) on(f, 'input', () => { refreshButtons(); refreshConfirmationSoon(); });
   on('z_run', 'change', () => { if (current) draw($('z_plot'), drawZPlot); });
@@ -1117,7 +1303,7 @@ async function init() {
   for (const id of ['new_name', 'cal_name']) on(id, 'input', refreshButtons);
   for (const axis of AXES) on('cal_file_' + axis, 'change', () => describeCalibrationFile(axis));
   // A number typed is checked at once against the contract's range, beside its field.
-  for (const box of ['new_box', 'add_run_box', 'pert_box', 'ident_box', 'confirmation_box']) {
+  for (const box of ['new_box', 'add_run_box', 'pert_box', 'ident_box', 'confirmation_box', 'loop_box', 'sim_box']) {
     $(box).addEventListener('input', (ev) => {
       if (!ev.target.matches('input[data-pointer][data-type]')) return;
       const r = readField(ev.target, {what: ev.target.dataset.kind === 'list' ? (ev.target.id === 'new_harmonics' ? 'harmonic' : 'amplitude') : 'value'});
@@ -1134,6 +1320,8 @@ async function init() {
   exportButtons($('matrix_head'), {csv: $('matrix'), name: 'sensitivity-matrix'});
   exportButtons($('predicted_head'), {svg: $('predicted_plot'), csv: $('predicted'), name: 'single-step-z'});
   exportButtons($('conf_head'), {svg: $('conf_plot'), name: 'confirmation-j-vs-amplitude'});
+  exportButtons($('loop_plot_head'), {svg: $('loop_plot'), name: 'convergence'});
+  exportButtons($('sim_head'), {svg: $('sim_plot'), csv: $('sim_table'), name: 'simulated-campaigns'});
   exportButtons($('cal_plot_head'), {svg: $('cal_plot'), name: 'calibration-bode'});
   exportButtons($('cal_table_exports'), {csv: $('cal_table'), name: 'calibration-table'});
   refreshButtons();

@@ -3,7 +3,8 @@
 // calibrations; and, each at 1280 px and at 390 px wide, the defects of issue 11 (typed text, defaults, stale
 // cam links, the optimiser's report, the checks, errors beside their fields, no horizontal scroll, ticks,
 // the groove preview, past cams, the campaign case, buttons, labels, favicon) and the comparison, exports and
-// 3D view; the campaign's ordered cams after a reload, a typed z as a run and the air inputs. Expected values come from the contract file (api/openapi.yaml read by the yaml package), from the
+// 3D view; the campaign's ordered cams after a reload, a typed z as a run and the air inputs; the closed-loop
+// controller's convergence chart and simulated campaigns side by side. Expected values come from the contract file (api/openapi.yaml read by the yaml package), from the
 // service's own documents fetched by the test, or from definitions (the HHC part of a schedule without HHC is 0).
 import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
@@ -1343,6 +1344,67 @@ for (const width of WIDTHS) {
     await page.waitForSelector('#campaign_cams tbody tr');
     assert.deepEqual(await page.$$eval('#campaign_cams tbody tr', (trs) => trs.map((tr) => tr.dataset.cam)), set.items.map((i) => i.cam.id));
     await assertNoHorizontalScroll(page, 'the campaign after a reload');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
+  // Issue 15 at both widths: a campaign set to the Kalman controller from the page, its convergence chart with
+  // the predicted next run and its band (the service's own answer for the same runs), and simulated campaigns of
+  // three strategies side by side (each row the service's job result for the body the page sent).
+  test(`campaign page at ${width} px: the Kalman controller's next input and convergence chart; strategies side by side`, async () => {
+    const c = await post('/v1/campaigns', {name: `loop ${width}`, case: CASE, harmonics: [3]});
+    await post(`/v1/campaigns/${c.id}/runs`, {kind: 'baseline', hhc: [], vibration: {z: (await post('/v1/performance', CASE)).vibration.z}});
+    const {context, page, log} = await open('/campaigns#' + c.id, width);
+    await page.waitForSelector('#loop_plot svg');
+    assert.equal(await page.$$eval('#loop_plot circle.loop-point[data-run]', (e) => e.length), 2, 'one measured run in each panel');
+    assert.match(await page.textContent('#loop_current'), /batch/);
+    await page.selectOption('#loop_identification', 'kalman');
+    await page.fill('#loop_sd', '-1');
+    await page.click('#loop_set');
+    await page.waitForSelector('#loop_sd.invalid');  // the contract's range, beside the field
+    await page.fill('#loop_sd', '0.0001');
+    await page.click('#loop_set');
+    await page.waitForFunction(() => /Kalman/.test(document.querySelector('#loop_current').textContent));
+    const put = log.requests.filter((r) => r.method() === 'PUT').at(-1).postDataJSON();
+    assert.deepEqual(put, {identification: 'kalman', start: 'model_matrix', update: 'deterministic', measurement_sd: 0.0001});
+    assert.equal(await page.isDisabled('#identify'), false, 'the controller needs no perturbation runs');
+    await page.click('#identify');
+    await page.waitForFunction(() => /predicted J/.test(document.querySelector('#loop_next').textContent));
+    const expected = await post(`/v1/campaigns/${c.id}/identification`, {});
+    const next = expected.controller.next;
+    const drawn = await page.$$eval('#loop_plot circle.loop-next[data-lo]', (e) => e.map((x) => [Number(x.dataset.j ?? x.dataset.v), Number(x.dataset.lo), Number(x.dataset.hi)]));
+    assert.equal(drawn.length, 2, 'the predicted next run in both panels');
+    const rel = (a, b) => Math.abs(a - b) <= 1e-9 * Math.abs(b);
+    assert.ok(rel(drawn[0][0], next.predicted_j) && rel(drawn[0][2], next.predicted_j + next.predicted_j_sd), JSON.stringify([drawn, next]));
+    assert.ok(rel(drawn[1][0], Math.sqrt(next.predicted_j)), 'V = sqrt(J)');
+    assert.equal(await page.$$eval('#loop_plot polygon.loop-band', (e) => e.length), 2);
+    assert.match(await page.textContent('#loop_next'), new RegExp(next.inputs[0].sine_deg.toFixed(2)));
+    await assertNoHorizontalScroll(page, 'the convergence chart');
+
+    // Simulated campaigns: fixed, rls and kalman (the default choice), three seeds.
+    await page.fill('#sim_seeds', '3');
+    await page.click('#simulate');
+    await page.waitForFunction(() => document.querySelectorAll('#sim_table tbody tr').length === 3, null, {timeout: 120000});
+    const bodies = postsTo(log, '/v1/campaign-simulations').map((r) => r.postDataJSON());
+    assert.deepEqual(bodies.map((b) => b.controller.identification), ['fixed', 'rls', 'kalman']);
+    assert.deepEqual(bodies[0].rig, {measurement_sd: 0.00067, cam_error_deg: 0.1});
+    assert.deepEqual(bodies[0].plant, CASE);
+    const kalman = await request(svc.base, 'POST', '/v1/campaign-simulations', {body: bodies[2]});
+    const { json: job } = await (async () => {
+      for (;;) {
+        const j = await request(svc.base, 'GET', kalman.headers.get('location'));
+        if (j.json.state !== 'queued' && j.json.state !== 'running') return j;
+        await new Promise((ok) => setTimeout(ok, 100));
+      }
+    })();
+    const m = job.result.monte_carlo;
+    const row = await page.$$eval('#sim_table tbody tr[data-strategy=kalman] td', (tds) => tds.map((td) => td.textContent));
+    const c90 = (v) => (v === null ? '—' : String(v));
+    assert.equal(row[2], `${c90(m.median_cams['90'])}, ${c90(m.p90_cams['90'])}`);
+    assert.equal(row[3], `${m.reached['90']} of ${m.finished}`);
+    assert.equal(await page.$$eval('#sim_plot polyline[data-strategy]', (e) => e.length), 3);
+    await assertNoHorizontalScroll(page, 'the simulated campaigns');
     assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
