@@ -7,6 +7,7 @@
 
 #include "cyclo/api/cam.h"
 #include "cyclo/api/campaign.h"
+#include "cyclo/api/campaign_controller.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
@@ -74,6 +75,12 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   const api::IdentificationParams params = api::decode_identification_params(root);
   if (params.order_cam && opt.out_dir.empty())
     throw api::FieldError(api::code::kConflict, "/order_cam", "--out DIR to write the cam into", "no --out");
+  // A controller drives the identification as it does a stored campaign's (PUT /v1/campaigns/{id}/controller).
+  const api::json controller = root.has("controller") ? *root.raw("controller") : api::json(nullptr);
+  if (!controller.is_null())
+    (void)api::with_pointer_prefix("/controller", [&] {
+      return api::decode_campaign_controller(controller, head.case_request, head.harmonics);
+    });
   if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
   const api::json& runs = root.array("runs", 1000);
   root.finish();
@@ -96,8 +103,9 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   }
   api::json out = {{"runs", listed}};
   // The workflow is the api's (the service's stored campaigns run the same); the cam is cut into --out.
-  out.update(api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {},
-                                              [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); }));
+  const auto cut = [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); };
+  out.update(controller.is_null() ? api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {}, cut)
+                                  : api::run_campaign_controller(head.case_request, head.harmonics, controller, refs, params, {}, cut));
   if (params.order_cam) out["cam_dir"] = opt.out_dir;
   return out;
 }
@@ -386,6 +394,7 @@ The experimental loop of thesis 8.4.4 from one file, as the service runs a store
             {"kind": "perturbation", "hhc": [{"harmonic": 3, "sine_deg": 3}], "vibration": {"z": [...]}},
             ...],
    "reference_z": [...],                                optional target, default 0
+   "controller": {"identification": "kalman"},          optional: the closed-loop controller instead
    "order_cam": true, "cam": {"bearing_od_mm": 10}}    optional, needs --out DIR
 
 Each run states its kind (baseline, perturbation, optimum, other), the HHC inputs its cam applied,
@@ -393,7 +402,9 @@ and either its measured z or a reduction request for its record (the case's roto
 file's calibration, unless the reduction gives its own). Prints every run's measured vibration
 beside the model's at its inputs, the identified matrix (least squares over the perturbation runs,
 exactly one baseline), the model's matrix, the single step and, with "order_cam", the manifest of
-its cam, cut into DIR as `cyclo cam` does. Errors point into the file (/runs/2/reduction/record/time/17).
+its cam, cut into DIR as `cyclo cam` does. With "controller" (the settings PUT /v1/campaigns/{id}/controller
+takes) the runs are replayed through the closed-loop controller instead, which answers the next input with
+its predicted J and standard deviation. Errors point into the file (/runs/2/reduction/record/time/17).
 Exit status: 0 ok, 2 bad input or a failed cam check, 1 internal error.)",
        false, run_campaign_command, true},
       {"perturbation-cams", "the sine and cosine perturbation cams of one harmonic, at several amplitudes",

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "cyclo/api/operations.h"
 #include "cyclo/api/reader.h"
 
 namespace {
@@ -250,3 +251,20 @@ TEST(Cli, PerturbationCamsCutSineAndCosineAtEachAmplitude) {
 }
 
 }  // namespace
+
+// `cyclo simulate-campaign` prints the operation's document (the one POST /v1/campaign-simulations answers as a
+// job's result); a bad setting exits 2 naming its field.
+TEST(Cli, SimulateCampaignPrintsTheOperationsDocument) {
+  const std::string body =
+      R"({"plant": {"model": {"steps_per_revolution": 180}}, "rig": {"measurement_sd": 7e-4, "cam_error_deg": 0.1},
+          "controller": {"identification": "kalman", "max_iterations": 4}, "seeds": {"count": 3}})";
+  const CliRun r = run("simulate-campaign --quiet", body);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto printed = cyclo::api::parse_json(r.out);
+  const auto expected = cyclo::api::operation("campaign_simulation").run(cyclo::api::parse_json(body), {}).document;
+  EXPECT_EQ(printed, expected);
+  const CliRun bad = run("simulate-campaign --quiet", R"({"controller": {"identification": "rls", "forgetting_factor": 1.5}})");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(cyclo::api::parse_json(bad.err)["error"]["pointer"], "/controller/forgetting_factor");
+}

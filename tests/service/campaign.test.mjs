@@ -630,6 +630,20 @@ test('the CLI campaign and the stored campaign identify the same matrix and sing
   assert.deepEqual(cli.identification, svc2.json.identification);
   assert.equal(cli.baseline_run, 'runs/0');
   assert.deepEqual(cli.perturbation_runs, ['runs/1', 'runs/2']);
+
+  // Driven by a controller, both replay the same runs through it and propose the same next input.
+  const controller = {identification: 'rls', start: 'perturbations', measurement_sd: 1e-4};
+  assert.equal((await call('PUT', `/v1/campaigns/${c.id}/controller`, {body: controller})).status, 200);
+  const loop = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {}});
+  assert.equal(loop.status, 200, loop.text);
+  const cliLoop = JSON.parse(execFileSync(path.join(BIN, 'cyclo'), ['campaign', '-', '--compact', '--quiet'],
+                                          {input: JSON.stringify({case: CASE, harmonics: [3], runs, controller})}));
+  assert.equal(cliLoop.controller.baseline_run, 'runs/0');
+  const {baseline_run: _a, ...fromCli} = cliLoop.controller;
+  const {baseline_run: _b, ...fromService} = loop.json.controller;
+  assert.deepEqual(fromCli, fromService);
+  assert.equal(fromService.runs_used, 4);
+  assert.equal(fromService.control_runs, 1);
 });
 
 // A record of rig size goes through under the default body limit: 20 s at 5 kHz (200 revolutions), ~4 MB of CSV.
