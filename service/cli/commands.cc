@@ -7,6 +7,7 @@
 
 #include "cyclo/api/cam.h"
 #include "cyclo/api/campaign.h"
+#include "cyclo/api/campaign_controller.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/operations.h"
 #include "cyclo/api/performance.h"
@@ -75,6 +76,12 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   const api::IdentificationParams params = api::decode_identification_params(root);
   if (params.order_cam && opt.out_dir.empty())
     throw api::FieldError(api::code::kConflict, "/order_cam", "--out DIR to write the cam into", "no --out");
+  // A controller drives the identification as it does a stored campaign's (PUT /v1/campaigns/{id}/controller).
+  const api::json controller = root.has("controller") ? *root.raw("controller") : api::json(nullptr);
+  if (!controller.is_null())
+    (void)api::with_pointer_prefix("/controller", [&] {
+      return api::decode_campaign_controller(controller, head.case_request, head.harmonics);
+    });
   if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
   const api::json& runs = root.array("runs", 1000);
   root.finish();
@@ -97,8 +104,9 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   }
   api::json out = {{"runs", listed}};
   // The workflow is the api's (the service's stored campaigns run the same); the cam is cut into --out.
-  out.update(api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {},
-                                              [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); }));
+  const auto cut = [&](const api::json& request) { return cut_cam(request, opt.out_dir, opt); };
+  out.update(controller.is_null() ? api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {}, cut)
+                                  : api::run_campaign_controller(head.case_request, head.harmonics, controller, refs, params, {}, cut));
   if (params.order_cam) out["cam_dir"] = opt.out_dir;
   return out;
 }
@@ -344,6 +352,41 @@ with the identified prediction and the model's prediction at those inputs.
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
        false, run_op("identification")},
+      {"simulate-campaign", "simulate closed-loop HHC campaigns: how many cams until the vibration is down",
+       R"(usage: cyclo simulate-campaign [FILE|-] [--compact] [--quiet]
+
+Simulates rig campaigns run by the closed-loop controller (Johnson 1982's T-matrix loop): a plant (the
+rotor as the rig measures it) and a controller model (the model the lab believes), a baseline run, then
+perturbation cams or the model's matrix, then one cam per control iteration until the stopping rule.
+
+  {"plant": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}},
+   "controller_model": {"model": {"apparent_mass": false}},   the plant's document with these members
+                                                              changed; absent: the plant itself
+   "rig": {"measurement_sd": 6.7e-4, "cam_error_deg": 0.1,   noise in z units, per z entry or one for all
+           "gains": [{"magnitude": 1.05, "phase_deg": -8}, ...]},   one per (sine, cosine) pair of z
+   "start": {"strategy": "model_matrix"},                     or "perturbations", perturbation_deg 3
+   "controller": {"identification": "kalman",                 fixed, batch, rls (forgetting_factor), kalman
+                  "update": "deterministic",                  or cautious
+                  "harmonics": [3], "max_iterations": 20, "target_reduction_j": 0.99},
+   "seeds": {"first": 1, "count": 1}}                         count > 1: Monte Carlo over seeds
+
+Prints, for the first seed, every run (inputs commanded and applied, measured and true J and V, the
+controller's prediction with its standard deviation, the matrix error against the plant's) and the
+totals (cams printed, cams to 50/90/99 % of V, the final power-loading change); for several seeds the
+median and 90th percentile of the cams needed. Progress goes to standard error unless --quiet. The same
+document as POST /v1/campaign-simulations (a job). Exit status: 0 on success (whatever the loop's
+outcome), 2 on bad input (error document on standard error), 1 on an internal error.)",
+       false, [](const api::json& req, const Options& opt) {
+         std::function<void(double)> progress;
+         if (!opt.quiet) {
+           progress = [](double f) {
+             std::fprintf(stderr, "\rsimulate-campaign: %5.1f%%", 100.0 * f);
+             if (f >= 1.0) std::fprintf(stderr, "\n");
+             std::fflush(stderr);
+           };
+         }
+         return api::operation("campaign_simulation").run(req, {.progress = progress}).document;
+       }},
       {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
        R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
 
@@ -356,6 +399,7 @@ The experimental loop of thesis 8.4.4 from one file, as the service runs a store
             {"kind": "perturbation", "hhc": [{"harmonic": 3, "sine_deg": 3}], "vibration": {"z": [...]}},
             ...],
    "reference_z": [...],                                optional target, default 0
+   "controller": {"identification": "kalman"},          optional: the closed-loop controller instead
    "order_cam": true, "cam": {"bearing_od_mm": 10}}    optional, needs --out DIR
 
 Each run states its kind (baseline, perturbation, optimum, other), the HHC inputs its cam applied,
@@ -363,7 +407,9 @@ and either its measured z or a reduction request for its record (the case's roto
 file's calibration, unless the reduction gives its own). Prints every run's measured vibration
 beside the model's at its inputs, the identified matrix (least squares over the perturbation runs,
 exactly one baseline), the model's matrix, the single step and, with "order_cam", the manifest of
-its cam, cut into DIR as `cyclo cam` does. Errors point into the file (/runs/2/reduction/record/time/17).
+its cam, cut into DIR as `cyclo cam` does. With "controller" (the settings PUT /v1/campaigns/{id}/controller
+takes) the runs are replayed through the closed-loop controller instead, which answers the next input with
+its predicted J and standard deviation. Errors point into the file (/runs/2/reduction/record/time/17).
 Exit status: 0 ok, 2 bad input or a failed cam check, 1 internal error.)",
        false, run_campaign_command, true},
       {"perturbation-cams", "the sine and cosine perturbation cams of one harmonic, at several amplitudes",
