@@ -268,3 +268,57 @@ TEST(Cli, SimulateCampaignPrintsTheOperationsDocument) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(cyclo::api::parse_json(bad.err)["error"]["pointer"], "/controller/forgetting_factor");
 }
+
+// The named example examples/simulations/thesis-inertia.json (the thesis's situation: the balance measures the
+// total hub load, blade inertia included, the controller's model has the aerodynamic load only), through the CLI
+// with few seeds. Checked against theory, not against its own output: (1) the start matrix error is the relative
+// Frobenius norm ||T_total - T_aero|| / ||T_total|| of the two models' exact matrices at u = 0, each computed here
+// by the sensitivity operation from the plant's document and the plant's document with the example's patch
+// applied (RFC 7386, the JSON library's own merge patch); (2) with the patch undone and no rig error, the
+// controller's model is the plant, so the start matrix is exact (error 0) and one cam reaches the target.
+TEST(Cli, ThesisInertiaExampleAgainstTheTwoModelsMatrices) {
+  const std::string path = std::string(CYCLO_SOURCE_DIR) + "/examples/simulations/thesis-inertia.json";
+  std::ifstream file(path);
+  ASSERT_TRUE(file) << path;
+  cyclo::api::json example = cyclo::api::json::parse(file);
+  ASSERT_EQ(example["plant"]["model"]["hub_loads"], "total");
+  ASSERT_EQ(example["controller_model"]["model"]["hub_loads"], "aerodynamic");
+  example["seeds"]["count"] = 2;
+
+  const CliRun r = run("simulate-campaign --quiet", example.dump());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto out = cyclo::api::parse_json(r.out);
+  const auto& totals = out["campaign"]["totals"];
+  ASSERT_TRUE(totals["start_matrix_error"].is_number()) << totals.dump();
+  EXPECT_EQ(out["monte_carlo"]["seeds"], 2);
+
+  auto matrix = [](cyclo::api::json doc) {
+    doc["sensitivity"] = {{"harmonics", {3}}, {"scheme", "exact"}};
+    const auto s = cyclo::api::operation("sensitivity").run(doc, {}).document;
+    const auto& m = s["matrix"];
+    Eigen::MatrixXd t(m.size(), m[0].size());
+    for (std::size_t i = 0; i < m.size(); ++i)
+      for (std::size_t j = 0; j < m[i].size(); ++j) t(i, j) = m[i][j].get<double>();
+    return t;
+  };
+  cyclo::api::json controller_doc = example["plant"];
+  controller_doc.merge_patch(example["controller_model"]);
+  const Eigen::MatrixXd t_total = matrix(example["plant"]);
+  const Eigen::MatrixXd t_aero = matrix(controller_doc);
+  const double expected = (t_total - t_aero).norm() / t_total.norm();
+  // Both sides are exact derivatives of the same periodic solutions; they differ by the solver's convergence.
+  constexpr double kMatrixErrorTolerance = 1e-6;
+  EXPECT_NEAR(totals["start_matrix_error"].get<double>(), expected, kMatrixErrorTolerance);
+  EXPECT_GT(expected, 0.1);  // the inertial load is not a small correction (README, "The model")
+
+  cyclo::api::json back = example;
+  back["controller_model"] = {{"model", {{"hub_loads", "total"}}}};
+  back["rig"] = cyclo::api::json::object();
+  back["seeds"]["count"] = 1;
+  const CliRun b = run("simulate-campaign --quiet", back.dump());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto bo = cyclo::api::parse_json(b.out);
+  EXPECT_EQ(bo["campaign"]["totals"]["start_matrix_error"], 0.0);
+  EXPECT_EQ(bo["campaign"]["totals"]["cams"], 1);
+  EXPECT_EQ(bo["campaign"]["status"], "target_reached");
+}
