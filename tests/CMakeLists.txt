@@ -7,7 +7,10 @@ function(cyclo_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CYCLO_BIN=${CMAKE_BINARY_DIR}/bin;CYCLO_SOURCE=${CMAKE_SOURCE_DIR}")
+  # One variable only: gtest_discover_tests splits a ;-list of ENVIRONMENT entries into separate arguments, so a
+  # second one never reached the tests. Tests that read source files get the source directory as a compile
+  # definition (CYCLO_SOURCE_DIR) instead.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "CYCLO_BIN=${CMAKE_BINARY_DIR}/bin")
 endfunction()
 
 # One folder per area; each adds its tests with cyclo_test().
