@@ -191,6 +191,10 @@ json encode_cam_checks(const std::vector<camgen::Check>& checks) {
 
 namespace {
 
+// The 3MF package's deflated XML: 13.8 bytes per triangle for the default cam (4 976 triangles, 68 613 bytes) and
+// 14.7 for the 3/Rev cam at 0.001 mm (16 144 triangles, 237 175 bytes); 15 errs high.
+constexpr long kThreeMfBytesPerTriangle = 15;
+
 // Vertices of camgen's polygon for a circle of radius r at chord tolerance tol (its step 2 acos(1 - tol/r)).
 long circle_vertices(double r_mm, double tol_mm) {
   if (!(r_mm > tol_mm)) return 8;
@@ -232,7 +236,7 @@ CamSizeEstimate estimate_cam_size(const CamRequest& req) {
   s.vertices = circle_vertices(ro, tol) + circle_vertices(rb, tol) +
                static_cast<long>(o.bolts.count) * circle_vertices(0.5 * o.bolts.diameter_mm, tol) + 2 * groove;
   s.triangles = 4 * s.vertices;
-  s.bytes = static_cast<std::size_t>(84 + 50 * s.triangles + 80 * s.vertices);
+  s.bytes = static_cast<std::size_t>(84 + (50 + kThreeMfBytesPerTriangle) * s.triangles + 80 * s.vertices);
   return s;
 }
 
@@ -355,8 +359,6 @@ CamArtifacts run_cam(const json& body, const Limits& limits, const CamStamp& sta
   out.dxf = camgen::dxf_r2000(cam.geometry, text_lines(req, cam));
   out.svg = camgen::preview_svg(cam.geometry, cap);
   out.departure_svg = camgen::departure_svg(cam.geometry, "Groove departure from the baseline circle: " + cap);
-  check_cam_size(static_cast<long>(cam.mesh.triangles.size()),
-                 out.stl.size() + out.dxf.size() + out.svg.size() + out.departure_svg.size(), req, limits, false);
   camgen::ThreeMfInfo info;
   info.name = "cyclo face cam: " + cap;
   info.request_id = stamp.request_id;
@@ -366,6 +368,10 @@ CamArtifacts run_cam(const json& body, const Limits& limits, const CamStamp& sta
   info.description = "cyclo face cam, SLS PA12 (mm; seen from +Z, rotor side; notch = psi 0)";
   if (req.draft && !cam.passed()) info.description += "\nDRAFT: fails manufacturability checks: " + failed_text;
   if (!cam.mesh.triangles.empty()) out.threemf = camgen::threemf(cam.mesh, info);  // a draft whose outlines cross has none
+  check_cam_size(static_cast<long>(cam.mesh.triangles.size()),
+                 out.stl.size() + out.dxf.size() + out.svg.size() + out.departure_svg.size() + out.threemf.size(), req,
+                 limits, false);
+  if (!out.threemf.empty()) m["files"]["3mf"] = "cam.3mf";
   return out;
 }
 

@@ -153,7 +153,8 @@ TEST(CamSize, EstimateIsNearTheGeneratedMeshAndErrsHigh) {
     const CamSizeEstimate est = estimate_cam_size(decode_cam_request(body));
     const CamArtifacts art = run_cam(body);
     const double triangles = art.manifest["geometry"]["mesh"]["triangles"].get<double>();
-    const double bytes = static_cast<double>(art.stl.size() + art.dxf.size() + art.svg.size() + art.departure_svg.size());
+    const double bytes =
+        static_cast<double>(art.stl.size() + art.dxf.size() + art.svg.size() + art.departure_svg.size() + art.threemf.size());
     const double ratio = est.triangles / triangles, byte_ratio = static_cast<double>(est.bytes) / bytes;
     EXPECT_GE(ratio, 0.9) << cam << ": " << est.triangles << " vs " << triangles;
     EXPECT_LE(ratio, 1.3) << cam << ": " << est.triangles << " vs " << triangles;

@@ -52,7 +52,8 @@ json encode_cam_checks(const std::vector<camgen::Check>& checks);
 /// the outline, bore, bolt holes and both groove walls (the groove counted at twice the uniform-curvature
 /// estimate, for its adaptive refinement), triangles = 4 x vertices (both faces and the walls), bytes =
 /// 50 per STL triangle + 80 per vertex for the DXF and SVGs. It errs high: 0.9 to 1.3 times the generated
-/// mesh from the default plate to a 5 m plate at 1e-4 mm (tests/api/robustness_test.cc).
+/// mesh from the default plate to a 5 m plate at 1e-4 mm (tests/api/robustness_test.cc). The bytes include
+/// the 3MF package, about 15 per triangle.
 struct CamSizeEstimate {
   long vertices = 0;
   long triangles = 0;
@@ -73,8 +74,8 @@ std::string request_sha256(const json& body);
 
 /// Decode, generate, check, evaluate the schedule with the rotor model, write the files. A cam larger than
 /// limits.max_cam_triangles or max_cam_bytes is refused (422 output_too_large at /cam/chord_tolerance_mm):
-/// up front from estimate_cam_size, and again from the generated mesh and files (STL, DXF, SVGs: the files the
-/// service stores; the 3MF is not counted).
+/// up front from estimate_cam_size, and again from the generated mesh and files (STL, 3MF, DXF, SVGs: the files
+/// the service stores). `stamp` is written into the 3MF (the service gives the stored cam's id and time).
 CamArtifacts run_cam(const json& body, const Limits& limits = {}, const CamStamp& stamp = {});
 
 /// A preview before ordering: the same request cut as a draft (checks reported, not enforced).
