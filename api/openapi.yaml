@@ -353,6 +353,34 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/cams/{id}/cam.3mf:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCam3mf
+      summary: The cam solid as a 3MF package in millimetres (attachment)
+      description: |
+        The STL's mesh (the same triangles over shared vertices) as a 3MF package: one mesh object, unit
+        millimeter, base material PA12, named after the cam; metadata Title, Designer, Application, CreationDate
+        (the stored cam's created_at) and a Description whose key=value lines give material, units,
+        request_id (the cam's id), request_sha256 and triangles; the part number is the cam's id. Stored with
+        the cam and counted in its files (--max-cam-bytes) and the store's quota. A draft whose outlines cross has
+        no mesh and so no 3MF, nor has a cam stored before the service kept 3MF files: 404 saying which (the
+        cam's links then have no 3mf).
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: A zip (Open Packaging Conventions) holding 3D/3dmodel.model.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: attachment; filename="cam-ID-cam.3mf"}
+          content:
+            model/3mf:
+              schema: {type: string, format: binary}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/cams/{id}/cam.dxf:
     parameters:
       - {$ref: '#/components/parameters/CamId'}
@@ -1451,8 +1479,9 @@ components:
     CamManifest:
       type: object
       description: |
-        Written as manifest.json beside cam.stl (binary, mm), cam.dxf (R2000, $INSUNITS = 4; closed polylines
-        on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE; parameters on TEXT),
+        Written as manifest.json beside cam.stl (binary, mm), cam.3mf (the same mesh, 3MF), cam.dxf (R2000,
+        $INSUNITS = 4; closed polylines on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE;
+        parameters on TEXT),
         preview.svg and departure.svg. Frame: MODEL.md 1's XY seen from +Z, grooved face at
         z = plate_thickness_mm with the rotor on its +Z side, index notch on +X (psi = 0).
       required: [format, units, passed, draft, failed, inputs, pitch, kinematics, checks, geometry, performance, files]
@@ -1533,6 +1562,7 @@ components:
             svg: {type: string}
             departure_svg: {type: string}
             manifest: {type: string}
+            3mf: {type: string, description: 'cam.3mf, the same mesh as a 3MF package; absent when there is no mesh (a draft whose outlines cross).'}
     HarmonicList:
       type: array
       minItems: 1
@@ -1880,6 +1910,7 @@ components:
             dxf: {type: string}
             preview: {type: string}
             departure: {type: string}
+            3mf: {type: string, description: 'The 3MF package (GET /v1/cams/{id}/cam.3mf); absent when the cam has none.'}
         manifest: {$ref: '#/components/schemas/CamManifest'}
     CamList:
       type: object
@@ -2370,6 +2401,7 @@ components:
             dxf: {type: string}
             preview: {type: string}
             departure: {type: string}
+            3mf: {type: string, description: The cam's 3MF package; absent when it has none.}
     CampaignIdentificationRequest:
       type: object
       additionalProperties: false

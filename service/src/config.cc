@@ -87,7 +87,7 @@ const std::vector<Flag>& flags() {
        "triangles of one cam's mesh, else 422 output_too_large (default 75000)",
        [](Config& c, const std::string& v) { c.limits.max_cam_triangles = std::stol(v); }},
       {"max-cam-bytes", "CYCLO_MAX_CAM_BYTES", Kind::kSize,
-       "bytes of one cam's files (STL, DXF, SVGs), else 422 output_too_large (default 5242880, 5 MiB)",
+       "bytes of one cam's files (STL, 3MF, DXF, SVGs), else 422 output_too_large (default 5242880, 5 MiB)",
        [](Config& c, const std::string& v) { c.limits.max_cam_bytes = std::stoull(v); }},
   };
   return list;

@@ -88,6 +88,11 @@ CREATE TABLE campaign_cams (
   PRIMARY KEY (campaign_id, position)
 );
 )sql",
+    // 6: each cam's 3MF package (the mesh for print preparation, stamped with the cam's id and time). NULL for a
+    // draft without a mesh and for the cams stored before this version (they keep their STL).
+    R"sql(
+ALTER TABLE cams ADD COLUMN threemf BLOB;
+)sql",
 };
 
 class Stmt {
@@ -270,18 +275,19 @@ void Store::migrate() {
 }
 
 void Store::insert_cam(const CamRecord& c) {
-  Stmt(db_,
-       "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg) "
-       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)")
-      .text(1, c.id)
+  Stmt s(db_,
+       "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  s.text(1, c.id)
       .text(2, c.created_at)
       .text(3, api::json_text(c.request))
       .text(4, api::json_text(c.manifest))
       .blob(5, c.stl)
       .blob(6, c.dxf)
       .blob(7, c.svg)
-      .blob(8, c.departure_svg)
-      .step();
+      .blob(8, c.departure_svg);
+  if (c.threemf.empty()) s.null(9); else s.blob(9, c.threemf);
+  s.step();
 }
 
 void Store::transaction(const std::function<void()>& body) {
@@ -297,7 +303,7 @@ void Store::transaction(const std::function<void()>& body) {
 
 namespace {
 std::size_t cam_bytes(const CamRecord& c) {
-  return c.stl.size() + c.dxf.size() + c.svg.size() + c.departure_svg.size() + api::json_text(c.request).size() +
+  return c.stl.size() + c.dxf.size() + c.svg.size() + c.departure_svg.size() + c.threemf.size() + api::json_text(c.request).size() +
          api::json_text(c.manifest).size();
 }
 }  // namespace
@@ -344,7 +350,8 @@ void Store::put_campaign_cams(const std::string& campaign_id, const std::vector<
 
 std::vector<CampaignCamRecord> Store::campaign_cams(const std::string& campaign_id) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "SELECT l.position, l.cam_id, l.kind, l.detail, l.created_at, c.id IS NOT NULL FROM campaign_cams l "
+  Stmt s(db_, "SELECT l.position, l.cam_id, l.kind, l.detail, l.created_at, c.id IS NOT NULL, c.threemf IS NOT NULL "
+              "FROM campaign_cams l "
               "LEFT JOIN cams c ON c.id = l.cam_id WHERE l.campaign_id = ?1 ORDER BY l.position");
   s.text(1, campaign_id);
   std::vector<CampaignCamRecord> out;
@@ -356,6 +363,7 @@ std::vector<CampaignCamRecord> Store::campaign_cams(const std::string& campaign_
     r.detail = parse_stored(s.col_text(3));
     r.created_at = s.col_text(4);
     r.stored = s.col_int(5) != 0;
+    r.has_threemf = s.col_int(6) != 0;
     out.push_back(std::move(r));
   }
   return out;
@@ -380,27 +388,28 @@ CamDeletion Store::delete_cam(const std::string& id, std::string* user) {
 
 std::optional<CamSummary> Store::cam(const std::string& id) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "SELECT id, created_at, manifest FROM cams WHERE id = ?1");
+  Stmt s(db_, "SELECT id, created_at, manifest, threemf IS NOT NULL FROM cams WHERE id = ?1");
   s.text(1, id);
   if (!s.step()) return std::nullopt;
-  return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))};
+  return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2)), s.col_int(3) != 0};
 }
 
 std::optional<std::string> Store::cam_file(const std::string& id, CamFile which) {
   static const char* const kSql[] = {
       "SELECT stl FROM cams WHERE id = ?1", "SELECT dxf FROM cams WHERE id = ?1",
-      "SELECT svg FROM cams WHERE id = ?1", "SELECT departure_svg FROM cams WHERE id = ?1"};
+      "SELECT svg FROM cams WHERE id = ?1", "SELECT departure_svg FROM cams WHERE id = ?1",
+      "SELECT threemf FROM cams WHERE id = ?1"};
   std::lock_guard lock(mu_);
   Stmt s(db_, kSql[static_cast<int>(which)]);
   s.text(1, id);
-  if (!s.step()) return std::nullopt;
+  if (!s.step() || s.col_null(0)) return std::nullopt;
   return s.col_text(0);
 }
 
 std::vector<CamSummary> Store::list_cams(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
-  return list_page(db_, "SELECT id, created_at, manifest FROM cams", "id", limit, before, [](const Stmt& s) {
-    return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2))};
+  return list_page(db_, "SELECT id, created_at, manifest, threemf IS NOT NULL FROM cams", "id", limit, before, [](const Stmt& s) {
+    return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2)), s.col_int(3) != 0};
   });
 }
 

@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import {execFileSync} from 'node:child_process';
-import {startService, request, assertContract, tempDir, BIN} from './lib/harness.mjs';
+import {startService, request, assertContract, tempDir, readZip, BIN} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -205,6 +205,16 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   assert.deepEqual(cams.slice(5).map((k) => k.amplitude_deg), amplitudes);
   assert.ok(cams.slice(5).every((k) => Math.abs(k.phase_deg - phase) < 1e-12));
   assert.ok(cams.every((k) => k.stored && k.links.stl === `/v1/cams/${k.cam_id}/cam.stl`));
+  // Each cam of a set has its 3MF, stamped with its own id.
+  assert.ok(cams.every((k) => k.links['3mf'] === `/v1/cams/${k.cam_id}/cam.3mf`));
+  assert.ok(cc.json.items.every((i) => i.cam.links['3mf'] === `/v1/cams/${i.cam.id}/cam.3mf` && i.cam.manifest.files['3mf'] === 'cam.3mf'));
+  const threemf = await call('GET', cc.json.items[0].cam.links['3mf']);
+  assert.equal(threemf.status, 200);
+  assertContract('GET', '/v1/cams/{id}/cam.3mf', threemf);
+  const model = readZip(threemf.bytes).get('3D/3dmodel.model').toString('utf8');
+  assert.ok(model.includes(`request_id=${cc.json.items[0].cam.id}`));
+  const setStl = (await call('GET', cc.json.items[0].cam.links.stl)).bytes;
+  assert.equal((model.match(/<triangle\s/g) || []).length, setStl.readUInt32LE(80));
 });
 
 test('bad campaign requests: 404, 400, 422 with pointers, and nothing stored after a failed run', async () => {

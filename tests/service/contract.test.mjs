@@ -3,7 +3,7 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import {startService, request, assertContract, waitJob, smallCam, SOURCE} from './lib/harness.mjs';
+import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -15,7 +15,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 5);
+  assert.equal(h.json.schema_version, 6);
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');
@@ -198,6 +198,45 @@ test('cams: preview, create (201 + Location), get, files, list newest first with
   const l2 = await call('GET', '/v1/cams?limit=1&cursor=' + l1.json.next_cursor);
   assertContract('GET', '/v1/cams', l2);
   assert.equal(l2.json.items[0].id, ids[0]);
+});
+
+// Issue 11: the stored cam's 3MF, stamped with its id and time: a zip holding 3D/3dmodel.model with the STL's
+// triangles, in millimetres, PA12, counted in the cam's files and the manifest.
+test('cams: the 3MF package (model/3mf) holds the STL\'s mesh and the stored cam\'s id and time', async () => {
+  const r = await call('POST', '/v1/cams', {body: smallCam});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/cams', r);
+  const {id, created_at: createdAt, links, manifest} = r.json;
+  assert.equal(links['3mf'], `/v1/cams/${id}/cam.3mf`);
+  assert.equal(manifest.files['3mf'], 'cam.3mf');
+  const g = await call('GET', '/v1/cams/' + id);
+  assertContract('GET', '/v1/cams/{id}', g);
+  assert.equal(g.json.links['3mf'], links['3mf']);
+  const listed = await call('GET', '/v1/cams?limit=1');
+  assert.equal(listed.json.items[0].links['3mf'], links['3mf']);
+
+  const f = await call('GET', links['3mf']);
+  assert.equal(f.status, 200);
+  assertContract('GET', '/v1/cams/{id}/cam.3mf', f);
+  assert.equal(f.headers.get('content-type'), 'model/3mf');
+  assert.equal(f.headers.get('content-disposition'), `attachment; filename="cam-${id}-cam.3mf"`);
+  const zip = readZip(f.bytes);
+  assert.ok(zip.has('3D/3dmodel.model'), [...zip.keys()].join(', '));
+  assert.ok(zip.has('[Content_Types].xml') && zip.has('_rels/.rels'), [...zip.keys()].join(', '));
+  const model = zip.get('3D/3dmodel.model').toString('utf8');
+  const stl = (await call('GET', links.stl)).bytes;
+  const triangles = stl.readUInt32LE(80);
+  assert.equal((model.match(/<triangle\s/g) || []).length, triangles, 'the STL\'s triangle count');
+  assert.equal(triangles, manifest.geometry.mesh.triangles);
+  assert.match(model, /<model[^>]*\sunit="millimeter"/);
+  assert.match(model, /name="PA12"/);
+  assert.ok(model.includes(`request_id=${id}`), 'the description names the stored cam');
+  assert.ok(model.includes(`partnumber="${id}"`), 'the part number is the cam\'s id');
+  assert.ok(model.includes(createdAt.slice(0, 19)), `the creation date ${createdAt}`);
+
+  const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/cam.3mf');
+  assert.equal(ghost.status, 404);
+  assertContract('GET', '/v1/cams/{id}/cam.3mf', ghost);
 });
 
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {

@@ -332,7 +332,8 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
-        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
+        "ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; DROP INDEX runs_by_cam; "
+        "ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -380,8 +381,8 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
-                       "UPDATE schema_version SET version = 3;";
+    const char* down = "ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; DROP INDEX runs_by_cam; "
+                       "ALTER TABLE runs DROP COLUMN model; UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -403,6 +404,64 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   s.put_run(with);
   EXPECT_EQ(s.runs(c.id, true)[1].model, model);
   EXPECT_TRUE(s.runs_without_model().empty());
+  std::filesystem::remove_all(dir);
+}
+
+// Version 6: a cam keeps its 3MF package; a version-5 database's cams come back without one (and still with
+// their STL), a draft without a mesh stores none, and the 3MF counts against the quota.
+TEST(Store, MigratesAVersion5DatabaseToStored3mf) {
+  const auto dir = temp_dir("store-v5");
+  CamRecord old_cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>"};
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  {
+    Store s(dir);
+    s.put_cam(old_cam);
+    s.put_campaign(c);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 5;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+  EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
+  EXPECT_FALSE(s.cam_file(old_cam.id, CamFile::kThreeMf));
+  EXPECT_FALSE(s.cam(old_cam.id)->has_threemf);
+
+  CamRecord with = old_cam;
+  with.id = new_ulid();
+  with.threemf = std::string("PK\x03\x04", 4) + std::string(100, 'z');
+  CamRecord draft = old_cam;
+  draft.id = new_ulid();  // a draft whose outlines cross: no mesh, no 3MF
+  s.put_campaign_cams(c.id, {with, draft},
+                      {{0, with.id, "perturbation", json::object(), with.created_at, true},
+                       {0, draft.id, "perturbation", json::object(), draft.created_at, true}});
+  EXPECT_EQ(*s.cam_file(with.id, CamFile::kThreeMf), with.threemf);
+  EXPECT_TRUE(s.cam(with.id)->has_threemf);
+  EXPECT_FALSE(s.cam_file(draft.id, CamFile::kThreeMf));
+  EXPECT_FALSE(s.cam(draft.id)->has_threemf);
+  const auto listed = s.list_cams(10, std::nullopt);
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[0].has_threemf, listed[0].id == with.id);
+  EXPECT_EQ(listed[1].has_threemf, listed[1].id == with.id);
+  const auto cams = s.campaign_cams(c.id);
+  ASSERT_EQ(cams.size(), 2u);
+  EXPECT_TRUE(cams[0].has_threemf);
+  EXPECT_FALSE(cams[1].has_threemf);
+
+  // The quota counts the 3MF: a cam whose other files fit but whose 3MF does not is refused whole.
+  s.set_quota(s.used_bytes() + (300u << 10));
+  CamRecord big = old_cam;
+  big.id = new_ulid();
+  big.threemf = std::string(400u << 10, 'm');
+  EXPECT_THROW(s.put_cam(big), StoreFull);
+  EXPECT_FALSE(s.cam(big.id));
+  big.threemf = std::string(100u << 10, 'm');
+  s.put_cam(big);
+  EXPECT_EQ(s.cam_file(big.id, CamFile::kThreeMf)->size(), 100u << 10);
   std::filesystem::remove_all(dir);
 }
 

@@ -86,7 +86,7 @@ void Service::Impl::add_campaign_routes() {
                     {"stored", k.stored}};
           for (const char* f : {"component", "amplitude_deg", "phase_deg", "hhc"})
             if (k.detail.contains(f)) e[f] = k.detail[f];
-          if (k.stored) e["links"] = cam_doc({k.cam_id, k.created_at, json::object()}).at("links");
+          if (k.stored) e["links"] = cam_doc({k.cam_id, k.created_at, json::object(), k.has_threemf}).at("links");
           cams.push_back(e);
         }
         out["cams"] = cams;
@@ -158,23 +158,24 @@ void Service::Impl::add_campaign_routes() {
     api::Limits cam_limits = config.limits;
     cam_limits.budget = &budget;
     for (const auto& body : requests) {
+      const api::CamStamp stamp{new_ulid(), now_rfc3339()};  // the stored cam's id and time, written into its 3MF
       api::CamArtifacts art = [&] {
         auto ticket = compute_slot();
         try {
-          return api::run_cam(body, cam_limits);
+          return api::run_cam(body, cam_limits, stamp);
         } catch (const hhc::Interrupted& e) {
           budget_stopped(e, "order fewer cams at once");
         }
       }();
       metrics.count_evaluations("cam");
-      recs.push_back({new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
-                      std::move(art.svg), std::move(art.departure_svg)});
+      recs.push_back({stamp.request_id, stamp.created_at, body, std::move(art.manifest), std::move(art.stl),
+                      std::move(art.dxf), std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf)});
     }
     std::vector<CampaignCamRecord> links;
     for (std::size_t i = 0; i < recs.size(); ++i) links.push_back({0, recs[i].id, kind, details[i], recs[i].created_at, true});
     store.put_campaign_cams(campaign_id, recs, links);
     std::vector<CamSummary> out;
-    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest});
+    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest, !r.threemf.empty()});
     return out;
   };
 

@@ -6,12 +6,10 @@ namespace cyclo::service {
 
 json Service::Impl::cam_doc(const CamSummary& c) {
   const std::string base = "/v1/cams/" + c.id;
-  return {{"id", c.id},
-          {"created_at", c.created_at},
-          {"links",
-           {{"self", base}, {"stl", base + "/cam.stl"}, {"dxf", base + "/cam.dxf"}, {"preview", base + "/preview.svg"},
-            {"departure", base + "/departure.svg"}}},
-          {"manifest", c.manifest}};
+  json links = {{"self", base}, {"stl", base + "/cam.stl"}, {"dxf", base + "/cam.dxf"}, {"preview", base + "/preview.svg"},
+                {"departure", base + "/departure.svg"}};
+  if (c.has_threemf) links["3mf"] = base + "/cam.3mf";  // none for a draft without a mesh, or a cam from before 3MF
+  return {{"id", c.id}, {"created_at", c.created_at}, {"links", links}, {"manifest", c.manifest}};
 }
 
 void Service::Impl::send_file(const std::smatch& m, httplib::Response& res, CamFile which, const char* type, const char* name,
@@ -29,16 +27,18 @@ void Service::Impl::add_cam_routes() {
   // Order a cam: generated, checked, stored in one transaction, then acknowledged.
   add("POST", "/v1/cams", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
+    // The id and time are the stored cam's, and are written into its 3MF.
+    const api::CamStamp stamp{new_ulid(), now_rfc3339()};
     api::CamArtifacts art = [&] {
       auto ticket = compute_slot();
-      return budgeted(cam_advice(), [&](const api::Limits& limits) { return api::run_cam(body, limits); });
+      return budgeted(cam_advice(), [&](const api::Limits& limits) { return api::run_cam(body, limits, stamp); });
     }();
     metrics.count_evaluations("cam");
-    CamRecord rec{new_ulid(), now_rfc3339(), body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
-                  std::move(art.svg), std::move(art.departure_svg)};
+    CamRecord rec{stamp.request_id, stamp.created_at, body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
+                  std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf)};
     store.put_cam(rec);
     res.set_header("Location", "/v1/cams/" + rec.id);
-    send_json(res, 201, cam_doc({rec.id, rec.created_at, rec.manifest}));
+    send_json(res, 201, cam_doc({rec.id, rec.created_at, rec.manifest, !rec.threemf.empty()}));
   });
   // Preview before ordering: the same document, generated as a draft (checks reported, not enforced),
   // nothing stored. The web form shows its groove preview and check list.
@@ -85,6 +85,21 @@ void Service::Impl::add_cam_routes() {
   });
   add("GET", "/v1/cams/{id}/cam.stl", Access::kRead, [this](const auto&, auto& res, const auto& m) {
     send_file(m, res, CamFile::kStl, "model/stl", "cam.stl", true);
+  });
+  // The 3MF package of the same mesh (stamped with the cam's id and time); a draft without a mesh has none, nor
+  // has a cam stored before the service kept 3MF files (404 saying which).
+  add("GET", "/v1/cams/{id}/cam.3mf", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+    const std::string id = id_param(m, "cam");
+    auto bytes = store.cam_file(id, CamFile::kThreeMf);
+    if (!bytes) {
+      if (!store.cam(id)) throw HttpError(404, "not_found", "no cam " + id);
+      throw HttpError(404, "not_found",
+                      "cam " + id + " has no 3MF: it is a draft whose outlines cross (no mesh), or it was stored before "
+                      "the service kept 3MF files; order it again for one");
+    }
+    res.status = 200;
+    res.set_header("Content-Disposition", "attachment; filename=\"cam-" + id + "-cam.3mf\"");
+    res.set_content(std::move(*bytes), "model/3mf");
   });
   add("GET", "/v1/cams/{id}/cam.dxf", Access::kRead, [this](const auto&, auto& res, const auto& m) {
     send_file(m, res, CamFile::kDxf, "image/vnd.dxf", "cam.dxf", true);

@@ -5,6 +5,7 @@ import fs from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
+import zlib from 'node:zlib';
 import assert from 'node:assert/strict';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
@@ -134,6 +135,55 @@ export const smallCam = {
   hhc: [{harmonic: 3, amplitude_deg: 2, phase_deg: 10}],
   cam: {bearing_od_mm: 10},
 };
+
+/// The entries of a zip archive (a 3MF package) by name, inflated: read from its central directory, so a
+/// package that is not a well-formed zip fails here.
+export function readZip(buf) {
+  let eocd = -1;
+  for (let i = buf.length - 22; i >= Math.max(0, buf.length - 22 - 65535); --i) {
+    if (buf.readUInt32LE(i) === 0x06054b50) { eocd = i; break; }
+  }
+  assert.ok(eocd >= 0, 'a zip: no end of central directory record');
+  let count = buf.readUInt16LE(eocd + 10);
+  let p = buf.readUInt32LE(eocd + 16);
+  if (p === 0xffffffff || count === 0xffff) {  // Zip64: the locator just before points at the Zip64 end record
+    assert.equal(buf.readUInt32LE(eocd - 20), 0x07064b50, 'a Zip64 end of central directory locator');
+    const z = Number(buf.readBigUInt64LE(eocd - 12));
+    assert.equal(buf.readUInt32LE(z), 0x06064b50, 'a Zip64 end of central directory record');
+    count = Number(buf.readBigUInt64LE(z + 32));
+    p = Number(buf.readBigUInt64LE(z + 48));
+  }
+  const entries = new Map();
+  for (let k = 0; k < count; ++k) {
+    assert.equal(buf.readUInt32LE(p), 0x02014b50, 'a central directory entry');
+    const method = buf.readUInt16LE(p + 10);
+    let csize = buf.readUInt32LE(p + 20), size = buf.readUInt32LE(p + 24);
+    const nameLen = buf.readUInt16LE(p + 28), extraLen = buf.readUInt16LE(p + 30), commentLen = buf.readUInt16LE(p + 32);
+    let local = buf.readUInt32LE(p + 42);
+    const name = buf.subarray(p + 46, p + 46 + nameLen).toString('utf8');
+    // Zip64 (libzip writes it): the fields that read 0xFFFFFFFF are in the extra field 0x0001, in this order.
+    for (let e = p + 46 + nameLen; e + 4 <= p + 46 + nameLen + extraLen;) {
+      const tag = buf.readUInt16LE(e), len = buf.readUInt16LE(e + 2);
+      if (tag === 0x0001) {
+        let q = e + 4;
+        const next = () => { const v = Number(buf.readBigUInt64LE(q)); q += 8; return v; };
+        if (size === 0xffffffff) size = next();
+        if (csize === 0xffffffff) csize = next();
+        if (local === 0xffffffff) local = next();
+      }
+      e += 4 + len;
+    }
+    assert.equal(buf.readUInt32LE(local), 0x04034b50, `a local header for ${name}`);
+    const data = local + 30 + buf.readUInt16LE(local + 26) + buf.readUInt16LE(local + 28);
+    const raw = buf.subarray(data, data + csize);
+    assert.ok(method === 0 || method === 8, `${name}: stored or deflated (method ${method})`);
+    const bytes = method === 8 ? zlib.inflateRawSync(raw) : raw;
+    assert.equal(bytes.length, size, `${name}: its stated size`);
+    entries.set(name, bytes);
+    p += 46 + nameLen + extraLen + commentLen;
+  }
+  return entries;
+}
 
 // ---------- raw HTTP, for what fetch cannot send (bytes outside ASCII in the path, slow clients) ----------
 

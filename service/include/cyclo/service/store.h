@@ -16,7 +16,8 @@
 // (campaigns.calibration references calibrations.name). Version 4 stores with each run what the model predicted
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
-// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Jobs that were
+// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 stores each
+// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Jobs that were
 // queued or running when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
@@ -47,15 +48,17 @@ struct CamRecord {
   json request;
   json manifest;
   std::string stl, dxf, svg, departure_svg;
+  std::string threemf;  ///< the 3MF package; empty: none (a draft without a mesh), stored as NULL
 };
 
 struct CamSummary {
   std::string id;
   std::string created_at;
   json manifest;
+  bool has_threemf = false;  ///< a 3MF is stored (none for a draft without a mesh, or a cam stored before version 6)
 };
 
-enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg };
+enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg, kThreeMf };
 
 struct JobRecord {
   std::string id;
@@ -111,6 +114,7 @@ struct CampaignCamRecord {
   json detail;             ///< {hhc, component?, amplitude_deg?, phase_deg?}
   std::string created_at;
   bool stored = true;      ///< false once the cam itself was deleted (the entry stays)
+  bool has_threemf = false;  ///< the stored cam has a 3MF
 };
 
 class StoreError : public std::runtime_error {
@@ -135,7 +139,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 5;
+  static constexpr int kSchemaVersion = 6;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -154,6 +158,7 @@ class Store {
 
   void put_cam(const CamRecord& cam);
   std::optional<CamSummary> cam(const std::string& id);
+  /// The file's bytes; nullopt when there is no such cam, or (kThreeMf) when the cam has no 3MF.
   std::optional<std::string> cam_file(const std::string& id, CamFile which);
   /// Newest first; `before` (an id) continues a listing after its last item.
   std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
