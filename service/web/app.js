@@ -169,12 +169,16 @@ function renderOrdered(key = currentKey()) {
     $('ordered_id').textContent = `Cam ${c.id}, ordered ${shortTime(c.created_at)}.`;
     $('ordered').dataset.cam = c.id;
     $('dl_stl').href = c.links.stl;
+    // A 3MF for every cam with a mesh (the link is absent for a draft whose outlines cross).
+    $('dl_3mf').hidden = !c.links['3mf'];
+    if (c.links['3mf']) $('dl_3mf').href = c.links['3mf']; else $('dl_3mf').removeAttribute('href');
     $('dl_dxf').href = c.links.dxf;
     $('dl_svg').href = c.links.preview;
     $('dl_departure').href = c.links.departure;
   } else {
     delete $('ordered').dataset.cam;
-    for (const id of ['dl_stl', 'dl_dxf', 'dl_svg', 'dl_departure']) $(id).removeAttribute('href');
+    for (const id of ['dl_stl', 'dl_3mf', 'dl_dxf', 'dl_svg', 'dl_departure']) $(id).removeAttribute('href');
+    $('dl_3mf').hidden = true;
     const last = state.lastCam;
     $('ordered_state').textContent = 'No cam for the current inputs yet: predict, look at the checks, then order.' +
       (last ? ` The last cam ordered here (${last.id}) was for other inputs; it is under Past cams.` : '');
@@ -595,7 +599,8 @@ function camRow(c) {
   const view = el('button', {type: 'button', class: 'small view3d', text: '3D', 'aria-label': `3D view of cam ${c.id}`});
   view.addEventListener('click', () => showPart(c, `cam ${c.id}, ordered ${shortTime(c.created_at)}`, true));
   files.append(reopen, ' ', view, ' ');
-  for (const [label, href, dl] of [['STL', c.links.stl, true], ['DXF', c.links.dxf, true], ['preview', c.links.preview, false], ['departure', c.links.departure, false]]) {
+  const files3 = [['STL', c.links.stl, true], ['3MF', c.links['3mf'], true], ['DXF', c.links.dxf, true], ['preview', c.links.preview, false], ['departure', c.links.departure, false]];
+  for (const [label, href, dl] of files3.filter(([, href]) => href)) {
     files.append(link(href, label, {download: dl, blank: !dl, label: `${label} of cam ${c.id}`}), ' ');
   }
   tr.appendChild(files);

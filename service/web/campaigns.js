@@ -334,8 +334,9 @@ function showCampaignCams(c) {
     const files = cell(tr, '', 'downloads');
     files.dataset.label = 'files';
     if (k.stored) {
-      files.append(link(k.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
-                   link(k.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
+      files.append(link(k.links.stl, 'STL', {download: true, cls: 'stl'}), ' ');
+      if (k.links['3mf']) files.append(link(k.links['3mf'], '3MF', {download: true, cls: 'threemf'}), ' ');
+      files.append(link(k.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
                    link(k.links.departure, 'departure', {blank: true, cls: 'departure'}), ' ',
                    link(k.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
     } else {
@@ -623,8 +624,9 @@ function camCells(tr, item, kind) {
   cell(tr, item.cam.id, 'mono').dataset.label = 'cam';
   const files = cell(tr, '', 'downloads');
   files.dataset.label = 'files';
-  files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ',
-               link(item.cam.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
+  files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ');
+  if (item.cam.links['3mf']) files.append(link(item.cam.links['3mf'], '3MF', {download: true, cls: 'threemf'}), ' ');
+  files.append(link(item.cam.links.preview, 'preview', {blank: true, cls: 'preview'}), ' ',
                link(item.cam.links.departure, 'departure', {blank: true, cls: 'departure'}), ' ',
                link(item.cam.links.dxf, 'DXF', {download: true, cls: 'dxf'}));
   const use = el('button', {type: 'button', class: 'small use', text: 'Use for the next run', title: 'fill the add-run form with this cam and its inputs'});
@@ -931,6 +933,8 @@ async function identify(order) {
     $('next_cam').hidden = false;
     $('next_cam_id').textContent = 'Cam ' + doc.cam.id + ' stored.';
     $('next_stl').href = doc.cam.links.stl;
+    $('next_3mf').hidden = !doc.cam.links['3mf'];
+    if (doc.cam.links['3mf']) $('next_3mf').href = doc.cam.links['3mf'];
     $('next_svg').href = doc.cam.links.preview;
     $('next_departure').href = doc.cam.links.departure;
     await refreshCams();

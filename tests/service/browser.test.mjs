@@ -914,7 +914,7 @@ for (const width of WIDTHS) {
     const first = await page.getAttribute('#ordered', 'data-cam');
     assert.ok(await inViewport(page, '#ordered'), 'the ordered cam is in view');
     const links = (await request(svc.base, 'GET', '/v1/cams/' + first)).json.links;
-    for (const [id, key] of [['dl_stl', 'stl'], ['dl_dxf', 'dxf'], ['dl_svg', 'preview'], ['dl_departure', 'departure']])
+    for (const [id, key] of [['dl_stl', 'stl'], ['dl_3mf', '3mf'], ['dl_dxf', 'dxf'], ['dl_svg', 'preview'], ['dl_departure', 'departure']])
       assert.equal(await page.getAttribute('#' + id, 'href'), links[key]);
     await assertNoHorizontalScroll(page, 'after ordering');
 
@@ -1299,6 +1299,7 @@ for (const width of WIDTHS) {
     const rows = await page.$$eval('#campaign_cams tbody tr', (trs) => trs.map((tr) => [tr.dataset.kind, tr.dataset.cam, tr.cells[1].textContent]));
     assert.deepEqual(rows, [['perturbation', set.items[0].cam.id, 'perturbation (sine)'], ['perturbation', set.items[1].cam.id, 'perturbation (cosine)']]);
     assert.equal(await page.getAttribute('#campaign_cams tbody tr:first-child a.stl', 'href'), set.items[0].cam.links.stl);
+    assert.equal(await page.getAttribute('#campaign_cams tbody tr:first-child a.threemf', 'href'), set.items[0].cam.links['3mf']);
     await assertNoHorizontalScroll(page, 'the campaign with its cams');
 
     // A typed z as the baseline run: the button waits for z, the run is posted as a vibration vector.
