@@ -1,4 +1,5 @@
 add_library(cyclo_api
+  src/aerofoil.cc
   src/cam.cc
   src/campaign.cc
   src/harmonics.cc

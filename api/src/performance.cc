@@ -1,5 +1,7 @@
 #include "cyclo/api/performance.h"
 
+#include "cyclo/api/aerofoil.h"
+
 #include "cyclo/hhc/response.h"
 #include "cyclo/rotor/aerofoil_io.h"
 
@@ -67,7 +69,9 @@ json encode_stall(const rotor::StallSummary& s) {
 
 }  // namespace
 
-void decode_rotor(Reader r, rotor::RotorGeometry& g) {
+void decode_rotor(Reader r, rotor::RotorGeometry& g) { decode_rotor(std::move(r), g, Limits{}); }
+
+void decode_rotor(Reader r, rotor::RotorGeometry& g, const Limits& limits) {
   g.radius_m = r.number("radius_m", g.radius_m, {.min = 0.005, .max = 5.0});
   g.span_m = r.number("span_m", g.span_m, {.min = 0.005, .max = 20.0});
   g.chord_m = r.number("chord_m", g.chord_m, {.min = 0.001, .max = 2.0});
@@ -83,7 +87,12 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g) {
   }
   g.end_plate_diameter_m = r.number("end_plate_diameter_m", g.end_plate_diameter_m, {.min = 0, .max = 20});
   g.end_plate_thickness_m = r.number("end_plate_thickness_m", g.end_plate_thickness_m, {.min = 0, .max = 1});
-  if (auto a = r.optional_object("aerofoil")) g.aerofoil = decode_aerofoil(*a);
+  // rotor.aerofoil: a stored aerofoil's name (resolved here, before the core sees it) or an inline table.
+  if (const json* a = r.has("aerofoil") ? r.raw("aerofoil") : nullptr; a && a->is_string()) {
+    g.aerofoil = std::make_shared<const rotor::Aerofoil>(resolve_aerofoil_name(*a, r.pointer_of("aerofoil"), limits.aerofoils));
+  } else if (auto a = r.optional_object("aerofoil")) {
+    g.aerofoil = decode_aerofoil(*a);
+  }
   g.aerofoil_reynolds = r.optional_number("aerofoil_reynolds", {.min = 1, .max = 1e9});
   r.finish();
   if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
@@ -193,7 +202,7 @@ json encode_harmonics(const std::vector<rotor::Harmonic>& hs) {
 PerformanceRequest decode_case(Reader& root, const Limits& limits) {
   PerformanceRequest req;
   rotor::PerformanceCase& c = req.rotor_case;
-  decode_rotor(root.object("rotor"), c.rotor);
+  decode_rotor(root.object("rotor"), c.rotor, limits);
   decode_air(root.object("air"), c.air);
   decode_model(root.object("model"), c.model, limits);
   const int top = std::max(c.model.harmonic_count, c.model.vibration_harmonic_count * c.rotor.blade_count);

@@ -5,7 +5,9 @@
 // decode_case(root) on their Reader, read their own member, then root.finish().
 #pragma once
 
+#include <functional>
 #include <optional>
+#include <string>
 
 #include "cyclo/api/reader.h"
 #include "cyclo/rotor/model.h"
@@ -38,6 +40,9 @@ struct Limits {
   /// Per request, not configuration: bounds on the model work (deadline, evaluations, cancellation),
   /// charged before every model evaluation. Null: unbounded (the CLI).
   const hhc::Budget* budget = nullptr;
+  /// Per service, not a bound: the stored aerofoils by name (their AeroDyn text; api/aerofoil.h), so that
+  /// rotor.aerofoil may name one in every operation. Empty: none stored (the CLI); a name is then an error.
+  std::function<std::optional<std::string>(const std::string& name)> aerofoils;
 };
 
 /// Charges limits.budget for one model evaluation (nothing without a budget); throws hhc::Interrupted.
@@ -53,6 +58,8 @@ PerformanceRequest decode_case(Reader& root, const Limits& limits = {});
 
 /// The rotor and air objects alone (for documents about measured data).
 void decode_rotor(Reader r, rotor::RotorGeometry& g);
+/// The same, with rotor.aerofoil as a stored name resolved through limits.aerofoils.
+void decode_rotor(Reader r, rotor::RotorGeometry& g, const Limits& limits);
 void decode_air(Reader r, rotor::AirProperties& a);
 
 /// A whole performance request document.
