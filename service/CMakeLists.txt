@@ -57,6 +57,7 @@ add_library(cyclo_service
   src/jobs.cc
   src/metrics.cc
   src/router.cc
+  src/routes/aerofoils.cc
   src/routes/calibrations.cc
   src/routes/campaigns.cc
   src/routes/cams.cc

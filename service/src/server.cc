@@ -54,6 +54,12 @@ Service::Impl::Impl(Config c)
     if (!tokens.load(config.tokens_file, &why)) throw std::runtime_error(why);
   }
   store.set_quota(config.store_quota_bytes);
+  // rotor.aerofoil may name a stored aerofoil in every operation: the api resolves it through this.
+  config.limits.aerofoils = [this](const std::string& name) -> std::optional<std::string> {
+    auto a = store.aerofoil(name);
+    if (!a) return std::nullopt;
+    return a->aerodyn;
+  };
   add_routes();
   configure_http();
 }
@@ -372,6 +378,7 @@ void Service::Impl::add_routes() {
 
   add_model_routes();
   add_calibration_routes();
+  add_aerofoil_routes();
   add_cam_routes();
   add_campaign_routes();
   add_job_routes();

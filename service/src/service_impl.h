@@ -144,6 +144,7 @@ struct Service::Impl {
   void add_cam_routes();
   void add_campaign_routes();
   void add_calibration_routes();
+  void add_aerofoil_routes();
   void add_job_routes();
   json job_doc(const JobRecord& j) const;
   static json cam_doc(const CamSummary& c);

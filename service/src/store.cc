@@ -93,6 +93,18 @@ CREATE TABLE campaign_cams (
     R"sql(
 ALTER TABLE cams ADD COLUMN threemf BLOB;
 )sql",
+    // 7: stored aerofoils (section tables as an AeroDyn file), unique by name, never changed once stored.
+    R"sql(
+CREATE TABLE aerofoils (
+  id          TEXT PRIMARY KEY,
+  name        TEXT NOT NULL UNIQUE,
+  created_at  TEXT NOT NULL,
+  description TEXT NOT NULL,
+  request     TEXT NOT NULL,
+  aerodyn     TEXT NOT NULL,
+  summary     TEXT NOT NULL
+);
+)sql",
 };
 
 class Stmt {
@@ -626,6 +638,38 @@ std::vector<CalibrationRecord> Store::list_calibrations(int limit, const std::op
   std::lock_guard lock(mu_);
   return list_page(db_, "SELECT id, name, created_at, description, axes FROM calibrations", "id", limit, before, [](const Stmt& s) {
     return CalibrationRecord{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))};
+  });
+}
+
+// ---- aerofoils ----
+
+void Store::put_aerofoil(const AerofoilRecord& a) {
+  std::lock_guard lock(mu_);
+  const std::string request = api::json_text(a.request), summary = api::json_text(a.summary);
+  check_quota(request.size() + a.aerodyn.size() + summary.size() + a.description.size());
+  transaction([&] {
+    Stmt(db_, "INSERT INTO aerofoils (id, name, created_at, description, request, aerodyn, summary) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)")
+        .text(1, a.id).text(2, a.name).text(3, a.created_at).text(4, a.description).text(5, request)
+        .text(6, a.aerodyn).text(7, summary).step();
+  });
+}
+
+std::optional<AerofoilRecord> Store::aerofoil(const std::string& name, bool with_request) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, with_request ? "SELECT id, name, created_at, description, aerodyn, summary, request FROM aerofoils WHERE name = ?1"
+                           : "SELECT id, name, created_at, description, aerodyn, summary, NULL FROM aerofoils WHERE name = ?1");
+  s.text(1, name);
+  if (!s.step()) return std::nullopt;
+  AerofoilRecord a{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), s.col_text(4), parse_stored(s.col_text(5))};
+  if (!s.col_null(6)) a.request = parse_stored(s.col_text(6));
+  return a;
+}
+
+std::vector<AerofoilRecord> Store::list_aerofoils(int limit, const std::optional<std::string>& before) {
+  std::lock_guard lock(mu_);
+  return list_page(db_, "SELECT id, name, created_at, description, summary FROM aerofoils", "id", limit, before, [](const Stmt& s) {
+    return AerofoilRecord{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), std::string(), parse_stored(s.col_text(4))};
   });
 }
 

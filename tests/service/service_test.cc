@@ -332,7 +332,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
-        "ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; DROP INDEX runs_by_cam; "
+        "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; DROP INDEX runs_by_cam; "
         "ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -381,8 +381,8 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; DROP INDEX runs_by_cam; "
-                       "ALTER TABLE runs DROP COLUMN model; UPDATE schema_version SET version = 3;";
+    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; DROP TABLE campaign_cams; "
+                       "DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -421,7 +421,7 @@ TEST(Store, MigratesAVersion5DatabaseToStored3mf) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 5;";
+    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 5;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -462,6 +462,48 @@ TEST(Store, MigratesAVersion5DatabaseToStored3mf) {
   big.threemf = std::string(100u << 10, 'm');
   s.put_cam(big);
   EXPECT_EQ(s.cam_file(big.id, CamFile::kThreeMf)->size(), 100u << 10);
+  std::filesystem::remove_all(dir);
+}
+
+// Version 7: stored aerofoils, unique by name (a taken name stores nothing), found by name with their tables,
+// listed newest first without them; a version-6 database gains the table and keeps its cams.
+TEST(Store, StoredAerofoilsAreUniqueByName) {
+  const auto dir = temp_dir("store-aerofoils");
+  CamRecord cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>", "3mf"};
+  {
+    Store s(dir);
+    s.put_cam(cam);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "DROP TABLE aerofoils; UPDATE schema_version SET version = 6;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+  EXPECT_EQ(*s.cam_file(cam.id, CamFile::kThreeMf), "3mf");
+  const json summary = {{"tables", json::array({json{{"reynolds", 40000}}})}};
+  AerofoilRecord a{new_ulid(), "n18", now_rfc3339(), "tunnel", json{{"format", "csv"}}, "! AeroDyn text\n", summary};
+  s.put_aerofoil(a);
+  AerofoilRecord again = a;
+  again.id = new_ulid();
+  again.aerodyn = "other";
+  EXPECT_THROW(s.put_aerofoil(again), StoreConflict);
+  EXPECT_EQ(s.aerofoil("n18")->aerodyn, a.aerodyn);  // the first one, unchanged
+  EXPECT_TRUE(s.aerofoil("n18")->request.is_null());
+  EXPECT_EQ(s.aerofoil("n18", true)->request, a.request);
+  EXPECT_EQ(s.aerofoil("n18")->summary, summary);
+  EXPECT_FALSE(s.aerofoil("n19"));
+  AerofoilRecord b{new_ulid(), "plate", now_rfc3339(), "", json::object(), "text", summary};
+  s.put_aerofoil(b);
+  const auto list = s.list_aerofoils(10, std::nullopt);
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].name, "plate");
+  EXPECT_EQ(list[1].name, "n18");
+  EXPECT_TRUE(list[1].aerodyn.empty());  // the listing carries no tables
+  EXPECT_EQ(s.list_aerofoils(10, list[0].id).size(), 1u);
   std::filesystem::remove_all(dir);
 }
 

@@ -17,7 +17,8 @@
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
 // cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 stores each
-// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Jobs that were
+// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 7 adds stored
+// aerofoils (tables unique by name, never changed once stored). Jobs that were
 // queued or running when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
@@ -92,6 +93,17 @@ struct CalibrationRecord {
   json axes;     ///< {fx?, fy?, mz?: {source, min_hz, max_hz, near_resonance_hz, points}}
 };
 
+/// A stored aerofoil: its tables (as an AeroDyn file) under a unique name, never changed.
+struct AerofoilRecord {
+  std::string id;
+  std::string name;
+  std::string created_at;
+  std::string description;
+  json request;         ///< as posted; not returned by the listing
+  std::string aerodyn;  ///< the tables, written as an AeroDyn file (reads back to the same doubles)
+  json summary;         ///< per table: Reynolds number, rows, alpha_0, lift slope, C_L max/min, C_D min
+};
+
 /// One measured run of a campaign.
 struct RunRecord {
   std::string id;
@@ -139,7 +151,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 6;
+  static constexpr int kSchemaVersion = 7;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -195,6 +207,13 @@ class Store {
   std::optional<CalibrationRecord> calibration(const std::string& name, bool with_request = false);
   /// Newest first, without the requests.
   std::vector<CalibrationRecord> list_calibrations(int limit, const std::optional<std::string>& before);
+
+  /// Throws StoreConflict when the name is taken.
+  void put_aerofoil(const AerofoilRecord& aerofoil);
+  /// By name, with its AeroDyn text; the posted request only when asked for.
+  std::optional<AerofoilRecord> aerofoil(const std::string& name, bool with_request = false);
+  /// Newest first, without the requests or the tables' text.
+  std::vector<AerofoilRecord> list_aerofoils(int limit, const std::optional<std::string>& before);
 
   void put_job(const JobRecord& job);
   void update_job(const std::string& id, const std::string& state, double progress, const json& result,
