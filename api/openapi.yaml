@@ -910,6 +910,117 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils:
+    post:
+      operationId: createAerofoil
+      summary: Store an aerofoil's section tables under a name (CSV, AeroDyn, or JSON arrays)
+      description: |
+        The blade section's C_L, C_D (and C_M) against alpha at one or more Reynolds numbers (MODEL.md 11.1),
+        stored under `name`, which every operation then takes as `"rotor": {"aerofoil": "NAME"}` (resolved
+        before the model runs; the same answer as the table given inline). "csv": one table, columns
+        alpha_deg,cl,cd[,cm], '#' comments, at `reynolds`; "aerodyn": an OpenFAST AeroDyn v15 airfoil file, one
+        or more tables; "json": `tables`, one per Reynolds number, with arrays alpha_deg, cl, cd and optionally
+        cm. Full circle (-180..180 deg) or a symmetric half (0..180 deg, mirrored). The tables are stored as an
+        AeroDyn file (GET returns it as `aerodyn`). A stored aerofoil never changes: a name already taken is
+        409 name_taken. A bad table (unsorted or repeated angles, NaN, fewer than 2 rows, a gap over 30 deg,
+        Re <= 0) is 422 invalid_value naming the line (csv, aerodyn: at /text) or the row (json: at
+        /tables/i/alpha_deg/j), and nothing is stored.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/AerofoilRequest'}
+            example:
+              name: naca0018-re40k
+              description: Sheldahl and Klimas 1981, Re 40 000
+              format: csv
+              reynolds: 40000
+              text: "alpha_deg,cl,cd\n0,0,0.0214\n10,0.7,0.05\n20,0.6,0.3\n45,0.9,0.9\n90,0,1.8\n135,-0.7,1.1\n160,-0.7,0.3\n170,-0.6,0.1\n180,0,0.02\n"
+      responses:
+        '201':
+          description: Stored; Location names it.
+          headers:
+            Location: {description: 'The aerofoil: /v1/aerofoils/NAME.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Aerofoil'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '409':
+          description: An aerofoil of that name is stored already. Code name_taken, pointer /name.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
+    get:
+      operationId: listAerofoils
+      summary: Stored aerofoils, newest first, a page at a time
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: limit, in: query, description: Items per page., schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: cursor, in: query, description: The next_cursor of the previous page., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+      responses:
+        '200':
+          description: One page (without the tables' text).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/AerofoilList'}
+        '400': {$ref: '#/components/responses/InvalidParameter'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils/{name}:
+    parameters:
+      - {name: name, in: path, required: true, description: An aerofoil name., schema: {$ref: '#/components/schemas/CalibrationName'}}
+    get:
+      operationId: getAerofoil
+      summary: One stored aerofoil, its summary and its tables as an AeroDyn file
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The aerofoil.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Aerofoil'}
+        '400':
+          description: The name is not an aerofoil name. Code invalid_id.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils/{name}/polar.svg:
+    parameters:
+      - {name: name, in: path, required: true, description: An aerofoil name., schema: {$ref: '#/components/schemas/CalibrationName'}}
+    get:
+      operationId: getAerofoilPolar
+      summary: C_L, C_D and C_M against alpha (deg), one curve per Reynolds number, SVG (inline)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: Three panels (C_L, C_D, C_M about the quarter chord) against the angle of attack, -180..180 deg.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="aerofoil-NAME-polar.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400':
+          description: The name is not an aerofoil name. Code invalid_id.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -1160,7 +1271,11 @@ components:
             d2: {type: number, minimum: 0, maximum: 100, default: 2.4}
         end_plate_diameter_m: {type: number, minimum: 0, maximum: 20, default: 0.27}
         end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
-        aerofoil: {$ref: '#/components/schemas/InlineAerofoil'}
+        aerofoil:
+          description: 'An inline table, or the name of a stored aerofoil (POST /v1/aerofoils; the service only, where it is resolved before the model runs).'
+          oneOf:
+            - {$ref: '#/components/schemas/InlineAerofoil'}
+            - {$ref: '#/components/schemas/CalibrationName'}
         aerofoil_reynolds: {type: number, minimum: 1, maximum: 1.0e9,
                             description: 'Read the aerofoil tables at this chord Reynolds number instead of each sample''s rho V c / mu.'}
     InlineAerofoil:
@@ -2558,6 +2673,81 @@ components:
       additionalProperties: false
       properties:
         items: {type: array, items: {$ref: '#/components/schemas/Calibration'}}
+        next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
+        next: {type: [string, 'null'], description: The next page's URL.}
+    AerofoilTable:
+      type: object
+      additionalProperties: false
+      required: [reynolds, alpha_deg, cl, cd]
+      properties:
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: The table's chord Reynolds number.}
+        alpha_deg: {type: array, items: {type: number}, description: 'Strictly increasing, -180..180 or 0..180 (mirrored).'}
+        cl: {type: array, items: {type: number}}
+        cd: {type: array, items: {type: number}}
+        cm: {type: array, items: {type: number}, description: 'About the quarter chord, nose up positive; absent: zero.'}
+    AerofoilRequest:
+      type: object
+      additionalProperties: false
+      required: [name]
+      properties:
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        description: {type: string, maxLength: 2000, default: ''}
+        format: {type: string, enum: [csv, aerodyn, json], default: csv}
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: 'csv only (required there).'}
+        text: {type: string, description: csv and aerodyn (required there).}
+        tables: {type: array, minItems: 1, maxItems: 64, items: {$ref: '#/components/schemas/AerofoilTable'}, description: json only (required there).}
+    AerofoilSummary:
+      type: object
+      additionalProperties: false
+      required: [relative_thickness, tables]
+      properties:
+        relative_thickness: {type: number, description: t / c; 0 when not given.}
+        tables:
+          type: array
+          description: Per table, by increasing Reynolds number (MODEL.md 11.1's fits, as the model uses them).
+          items:
+            type: object
+            additionalProperties: false
+            required: [reynolds, rows, alpha_min_deg, alpha_max_deg, has_cm, zero_lift_angle_deg, lift_slope_per_rad,
+                       cl_max, alpha_cl_max_deg, cl_min, alpha_cl_min_deg, cd_min, alpha_cd_min_deg]
+            properties:
+              reynolds: {type: number}
+              rows: {type: integer, description: Rows over the full circle (a half table mirrored).}
+              alpha_min_deg: {type: number}
+              alpha_max_deg: {type: number}
+              has_cm: {type: boolean}
+              zero_lift_angle_deg: {type: number}
+              lift_slope_per_rad: {type: number}
+              cl_max: {type: number}
+              alpha_cl_max_deg: {type: number}
+              cl_min: {type: number}
+              alpha_cl_min_deg: {type: number}
+              cd_min: {type: number}
+              alpha_cd_min_deg: {type: number}
+    Aerofoil:
+      type: object
+      additionalProperties: false
+      required: [id, name, created_at, description, summary, links]
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        created_at: {type: string, format: date-time}
+        description: {type: string}
+        summary: {$ref: '#/components/schemas/AerofoilSummary'}
+        aerodyn: {type: string, description: 'GET /v1/aerofoils/{name} only: the tables as stored, an AeroDyn v15 airfoil file.'}
+        links:
+          type: object
+          additionalProperties: false
+          required: [self, polar]
+          properties:
+            self: {type: string}
+            polar: {type: string}
+    AerofoilList:
+      type: object
+      required: [items, next_cursor, next]
+      additionalProperties: false
+      properties:
+        items: {type: array, items: {$ref: '#/components/schemas/Aerofoil'}}
         next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
         next: {type: [string, 'null'], description: The next page's URL.}
 # --- schemas added by later operations go above this line ---

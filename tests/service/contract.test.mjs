@@ -15,7 +15,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 6);
+  assert.equal(h.json.schema_version, 7);
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');
@@ -237,6 +237,105 @@ test('cams: the 3MF package (model/3mf) holds the STL\'s mesh and the stored cam
   const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/cam.3mf');
   assert.equal(ghost.status, 404);
   assertContract('GET', '/v1/cams/{id}/cam.3mf', ghost);
+});
+
+// Issue 14 item 4: aerofoils stored by name (CSV, AeroDyn or JSON arrays), listed, read, plotted, and named as
+// rotor.aerofoil in operations; a taken name is 409 and a bad table 422 naming its line, storing nothing.
+test('aerofoils: stored by name, 409 on a taken name, bad tables 422 naming the line, polar.svg, used by name', async () => {
+  const csv = fs.readFileSync(path.join(SOURCE, 'optimiser/rotor/data/naca0018_re040000.csv'), 'utf8');
+  const dat = fs.readFileSync(path.join(SOURCE, 'tests/data/ua/naca0018_re040000.dat'), 'utf8');
+  const a = await call('POST', '/v1/aerofoils', {body: {name: 'n18-csv', description: 'Sheldahl and Klimas, Re 40 000', format: 'csv', reynolds: 40000, text: csv}});
+  assert.equal(a.status, 201, a.text);
+  assertContract('POST', '/v1/aerofoils', a);
+  assert.equal(a.headers.get('location'), '/v1/aerofoils/n18-csv');
+  assert.equal(a.json.summary.tables.length, 1);
+  assert.equal(a.json.summary.tables[0].reynolds, 40000);
+  assert.equal(a.json.summary.tables[0].alpha_min_deg, -180, 'the half table mirrored to the full circle');
+  assert.equal(a.json.summary.tables[0].alpha_max_deg, 180);
+  const d = await call('POST', '/v1/aerofoils', {body: {name: 'n18-dat', format: 'aerodyn', text: dat}});
+  assert.equal(d.status, 201, d.text);
+  assertContract('POST', '/v1/aerofoils', d);
+  // JSON arrays, two Reynolds numbers: a flat plate-like linear lift over a symmetric half circle.
+  const alpha = [0, 10, 20, 30, 60, 90, 120, 150, 170, 180];
+  const table = (re, k) => ({reynolds: re, alpha_deg: alpha, cl: alpha.map((x) => (x === 0 || x === 180 ? 0 : k * Math.sin(2 * x * Math.PI / 180))),
+                             cd: alpha.map((x) => 0.02 + 1.8 * Math.sin(x * Math.PI / 180) ** 2), cm: alpha.map(() => 0)});
+  const j = await call('POST', '/v1/aerofoils', {body: {name: 'plate', format: 'json', tables: [table(80000, 1.0), table(20000, 0.8)]}});
+  assert.equal(j.status, 201, j.text);
+  assertContract('POST', '/v1/aerofoils', j);
+  assert.deepEqual(j.json.summary.tables.map((t) => t.reynolds), [20000, 80000], 'sorted by Reynolds number');
+  assert.ok(j.json.summary.tables.every((t) => t.has_cm));
+
+  const taken = await call('POST', '/v1/aerofoils', {body: {name: 'n18-csv', format: 'csv', reynolds: 40000, text: csv}});
+  assert.equal(taken.status, 409);
+  assertContract('POST', '/v1/aerofoils', taken);
+  assert.equal(taken.json.code, 'name_taken');
+
+  // Bad tables: 422 naming the line (text) or the row (arrays); nothing stored under their names.
+  const lines = csv.split('\n');
+  const row = lines.findIndex((l) => /^\s*10(\.0*)?\s*,/.test(l));
+  assert.ok(row > 0, 'the 10 deg row');
+  const swapped = [...lines];
+  [swapped[row], swapped[row + 1]] = [swapped[row + 1], swapped[row]];
+  const nan = [...lines];
+  nan[row] = nan[row].replace(/,[^,]*$/, ',nan');
+  for (const [name, body, pointer, re] of [
+    ['bad-order', {format: 'csv', reynolds: 40000, text: swapped.join('\n')}, '/text', new RegExp(`line (${row + 1}|${row + 2})\\b`)],
+    ['bad-nan', {format: 'csv', reynolds: 40000, text: nan.join('\n')}, '/text', new RegExp(`line ${row + 1}\\b`)],
+    ['bad-gap', {format: 'json', tables: [{reynolds: 1e5, alpha_deg: [0, 90, 180], cl: [0, 1, 0], cd: [0.1, 1, 0.1]}]}, '/tables/0/alpha_deg/1', /row 1/],
+    ['bad-length', {format: 'json', tables: [{reynolds: 1e5, alpha_deg: [0, 20, 180], cl: [0, 1], cd: [0.1, 1, 0.1]}]}, '/tables/0/cl', /2 values/],
+    ['bad-re', {format: 'csv', reynolds: 0, text: csv}, '/reynolds', /./],
+  ]) {
+    const r = await call('POST', '/v1/aerofoils', {body: {name, ...body}});
+    assert.equal(r.status, 422, `${name}: ${r.text}`);
+    assertContract('POST', '/v1/aerofoils', r);
+    assert.equal(r.json.pointer, pointer, `${name}: ${r.text}`);
+    assert.match(r.json.detail + ' ' + JSON.stringify(r.json.errors ?? ''), re, `${name}: ${r.text}`);
+    const g = await call('GET', '/v1/aerofoils/' + name);
+    assert.equal(g.status, 404, `${name} stored nothing`);
+  }
+  const badName = await call('POST', '/v1/aerofoils', {body: {name: '../x', format: 'csv', reynolds: 40000, text: csv}});
+  assert.equal(badName.status, 422);
+  assert.equal(badName.json.pointer, '/name');
+
+  const l = await call('GET', '/v1/aerofoils?limit=2');
+  assert.equal(l.status, 200);
+  assertContract('GET', '/v1/aerofoils', l);
+  assert.deepEqual(l.json.items.map((i) => i.name), ['plate', 'n18-dat'], 'newest first');
+  const g = await call('GET', '/v1/aerofoils/n18-csv');
+  assert.equal(g.status, 200);
+  assertContract('GET', '/v1/aerofoils/{name}', g);
+  assert.match(g.json.aerodyn, /NumTabs/);
+  assert.equal((await call('GET', '/v1/aerofoils/nowhere')).status, 404);
+
+  const svg = await call('GET', '/v1/aerofoils/plate/polar.svg');
+  assert.equal(svg.status, 200);
+  assertContract('GET', '/v1/aerofoils/{name}/polar.svg', svg);
+  assert.equal(svg.headers.get('content-type'), 'image/svg+xml');
+  for (const q of ['cl', 'cd', 'cm']) assert.match(svg.text, new RegExp(`<g class="panel" data-quantity="${q}">`));
+  assert.equal((svg.text.match(/<polyline class="curve" data-reynolds="20000"/g) || []).length, 3, 'one curve per panel at Re 20 000');
+  assert.equal((svg.text.match(/<polyline class="curve" data-reynolds="80000"/g) || []).length, 3);
+  for (const label of ['C_L (-)', 'C_D (-)', 'C_M, quarter chord, nose up (-)', 'angle of attack alpha (deg)', 'Re = 20000', 'Re = 80000'])
+    assert.ok(svg.text.includes(label), label);
+
+  // rotor.aerofoil as a stored name: the same answer as the table given inline.
+  const model = {aerodynamics: 'quasi_steady_table'};
+  const byName = await call('POST', '/v1/performance', {body: {rotor: {aerofoil: 'n18-csv'}, model}});
+  assert.equal(byName.status, 200, byName.text);
+  assertContract('POST', '/v1/performance', byName);
+  const inline = await call('POST', '/v1/performance', {body: {rotor: {aerofoil: {format: 'csv', reynolds: 40000, text: csv}}, model}});
+  assert.equal(inline.status, 200, inline.text);
+  assert.equal(byName.json.mean.ct, inline.json.mean.ct);
+  assert.equal(byName.json.mean.cp, inline.json.mean.cp);
+  const other = await call('POST', '/v1/performance', {body: {rotor: {aerofoil: 'plate'}, model}});
+  assert.equal(other.status, 200, other.text);
+  assert.notEqual(other.json.mean.ct, byName.json.mean.ct, 'a different table gives a different rotor');
+  const sens = await call('POST', '/v1/sensitivity', {body: {rotor: {aerofoil: 'n18-dat'}, model, sensitivity: {harmonics: [3]}}});
+  assert.equal(sens.status, 200, sens.text);
+  const missing = await call('POST', '/v1/performance', {body: {rotor: {aerofoil: 'nowhere'}, model}});
+  assert.equal(missing.status, 422);
+  assertContract('POST', '/v1/performance', missing);
+  assert.equal(missing.json.pointer, '/rotor/aerofoil');
+  assert.match(missing.json.detail ?? missing.text, /no aerofoil of that name/);
 });
 
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
