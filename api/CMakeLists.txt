@@ -1,5 +1,6 @@
 add_library(cyclo_api
   src/aerofoil.cc
+  src/aerofoil_response.cc
   src/cam.cc
   src/campaign.cc
   src/harmonics.cc

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cyclo/api/aerofoil_response.h"
 #include "cyclo/api/hhc.h"
 
 namespace cyclo::api {
@@ -38,6 +39,8 @@ const std::vector<Operation>& operations() {
       {"reduction", {}, [](const json& b, const Context& c) { return answer(run_reduction(b, c.limits, c.calibrations)); }},
       {"calibration", {}, [](const json& b, const Context& c) { return answer(run_calibration(b, c.limits)); }},
       {"identification", {}, [](const json& b, const Context& c) { return answer(run_identification(b, c.limits)); }},
+      {"aerofoil_response", [](const json& b, const Limits& l) { validate_aerofoil_response(b, l); },
+       [](const json& b, const Context& c) { return answer(run_aerofoil_response(b, c.limits)); }},
   };
   return list;
 }

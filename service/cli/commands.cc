@@ -339,6 +339,33 @@ with the identified prediction and the model's prediction at those inputs.
 The single-step inputs can be cut into the next cam with `cyclo cam`. Exit status: 0 ok, 2 bad
 input, 1 internal error.)",
        false, run_op("identification")},
+      {"aerofoil-response", "drive the aerofoil's aerodynamics (table or dynamic stall) with a time series",
+       R"(usage: cyclo aerofoil-response [FILE|-] [--compact]
+
+The blade section on its own, as OpenFAST's UnsteadyAero driver runs it: the chosen aerodynamics
+("dynamic_stall", the default, or "quasi_steady_table") driven by a time series, returning C_L, C_D,
+C_M (quarter chord, nose up) and the dynamic-stall states per sample, to set against wind-tunnel data.
+
+  {"aerodynamics": "dynamic_stall",
+   "dynamic_stall": {"formulation": "hgm", "f_st": "monotone", "integrator": "indicial",
+                     "T_f0": 3, "T_p": 1.7, "T_V0": 6, "T_VL": 11},
+   "aerofoil": {"format": "aerodyn", "text": "..."},     (absent: the NACA 0018 tables)
+   "chord_m": 0.05,
+   "time_series": {"time_s": [...], "alpha_deg": [...], "speed_m_s": [...], "pitch_rate_deg_s": [...]}}
+
+"time_series" may instead be {"csv": "time_s,alpha_deg,speed_m_s,pitch_rate_deg_s
+0,0,6.8,0
+..."};
+alpha_deg is the three-quarter-chord angle; alpha_ac_deg (quarter chord) and reynolds are optional
+columns (defaults alpha_34 - omega c / (2 V) and V c / kinematic_viscosity_m2_s, 1.5e-5). Or the
+sinusoidal shorthand (OpenFAST driver SimMod 1, pitching about mid-chord):
+
+  echo '{"sinusoidal": {"mean_deg": 10, "amplitude_deg": 10, "reduced_frequency": 0.1, "cycles": 6}}' \
+    | cyclo aerofoil-response
+
+The contract is api/openapi.yaml (operation aerofoilResponse). Exit status: 0 ok, 2 bad input, 1
+internal error.)",
+       false, run_op("aerofoil_response")},
       {"campaign", "a whole rig campaign from one file: runs reduced, matrix identified, the next cam",
        R"(usage: cyclo campaign [FILE|-] [--out DIR] [--compact] [--quiet]
 

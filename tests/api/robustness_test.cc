@@ -195,7 +195,7 @@ TEST(Operations, TheTableNamesEachSharedOperationOnce) {
   std::vector<std::string> names;
   for (const auto& op : cyclo::api::operations()) names.push_back(op.name);
   EXPECT_EQ(names, (std::vector<std::string>{"performance", "sensitivity", "optimisation", "sweep", "reduction",
-                                             "calibration", "identification"}));
+                                             "calibration", "identification", "aerofoil_response"}));
   EXPECT_THROW(cyclo::api::operation("teleport"), std::out_of_range);
   const cyclo::api::json body = cyclo::api::parse_json(R"({"operating_point": {"rpm": 600}})");
   const cyclo::api::Answer a = cyclo::api::operation("performance").run(body, {});

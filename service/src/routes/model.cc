@@ -41,6 +41,8 @@ void Service::Impl::add_model_routes() {
     send_json(res, 200, api::operation("reduction").run(body, {.limits = config.limits, .calibrations = calibration_lookup()}).document);
   });
   add_model_operation("/v1/identifications", {.op = &api::operation("identification")});
+  // The aerofoil on its own (issue 14 item 7): the chosen aerodynamics driven by a time series.
+  add_model_operation("/v1/aerofoil-responses", {.op = &api::operation("aerofoil_response")});
   const api::Limits& limits = config.limits;
   add_model_operation("/v1/sensitivity", {.op = &api::operation("sensitivity"), .job = true});
   // A synchronous optimisation may not ask for more evaluations than its budget allows: refused at once,

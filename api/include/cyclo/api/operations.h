@@ -42,7 +42,7 @@ struct Operation {
   std::function<Answer(const json& body, const Context& context)> run;
 };
 
-/// performance, sensitivity, optimisation, sweep, reduction, calibration, identification.
+/// performance, sensitivity, optimisation, sweep, reduction, calibration, identification, aerofoil_response.
 const std::vector<Operation>& operations();
 /// The operation of that name; throws std::out_of_range for none.
 const Operation& operation(std::string_view name);
