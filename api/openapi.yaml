@@ -1021,6 +1021,39 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoil-responses:
+    post:
+      operationId: aerofoilResponse
+      summary: The aerofoil on its own, driven by a time series (quasi-steady table or dynamic stall)
+      description: |
+        The same document as `cyclo aerofoil-response`, as OpenFAST's UnsteadyAero driver runs a section: the
+        chosen aerodynamics ("dynamic_stall", the default, or "quasi_steady_table", the table read at alpha_34
+        and Re) driven by `time_series` (arrays or CSV text; alpha_deg is the three-quarter-chord angle,
+        alpha_ac_deg the quarter-chord angle, default alpha_34 - omega c / (2 V); reynolds per sample, default
+        V c / kinematic_viscosity_m2_s) or by `sinusoidal` (pitching about mid-chord in a stream: OpenFAST's
+        driver SimMod 1). Returns C_L, C_D, C_M and, with dynamic stall, the states x1..x5, alpha_E, f and
+        the cutout weight per sample. The dynamic-stall state starts steady at the first sample. At most
+        1 000 000 samples.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/AerofoilResponseRequest'}
+            example: {sinusoidal: {mean_deg: 10, amplitude_deg: 10, reduced_frequency: 0.1, cycles: 6}}
+      responses:
+        '200':
+          description: One value per sample in each series.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/AerofoilResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -2750,4 +2783,80 @@ components:
         items: {type: array, items: {$ref: '#/components/schemas/Aerofoil'}}
         next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
         next: {type: [string, 'null'], description: The next page's URL.}
+    AerofoilResponseRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of time_series and sinusoidal.
+      properties:
+        aerodynamics: {type: string, enum: [dynamic_stall, quasi_steady_table], default: dynamic_stall}
+        dynamic_stall:
+          type: object
+          additionalProperties: false
+          properties:
+            formulation: {type: string, enum: [hgm, hgm_vortex, oye], default: hgm}
+            f_st: {type: string, enum: [monotone, openfast], default: monotone}
+            integrator: {type: string, enum: [indicial, abm4], default: indicial, description: 'abm4: OpenFAST''s integrator (to match its driver).'}
+            T_f0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 3}
+            T_p: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 1.7}
+            T_V0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
+            T_VL: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11}
+            openfast_tu_limits: {type: boolean, default: false, description: 'Tu limited to [0.001, 50] s as OpenFAST does.'}
+        aerofoil:
+          description: An inline table, or a stored aerofoil's name (service only); absent, the NACA 0018 tables.
+          oneOf:
+            - {$ref: '#/components/schemas/InlineAerofoil'}
+            - {$ref: '#/components/schemas/CalibrationName'}
+        chord_m: {type: number, minimum: 0.001, maximum: 2, default: 0.05}
+        substeps: {type: integer, minimum: 1, maximum: 100, default: 1, description: 'Equal steps between samples, inputs interpolated linearly.'}
+        kinematic_viscosity_m2_s: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 1.5e-5}
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: One Reynolds number for every sample (instead of V c / nu).}
+        time_series:
+          type: object
+          additionalProperties: false
+          description: 'Arrays of one value per sample, or csv: a header naming the same columns, one row per sample.'
+          properties:
+            time_s: {type: array, items: {type: number}}
+            alpha_deg: {type: array, items: {type: number, minimum: -180, maximum: 180}, description: Three-quarter-chord angle of attack.}
+            speed_m_s: {type: array, items: {type: number, exclusiveMinimum: 0}}
+            pitch_rate_deg_s: {type: array, items: {type: number}}
+            alpha_ac_deg: {type: array, items: {type: number}, description: Quarter-chord angle of attack (optional).}
+            reynolds: {type: array, items: {type: number}}
+            csv: {type: string}
+        sinusoidal:
+          type: object
+          additionalProperties: false
+          properties:
+            mean_deg: {type: number, minimum: -90, maximum: 90, default: 0}
+            amplitude_deg: {type: number, minimum: 0, maximum: 90, default: 10}
+            reduced_frequency: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.1, description: k = omega c / (2 U).}
+            cycles: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
+            steps_per_cycle: {type: integer, minimum: 8, maximum: 100000, default: 1440}
+            speed_m_s: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6.8}
+    AerofoilResponse:
+      type: object
+      additionalProperties: false
+      required: [aerodynamics, aerofoil, chord_m, samples, reynolds_clamped_samples, units, series]
+      properties:
+        aerodynamics: {type: string, enum: [dynamic_stall, quasi_steady_table]}
+        aerofoil: {type: string}
+        chord_m: {type: number}
+        samples: {type: integer}
+        reynolds_clamped_samples: {type: integer, description: Samples whose Re lay outside the tables' range.}
+        units: {type: object}
+        dynamic_stall: {type: object, description: The settings used (dynamic_stall only).}
+        series:
+          type: object
+          required: [time_s, alpha_deg, alpha_ac_deg, speed_m_s, pitch_rate_deg_s, reynolds, cl, cd, cm]
+          additionalProperties: {type: array}
+          properties:
+            time_s: {type: array, items: {type: number}}
+            alpha_deg: {type: array, items: {type: number}}
+            alpha_ac_deg: {type: array, items: {type: number}}
+            speed_m_s: {type: array, items: {type: number}}
+            pitch_rate_deg_s: {type: array, items: {type: number}}
+            reynolds: {type: array, items: {type: number}}
+            cl: {type: array, items: {type: number}}
+            cd: {type: array, items: {type: number}}
+            cm: {type: array, items: {type: number}}
+          description: 'One value per sample; dynamic_stall adds cn, cc, alpha_e_deg, f, f_st_alpha_e, ua_weight, vortex_on, x1_rad, x2_rad, x3, x4_f, x5_cn_vortex.'
 # --- schemas added by later operations go above this line ---

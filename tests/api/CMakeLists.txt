@@ -1,3 +1,5 @@
 cyclo_test(api_tests
   SOURCES performance_codec_test.cc cli_test.cc rig_codec_test.cc robustness_test.cc aerofoil_codec_test.cc
+          aerofoil_response_test.cc
   LIBS cyclo::api)
+target_compile_definitions(api_tests PRIVATE CYCLO_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")

@@ -338,6 +338,26 @@ test('aerofoils: stored by name, 409 on a taken name, bad tables 422 naming the 
   assert.match(missing.json.detail ?? missing.text, /no aerofoil of that name/);
 });
 
+// Issue 14 item 7: the aerofoil on its own, over HTTP as in the CLI; a stored aerofoil by name.
+test('POST /v1/aerofoil-responses: the sinusoidal shorthand and a CSV time series, states per sample', async () => {
+  const r = await call('POST', '/v1/aerofoil-responses', {body: {sinusoidal: {mean_deg: 10, amplitude_deg: 10, cycles: 2, steps_per_cycle: 72}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/aerofoil-responses', r);
+  assert.equal(r.json.samples, 144);
+  for (const k of ['cl', 'cd', 'cm', 'f', 'x1_rad', 'x4_f', 'alpha_e_deg']) assert.equal(r.json.series[k].length, 144, k);
+  assert.ok(r.json.series.f.every((f) => f >= 0 && f <= 1));
+  const csv = 'time_s,alpha_deg,speed_m_s,pitch_rate_deg_s\n0,0,6.8,0\n0.01,2,6.8,200\n0.02,4,6.8,200\n';
+  const q = await call('POST', '/v1/aerofoil-responses', {body: {aerodynamics: 'quasi_steady_table', aerofoil: 'n18-csv', time_series: {csv}}});
+  assert.equal(q.status, 200, q.text);
+  assertContract('POST', '/v1/aerofoil-responses', q);
+  assert.equal(q.json.aerofoil, 'n18-csv');
+  assert.equal(q.json.series.cl[0], 0, 'a symmetric section at zero incidence');
+  const bad = await call('POST', '/v1/aerofoil-responses', {body: {time_series: {csv: csv.replace('0.02,4', '0.005,4')}}});
+  assert.equal(bad.status, 422);
+  assertContract('POST', '/v1/aerofoil-responses', bad);
+  assert.equal(bad.json.pointer, '/time_series/time_s/2');
+});
+
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
   const r = await call('GET', '/metrics');
   assert.equal(r.status, 200);
