@@ -332,10 +332,10 @@ json run_calibration(const json& body, const Limits&, bool name_required) {
   return out;
 }
 
-json run_reduction(const json& body, const Limits&, const CalibrationLookup& lookup) {
+json run_reduction(const json& body, const Limits& limits, const CalibrationLookup& lookup) {
   Reader root(body);
   rotor::RotorGeometry g;
-  decode_rotor(root.object("rotor"), g);
+  decode_rotor(root.object("rotor"), g, limits);  // a stored aerofoil's name resolves here too
   rotor::AirProperties air;
   const bool air_given = root.has("air");
   decode_air(root.object("air"), air);

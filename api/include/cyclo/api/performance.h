@@ -34,9 +34,9 @@ struct Limits {
   long max_sweep_points = 100000;         ///< harmonics x amplitudes x phases
   int sweep_threads = 2;                  ///< worker threads per sweep
   // Cam output (api/cam.h): refused up front from an estimate, and after generation from the mesh. The
-  // defaults pass the default plate at the finest chord tolerance (1e-4 mm: 55 000 triangles, 3.9 MB).
+  // defaults pass the default plate at the finest chord tolerance (1e-4 mm: 55 000 triangles, 4.6 MB with the 3MF).
   long max_cam_triangles = 75000;         ///< triangles of the STL mesh
-  std::size_t max_cam_bytes = 5u << 20;   ///< STL + DXF + both SVGs
+  std::size_t max_cam_bytes = 5u << 20;   ///< STL + 3MF + DXF + both SVGs
   /// Per request, not configuration: bounds on the model work (deadline, evaluations, cancellation),
   /// charged before every model evaluation. Null: unbounded (the CLI).
   const hhc::Budget* budget = nullptr;

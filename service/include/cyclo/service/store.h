@@ -6,7 +6,7 @@
 // does not show.
 //
 // Atomicity: a campaign, a run (with its reduction) and a set of perturbation cams are each one
-// transaction. A cam (request, manifest, STL, DXF, SVGs) is one row written in one transaction, so a
+// transaction. A cam (request, manifest, STL, 3MF, DXF, SVGs) is one row written in one transaction, so a
 // process killed at any moment leaves the cam either whole or absent.
 //
 // Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
@@ -17,9 +17,9 @@
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
 // cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 stores each
-// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 7 adds stored
-// aerofoils (tables unique by name, never changed once stored). Jobs that were
-// queued or running when the previous process died are marked failed with error code "interrupted" on open.
+// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 7
+// adds stored aerofoils (tables unique by name, never changed once stored). Jobs that were queued or running
+// when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
 // of deleted rows, are used again first) throws StoreFull and changes nothing. Small bookkeeping writes
