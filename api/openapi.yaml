@@ -393,6 +393,34 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/cams/{id}/cam.3mf:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCam3mf
+      summary: The cam solid as a 3MF package in millimetres (attachment)
+      description: |
+        The STL's mesh (the same triangles over shared vertices) as a 3MF package: one mesh object, unit
+        millimeter, base material PA12, named after the cam; metadata Title, Designer, Application, CreationDate
+        (the stored cam's created_at) and a Description whose key=value lines give material, units,
+        request_id (the cam's id), request_sha256 and triangles; the part number is the cam's id. Stored with
+        the cam and counted in its files (--max-cam-bytes) and the store's quota. A draft whose outlines cross has
+        no mesh and so no 3MF, nor has a cam stored before the service kept 3MF files: 404 saying which (the
+        cam's links then have no 3mf).
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: A zip (Open Packaging Conventions) holding 3D/3dmodel.model.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: attachment; filename="cam-ID-cam.3mf"}
+          content:
+            model/3mf:
+              schema: {type: string, format: binary}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /v1/cams/{id}/cam.dxf:
     parameters:
       - {$ref: '#/components/parameters/CamId'}
@@ -974,6 +1002,150 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils:
+    post:
+      operationId: createAerofoil
+      summary: Store an aerofoil's section tables under a name (CSV, AeroDyn, or JSON arrays)
+      description: |
+        The blade section's C_L, C_D (and C_M) against alpha at one or more Reynolds numbers (MODEL.md 11.1),
+        stored under `name`, which every operation then takes as `"rotor": {"aerofoil": "NAME"}` (resolved
+        before the model runs; the same answer as the table given inline). "csv": one table, columns
+        alpha_deg,cl,cd[,cm], '#' comments, at `reynolds`; "aerodyn": an OpenFAST AeroDyn v15 airfoil file, one
+        or more tables; "json": `tables`, one per Reynolds number, with arrays alpha_deg, cl, cd and optionally
+        cm. Full circle (-180..180 deg) or a symmetric half (0..180 deg, mirrored). The tables are stored as an
+        AeroDyn file (GET returns it as `aerodyn`). A stored aerofoil never changes: a name already taken is
+        409 name_taken. A bad table (unsorted or repeated angles, NaN, fewer than 2 rows, a gap over 30 deg,
+        Re <= 0) is 422 invalid_value naming the line (csv, aerodyn: at /text) or the row (json: at
+        /tables/i/alpha_deg/j), and nothing is stored.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/AerofoilRequest'}
+            example:
+              name: naca0018-re40k
+              description: Sheldahl and Klimas 1981, Re 40 000
+              format: csv
+              reynolds: 40000
+              text: "alpha_deg,cl,cd\n0,0,0.0214\n10,0.7,0.05\n20,0.6,0.3\n45,0.9,0.9\n90,0,1.8\n135,-0.7,1.1\n160,-0.7,0.3\n170,-0.6,0.1\n180,0,0.02\n"
+      responses:
+        '201':
+          description: Stored; Location names it.
+          headers:
+            Location: {description: 'The aerofoil: /v1/aerofoils/NAME.', schema: {type: string}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Aerofoil'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '409':
+          description: An aerofoil of that name is stored already. Code name_taken, pointer /name.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
+    get:
+      operationId: listAerofoils
+      summary: Stored aerofoils, newest first, a page at a time
+      security: [{}, {bearer: []}]
+      parameters:
+        - {name: limit, in: query, description: Items per page., schema: {type: integer, minimum: 1, maximum: 100, default: 20}}
+        - {name: cursor, in: query, description: The next_cursor of the previous page., schema: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}}
+      responses:
+        '200':
+          description: One page (without the tables' text).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/AerofoilList'}
+        '400': {$ref: '#/components/responses/InvalidParameter'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils/{name}:
+    parameters:
+      - {name: name, in: path, required: true, description: An aerofoil name., schema: {$ref: '#/components/schemas/CalibrationName'}}
+    get:
+      operationId: getAerofoil
+      summary: One stored aerofoil, its summary and its tables as an AeroDyn file
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The aerofoil.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Aerofoil'}
+        '400':
+          description: The name is not an aerofoil name. Code invalid_id.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoils/{name}/polar.svg:
+    parameters:
+      - {name: name, in: path, required: true, description: An aerofoil name., schema: {$ref: '#/components/schemas/CalibrationName'}}
+    get:
+      operationId: getAerofoilPolar
+      summary: C_L, C_D and C_M against alpha (deg), one curve per Reynolds number, SVG (inline)
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: Three panels (C_L, C_D, C_M about the quarter chord) against the angle of attack, -180..180 deg.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="aerofoil-NAME-polar.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400':
+          description: The name is not an aerofoil name. Code invalid_id.
+          content:
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/aerofoil-responses:
+    post:
+      operationId: aerofoilResponse
+      summary: The aerofoil on its own, driven by a time series (quasi-steady table or dynamic stall)
+      description: |
+        The same document as `cyclo aerofoil-response`, as OpenFAST's UnsteadyAero driver runs a section: the
+        chosen aerodynamics ("dynamic_stall", the default, or "quasi_steady_table", the table read at alpha_34
+        and Re) driven by `time_series` (arrays or CSV text; alpha_deg is the three-quarter-chord angle,
+        alpha_ac_deg the quarter-chord angle, default alpha_34 - omega c / (2 V); reynolds per sample, default
+        V c / kinematic_viscosity_m2_s) or by `sinusoidal` (pitching about mid-chord in a stream: OpenFAST's
+        driver SimMod 1). Returns C_L, C_D, C_M and, with dynamic stall, the states x1..x5, alpha_E, f and
+        the cutout weight per sample. The dynamic-stall state starts steady at the first sample. At most
+        1 000 000 samples.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/AerofoilResponseRequest'}
+            example: {sinusoidal: {mean_deg: 10, amplitude_deg: 10, reduced_frequency: 0.1, cycles: 6}}
+      responses:
+        '200':
+          description: One value per sample in each series.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/AerofoilResponse'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
 # --- paths added by later operations go above this line ---
 components:
   responses:
@@ -1230,7 +1402,11 @@ components:
                                  description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge). Default: the estimate.'}
         pitch_inertia_kg_m2: {type: number, minimum: 0, maximum: 100, default: 6.0e-6,
                               description: 'Moment of inertia about the pitch axis; at least blade_mass_kg x cg_behind_pitch_axis_m^2 (parallel-axis theorem). Default: the estimate.'}
-        aerofoil: {$ref: '#/components/schemas/InlineAerofoil'}
+        aerofoil:
+          description: 'An inline table, or the name of a stored aerofoil (POST /v1/aerofoils; the service only, where it is resolved before the model runs).'
+          oneOf:
+            - {$ref: '#/components/schemas/InlineAerofoil'}
+            - {$ref: '#/components/schemas/CalibrationName'}
         aerofoil_reynolds: {type: number, minimum: 1, maximum: 1.0e9,
                             description: 'Read the aerofoil tables at this chord Reynolds number instead of each sample''s rho V c / mu.'}
     InlineAerofoil:
@@ -1593,8 +1769,9 @@ components:
     CamManifest:
       type: object
       description: |
-        Written as manifest.json beside cam.stl (binary, mm), cam.dxf (R2000, $INSUNITS = 4; closed polylines
-        on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE; parameters on TEXT),
+        Written as manifest.json beside cam.stl (binary, mm), cam.3mf (the same mesh, 3MF), cam.dxf (R2000,
+        $INSUNITS = 4; closed polylines on OUTLINE, BORE, HOLES, NOTCH, GROOVE_INNER, GROOVE_OUTER, CENTRELINE;
+        parameters on TEXT),
         preview.svg, departure.svg and loads.svg. Frame: MODEL.md 1's XY seen from +Z, grooved face at
         z = plate_thickness_mm with the rotor on its +Z side, index notch on +X (psi = 0).
       required: [format, units, passed, draft, failed, inputs, pitch, kinematics, checks, geometry, performance, loads, files]
@@ -1695,6 +1872,7 @@ components:
             departure_svg: {type: string}
             loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service does not store it.'}
             manifest: {type: string}
+            3mf: {type: string, description: 'cam.3mf, the same mesh as a 3MF package; absent when there is no mesh (a draft whose outlines cross).'}
     HarmonicList:
       type: array
       minItems: 1
@@ -2225,6 +2403,7 @@ components:
             dxf: {type: string}
             preview: {type: string}
             departure: {type: string}
+            3mf: {type: string, description: 'The 3MF package (GET /v1/cams/{id}/cam.3mf); absent when the cam has none.'}
         manifest: {$ref: '#/components/schemas/CamManifest'}
     CamList:
       type: object
@@ -2721,6 +2900,7 @@ components:
             dxf: {type: string}
             preview: {type: string}
             departure: {type: string}
+            3mf: {type: string, description: The cam's 3MF package; absent when it has none.}
     CampaignIdentificationRequest:
       type: object
       additionalProperties: false
@@ -2955,4 +3135,155 @@ components:
         items: {type: array, items: {$ref: '#/components/schemas/Calibration'}}
         next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
         next: {type: [string, 'null'], description: The next page's URL.}
+    AerofoilTable:
+      type: object
+      additionalProperties: false
+      required: [reynolds, alpha_deg, cl, cd]
+      properties:
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: The table's chord Reynolds number.}
+        alpha_deg: {type: array, items: {type: number}, description: 'Strictly increasing, -180..180 or 0..180 (mirrored).'}
+        cl: {type: array, items: {type: number}}
+        cd: {type: array, items: {type: number}}
+        cm: {type: array, items: {type: number}, description: 'About the quarter chord, nose up positive; absent: zero.'}
+    AerofoilRequest:
+      type: object
+      additionalProperties: false
+      required: [name]
+      properties:
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        description: {type: string, maxLength: 2000, default: ''}
+        format: {type: string, enum: [csv, aerodyn, json], default: csv}
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: 'csv only (required there).'}
+        text: {type: string, description: csv and aerodyn (required there).}
+        tables: {type: array, minItems: 1, maxItems: 64, items: {$ref: '#/components/schemas/AerofoilTable'}, description: json only (required there).}
+    AerofoilSummary:
+      type: object
+      additionalProperties: false
+      required: [relative_thickness, tables]
+      properties:
+        relative_thickness: {type: number, description: t / c; 0 when not given.}
+        tables:
+          type: array
+          description: Per table, by increasing Reynolds number (MODEL.md 11.1's fits, as the model uses them).
+          items:
+            type: object
+            additionalProperties: false
+            required: [reynolds, rows, alpha_min_deg, alpha_max_deg, has_cm, zero_lift_angle_deg, lift_slope_per_rad,
+                       cl_max, alpha_cl_max_deg, cl_min, alpha_cl_min_deg, cd_min, alpha_cd_min_deg]
+            properties:
+              reynolds: {type: number}
+              rows: {type: integer, description: Rows over the full circle (a half table mirrored).}
+              alpha_min_deg: {type: number}
+              alpha_max_deg: {type: number}
+              has_cm: {type: boolean}
+              zero_lift_angle_deg: {type: number}
+              lift_slope_per_rad: {type: number}
+              cl_max: {type: number}
+              alpha_cl_max_deg: {type: number}
+              cl_min: {type: number}
+              alpha_cl_min_deg: {type: number}
+              cd_min: {type: number}
+              alpha_cd_min_deg: {type: number}
+    Aerofoil:
+      type: object
+      additionalProperties: false
+      required: [id, name, created_at, description, summary, links]
+      properties:
+        id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
+        name: {$ref: '#/components/schemas/CalibrationName'}
+        created_at: {type: string, format: date-time}
+        description: {type: string}
+        summary: {$ref: '#/components/schemas/AerofoilSummary'}
+        aerodyn: {type: string, description: 'GET /v1/aerofoils/{name} only: the tables as stored, an AeroDyn v15 airfoil file.'}
+        links:
+          type: object
+          additionalProperties: false
+          required: [self, polar]
+          properties:
+            self: {type: string}
+            polar: {type: string}
+    AerofoilList:
+      type: object
+      required: [items, next_cursor, next]
+      additionalProperties: false
+      properties:
+        items: {type: array, items: {$ref: '#/components/schemas/Aerofoil'}}
+        next_cursor: {type: [string, 'null'], description: Pass as cursor for the next (older) page; null on the last page.}
+        next: {type: [string, 'null'], description: The next page's URL.}
+    AerofoilResponseRequest:
+      type: object
+      additionalProperties: false
+      description: Exactly one of time_series and sinusoidal.
+      properties:
+        aerodynamics: {type: string, enum: [dynamic_stall, quasi_steady_table], default: dynamic_stall}
+        dynamic_stall:
+          type: object
+          additionalProperties: false
+          properties:
+            formulation: {type: string, enum: [hgm, hgm_vortex, oye], default: hgm}
+            f_st: {type: string, enum: [monotone, openfast], default: monotone}
+            integrator: {type: string, enum: [indicial, abm4], default: indicial, description: 'abm4: OpenFAST''s integrator (to match its driver).'}
+            T_f0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 3}
+            T_p: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 1.7}
+            T_V0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
+            T_VL: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11}
+            openfast_tu_limits: {type: boolean, default: false, description: 'Tu limited to [0.001, 50] s as OpenFAST does.'}
+        aerofoil:
+          description: An inline table, or a stored aerofoil's name (service only); absent, the NACA 0018 tables.
+          oneOf:
+            - {$ref: '#/components/schemas/InlineAerofoil'}
+            - {$ref: '#/components/schemas/CalibrationName'}
+        chord_m: {type: number, minimum: 0.001, maximum: 2, default: 0.05}
+        substeps: {type: integer, minimum: 1, maximum: 100, default: 1, description: 'Equal steps between samples, inputs interpolated linearly.'}
+        kinematic_viscosity_m2_s: {type: number, minimum: 1.0e-7, maximum: 1.0e-2, default: 1.5e-5}
+        reynolds: {type: number, minimum: 1, maximum: 1.0e9, description: One Reynolds number for every sample (instead of V c / nu).}
+        time_series:
+          type: object
+          additionalProperties: false
+          description: 'Arrays of one value per sample, or csv: a header naming the same columns, one row per sample.'
+          properties:
+            time_s: {type: array, items: {type: number}}
+            alpha_deg: {type: array, items: {type: number, minimum: -180, maximum: 180}, description: Three-quarter-chord angle of attack.}
+            speed_m_s: {type: array, items: {type: number, exclusiveMinimum: 0}}
+            pitch_rate_deg_s: {type: array, items: {type: number}}
+            alpha_ac_deg: {type: array, items: {type: number}, description: Quarter-chord angle of attack (optional).}
+            reynolds: {type: array, items: {type: number}}
+            csv: {type: string}
+        sinusoidal:
+          type: object
+          additionalProperties: false
+          properties:
+            mean_deg: {type: number, minimum: -90, maximum: 90, default: 0}
+            amplitude_deg: {type: number, minimum: 0, maximum: 90, default: 10}
+            reduced_frequency: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.1, description: k = omega c / (2 U).}
+            cycles: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
+            steps_per_cycle: {type: integer, minimum: 8, maximum: 100000, default: 1440}
+            speed_m_s: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6.8}
+    AerofoilResponse:
+      type: object
+      additionalProperties: false
+      required: [aerodynamics, aerofoil, chord_m, samples, reynolds_clamped_samples, units, series]
+      properties:
+        aerodynamics: {type: string, enum: [dynamic_stall, quasi_steady_table]}
+        aerofoil: {type: string}
+        chord_m: {type: number}
+        samples: {type: integer}
+        reynolds_clamped_samples: {type: integer, description: Samples whose Re lay outside the tables' range.}
+        units: {type: object}
+        dynamic_stall: {type: object, description: The settings used (dynamic_stall only).}
+        series:
+          type: object
+          required: [time_s, alpha_deg, alpha_ac_deg, speed_m_s, pitch_rate_deg_s, reynolds, cl, cd, cm]
+          additionalProperties: {type: array}
+          properties:
+            time_s: {type: array, items: {type: number}}
+            alpha_deg: {type: array, items: {type: number}}
+            alpha_ac_deg: {type: array, items: {type: number}}
+            speed_m_s: {type: array, items: {type: number}}
+            pitch_rate_deg_s: {type: array, items: {type: number}}
+            reynolds: {type: array, items: {type: number}}
+            cl: {type: array, items: {type: number}}
+            cd: {type: array, items: {type: number}}
+            cm: {type: array, items: {type: number}}
+          description: 'One value per sample; dynamic_stall adds cn, cc, alpha_e_deg, f, f_st_alpha_e, ua_weight, vortex_on, x1_rad, x2_rad, x3, x4_f, x5_cn_vortex.'
 # --- schemas added by later operations go above this line ---

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cyclo/api/aerofoil_response.h"
 #include "cyclo/api/hhc.h"
 #include "cyclo/api/simulation.h"
 
@@ -41,6 +42,8 @@ const std::vector<Operation>& operations() {
       {"identification", {}, [](const json& b, const Context& c) { return answer(run_identification(b, c.limits)); }},
       {"campaign_simulation", [](const json& b, const Limits& l) { (void)decode_simulation_request(b, l); },
        [](const json& b, const Context& c) { return answer(run_simulation(b, c.limits, c.progress, c.cancel)); }},
+      {"aerofoil_response", [](const json& b, const Limits& l) { validate_aerofoil_response(b, l); },
+       [](const json& b, const Context& c) { return answer(run_aerofoil_response(b, c.limits)); }},
   };
   return list;
 }

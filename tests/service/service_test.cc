@@ -332,7 +332,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
-        "ALTER TABLE campaigns DROP COLUMN controller; "
+        "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
         "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -381,7 +381,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE campaigns DROP COLUMN controller; "
+    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
                        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
                        "UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -420,7 +420,8 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
+    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
+                       "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -439,6 +440,106 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
     EXPECT_TRUE(s.set_campaign_controller(c.id, nullptr));
     EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Version 7: a cam keeps its 3MF package; a version-6 database's cams come back without one (and still with
+// their STL), a draft without a mesh stores none, and the 3MF counts against the quota.
+TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
+  const auto dir = temp_dir("store-v6");
+  CamRecord old_cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>"};
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  {
+    Store s(dir);
+    s.put_cam(old_cam);
+    s.put_campaign(c);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+  EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
+  EXPECT_FALSE(s.cam_file(old_cam.id, CamFile::kThreeMf));
+  EXPECT_FALSE(s.cam(old_cam.id)->has_threemf);
+
+  CamRecord with = old_cam;
+  with.id = new_ulid();
+  with.threemf = std::string("PK\x03\x04", 4) + std::string(100, 'z');
+  CamRecord draft = old_cam;
+  draft.id = new_ulid();  // a draft whose outlines cross: no mesh, no 3MF
+  s.put_campaign_cams(c.id, {with, draft},
+                      {{0, with.id, "perturbation", json::object(), with.created_at, true},
+                       {0, draft.id, "perturbation", json::object(), draft.created_at, true}});
+  EXPECT_EQ(*s.cam_file(with.id, CamFile::kThreeMf), with.threemf);
+  EXPECT_TRUE(s.cam(with.id)->has_threemf);
+  EXPECT_FALSE(s.cam_file(draft.id, CamFile::kThreeMf));
+  EXPECT_FALSE(s.cam(draft.id)->has_threemf);
+  const auto listed = s.list_cams(10, std::nullopt);
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[0].has_threemf, listed[0].id == with.id);
+  EXPECT_EQ(listed[1].has_threemf, listed[1].id == with.id);
+  const auto cams = s.campaign_cams(c.id);
+  ASSERT_EQ(cams.size(), 2u);
+  EXPECT_TRUE(cams[0].has_threemf);
+  EXPECT_FALSE(cams[1].has_threemf);
+
+  // The quota counts the 3MF: a cam whose other files fit but whose 3MF does not is refused whole.
+  s.set_quota(s.used_bytes() + (300u << 10));
+  CamRecord big = old_cam;
+  big.id = new_ulid();
+  big.threemf = std::string(400u << 10, 'm');
+  EXPECT_THROW(s.put_cam(big), StoreFull);
+  EXPECT_FALSE(s.cam(big.id));
+  big.threemf = std::string(100u << 10, 'm');
+  s.put_cam(big);
+  EXPECT_EQ(s.cam_file(big.id, CamFile::kThreeMf)->size(), 100u << 10);
+  std::filesystem::remove_all(dir);
+}
+
+// Version 8: stored aerofoils, unique by name (a taken name stores nothing), found by name with their tables,
+// listed newest first without them; a version-7 database gains the table and keeps its cams.
+TEST(Store, StoredAerofoilsAreUniqueByName) {
+  const auto dir = temp_dir("store-aerofoils");
+  CamRecord cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>", "3mf"};
+  {
+    Store s(dir);
+    s.put_cam(cam);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+  EXPECT_EQ(*s.cam_file(cam.id, CamFile::kThreeMf), "3mf");
+  const json summary = {{"tables", json::array({json{{"reynolds", 40000}}})}};
+  AerofoilRecord a{new_ulid(), "n18", now_rfc3339(), "tunnel", json{{"format", "csv"}}, "! AeroDyn text\n", summary};
+  s.put_aerofoil(a);
+  AerofoilRecord again = a;
+  again.id = new_ulid();
+  again.aerodyn = "other";
+  EXPECT_THROW(s.put_aerofoil(again), StoreConflict);
+  EXPECT_EQ(s.aerofoil("n18")->aerodyn, a.aerodyn);  // the first one, unchanged
+  EXPECT_TRUE(s.aerofoil("n18")->request.is_null());
+  EXPECT_EQ(s.aerofoil("n18", true)->request, a.request);
+  EXPECT_EQ(s.aerofoil("n18")->summary, summary);
+  EXPECT_FALSE(s.aerofoil("n19"));
+  AerofoilRecord b{new_ulid(), "plate", now_rfc3339(), "", json::object(), "text", summary};
+  s.put_aerofoil(b);
+  const auto list = s.list_aerofoils(10, std::nullopt);
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0].name, "plate");
+  EXPECT_EQ(list[1].name, "n18");
+  EXPECT_TRUE(list[1].aerodyn.empty());  // the listing carries no tables
+  EXPECT_EQ(s.list_aerofoils(10, list[0].id).size(), 1u);
   std::filesystem::remove_all(dir);
 }
 

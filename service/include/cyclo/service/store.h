@@ -6,7 +6,7 @@
 // does not show.
 //
 // Atomicity: a campaign, a run (with its reduction) and a set of perturbation cams are each one
-// transaction. A cam (request, manifest, STL, DXF, SVGs) is one row written in one transaction, so a
+// transaction. A cam (request, manifest, STL, 3MF, DXF, SVGs) is one row written in one transaction, so a
 // process killed at any moment leaves the cam either whole or absent.
 //
 // Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
@@ -16,9 +16,11 @@
 // (campaigns.calibration references calibrations.name). Version 4 stores with each run what the model predicted
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
-// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
-// campaign's controller (campaigns.controller, JSON; null for the batch identification). Jobs that were
-// queued or running when the previous process died are marked failed with error code "interrupted" on open.
+  // cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
+  // campaign's controller (campaigns.controller, JSON; null for the batch identification). Version 7 stores each
+  // cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 8
+  // adds stored aerofoils (tables unique by name, never changed once stored). Jobs that were queued or running
+  // when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
 // of deleted rows, are used again first) throws StoreFull and changes nothing. Small bookkeeping writes
@@ -48,15 +50,17 @@ struct CamRecord {
   json request;
   json manifest;
   std::string stl, dxf, svg, departure_svg;
+  std::string threemf;  ///< the 3MF package; empty: none (a draft without a mesh), stored as NULL
 };
 
 struct CamSummary {
   std::string id;
   std::string created_at;
   json manifest;
+  bool has_threemf = false;  ///< a 3MF is stored (none for a draft without a mesh, or a cam stored before version 6)
 };
 
-enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg };
+enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg, kThreeMf };
 
 struct JobRecord {
   std::string id;
@@ -91,6 +95,17 @@ struct CalibrationRecord {
   json axes;     ///< {fx?, fy?, mz?: {source, min_hz, max_hz, near_resonance_hz, points}}
 };
 
+/// A stored aerofoil: its tables (as an AeroDyn file) under a unique name, never changed.
+struct AerofoilRecord {
+  std::string id;
+  std::string name;
+  std::string created_at;
+  std::string description;
+  json request;         ///< as posted; not returned by the listing
+  std::string aerodyn;  ///< the tables, written as an AeroDyn file (reads back to the same doubles)
+  json summary;         ///< per table: Reynolds number, rows, alpha_0, lift slope, C_L max/min, C_D min
+};
+
 /// One measured run of a campaign.
 struct RunRecord {
   std::string id;
@@ -113,6 +128,7 @@ struct CampaignCamRecord {
   json detail;             ///< {hhc, component?, amplitude_deg?, phase_deg?}
   std::string created_at;
   bool stored = true;      ///< false once the cam itself was deleted (the entry stays)
+  bool has_threemf = false;  ///< the stored cam has a 3MF
 };
 
 class StoreError : public std::runtime_error {
@@ -137,7 +153,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 6;
+  static constexpr int kSchemaVersion = 8;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -156,6 +172,7 @@ class Store {
 
   void put_cam(const CamRecord& cam);
   std::optional<CamSummary> cam(const std::string& id);
+  /// The file's bytes; nullopt when there is no such cam, or (kThreeMf) when the cam has no 3MF.
   std::optional<std::string> cam_file(const std::string& id, CamFile which);
   /// Newest first; `before` (an id) continues a listing after its last item.
   std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
@@ -194,6 +211,13 @@ class Store {
   std::optional<CalibrationRecord> calibration(const std::string& name, bool with_request = false);
   /// Newest first, without the requests.
   std::vector<CalibrationRecord> list_calibrations(int limit, const std::optional<std::string>& before);
+
+  /// Throws StoreConflict when the name is taken.
+  void put_aerofoil(const AerofoilRecord& aerofoil);
+  /// By name, with its AeroDyn text; the posted request only when asked for.
+  std::optional<AerofoilRecord> aerofoil(const std::string& name, bool with_request = false);
+  /// Newest first, without the requests or the tables' text.
+  std::vector<AerofoilRecord> list_aerofoils(int limit, const std::optional<std::string>& before);
 
   void put_job(const JobRecord& job);
   void update_job(const std::string& id, const std::string& state, double progress, const json& result,
