@@ -127,8 +127,9 @@ test('finding 4: past the deadline a synchronous optimisation is 422 too_much_wo
     assert.ok(dms < 4000, `stopped after ${dms} ms`);
     console.log(`deadline 2 s: refused up front in ${ms} ms, stopped at the deadline after ${dms} ms`);
 
-    // The same request as a job: accepted, and bounded by the job deadline.
-    const a = await request(svc.base, 'POST', '/v1/optimisations', {body: heavy, headers: {Prefer: 'respond-async'}});
+    // As a job: accepted, and bounded by the job deadline. The job runs the full 2000 evaluations (five times the
+    // 400 that already outran 2 s above), so it cannot finish inside 3 s on any machine this test runs on.
+    const a = await request(svc.base, 'POST', '/v1/optimisations', {body: HEAVY, headers: {Prefer: 'respond-async'}});
     assert.equal(a.status, 202, a.text.slice(0, 300));
     assert.equal(a.json.kind, 'optimisation');
     assert.equal(a.headers.get('preference-applied'), 'respond-async');
