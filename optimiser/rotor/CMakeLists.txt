@@ -49,24 +49,27 @@ add_library(cyclo_rotor
   src/separation.cc
   # built-in models (src/builtin_models.h)
   src/aerodynamics/attached.cc
+  src/aerodynamics/vortex.cc
+  src/inflow/none.cc
   src/inflow/uniform.cc
-)
-add_library(cyclo::rotor ALIAS cyclo_rotor)
-target_include_directories(cyclo_rotor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cyclo_rotor PUBLIC Eigen3::Eigen)
-
-# The discrete-vortex rotor model (issue 17): LDVM blades in one 2D vortex field, a tree code for the
-# vortex interactions (a small worker pool of std::threads), flow pictures. Kept apart from cyclo_rotor
-# until it is wired in as an aerodynamics model.
-find_package(Threads REQUIRED)
-add_library(cyclo_vortex
+  # the discrete-vortex rotor (issue 17): LDVM blades in one 2D vortex field, a tree code for the
+  # vortex interactions (a small worker pool of std::threads), flow pictures
   src/vortex/ldvm.cc
   src/vortex/rotor.cc
   src/vortex/summation.cc
   src/vortex/svg.cc
 )
-add_library(cyclo::vortex ALIAS cyclo_vortex)
-target_link_libraries(cyclo_vortex PUBLIC cyclo::rotor PRIVATE Threads::Threads)
+add_library(cyclo::rotor ALIAS cyclo_rotor)
+target_include_directories(cyclo_rotor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(cyclo_rotor PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
 # The vortex sums call sqrt only on non-negative arguments: without errno, and with the reductions
 # marked `omp simd` (-fopenmp-simd: the pragma only, no OpenMP run time), they vectorise.
-target_compile_options(cyclo_vortex PRIVATE -fno-math-errno -fopenmp-simd)
+set_source_files_properties(src/vortex/ldvm.cc src/vortex/rotor.cc src/vortex/summation.cc src/vortex/svg.cc
+  PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fopenmp-simd")
+
+# The discrete-vortex rotor is part of cyclo_rotor since it is the aerodynamics model "vortex" (a
+# built-in model's registration lives in the library); cyclo::vortex names it for its own tests.
+add_library(cyclo_vortex INTERFACE)
+add_library(cyclo::vortex ALIAS cyclo_vortex)
+target_link_libraries(cyclo_vortex INTERFACE cyclo::rotor)

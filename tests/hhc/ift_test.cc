@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../rotor/test_models.h"
+#include "cyclo/hhc/optimise.h"
 #include "cyclo/hhc/sensitivity.h"
 #include "test_case.h"
 
@@ -91,14 +92,84 @@ TEST(PluggedModels, DoubleOnlyModelRefusesExactDerivativesButDifferencesWork) {
   const RotorResponse response(model, {3});
   Jacobian jac;
   EXPECT_THROW(response.Evaluate(Eigen::VectorXd::Zero(2), &jac), rotor::UnsupportedScalarError);
+  std::string why;
+  EXPECT_FALSE(response.exact_derivatives(&why));
+  EXPECT_NE(why.find("test_constant_lift_double"), std::string::npos) << why;
   SensitivityOptions o;
   o.harmonics = {3};
   o.scheme = Scheme::kForward;
-  const SensitivitySummary s = compute_sensitivity(response, o);
-  EXPECT_EQ(s.matrix.cols(), 2);
-  EXPECT_GT(s.matrix.norm(), 0.0);
+  const SensitivitySummary forward = compute_sensitivity(response, o);
+  EXPECT_EQ(forward.matrix.cols(), 2);
+  EXPECT_GT(forward.matrix.norm(), 0.0);
+  EXPECT_EQ(forward.scheme, Scheme::kForward);
+  EXPECT_TRUE(forward.note.empty());
+  // Exact asked of a double-only model: forward differences with the same perturbation, and the
+  // summary says why. The same runs, so the same matrix to the bit.
   o.scheme = Scheme::kExact;
-  EXPECT_THROW(compute_sensitivity(response, o), rotor::UnsupportedScalarError);
+  const SensitivitySummary fallback = compute_sensitivity(response, o);
+  EXPECT_EQ(fallback.scheme, Scheme::kForward);
+  EXPECT_NE(fallback.note.find("supports double only"), std::string::npos) << fallback.note;
+  EXPECT_NE(fallback.note.find("forward differences with a 1 deg perturbation"), std::string::npos) << fallback.note;
+  EXPECT_EQ(fallback.matrix, forward.matrix);
+}
+
+TEST(PluggedModels, OptimisersFallBackToDifferencesForADoubleOnlyModel) {
+  // The single step with an exact matrix asked for becomes the forward-difference single step (same
+  // answer to the bit as asking for it); Ipopt with exact gradients runs on central differences.
+  const rotor::RotorModel model(with("test_constant_lift_double", "uniform"));
+  const RotorResponse response(model, {3}, {.warm_start = true, .pitch_extrema = false});
+  OptimisationOptions o;
+  o.single_step_scheme = Scheme::kExact;
+  const OptimisationSummary fallback = optimise(response, o);
+  o.single_step_scheme = Scheme::kForward;
+  const OptimisationSummary forward = optimise(response, o);
+  EXPECT_EQ(fallback.gradient, "finite_difference");
+  EXPECT_NE(fallback.derivatives_note.find("supports double only"), std::string::npos) << fallback.derivatives_note;
+  EXPECT_NE(fallback.message.find(fallback.derivatives_note), std::string::npos);
+  EXPECT_TRUE(forward.derivatives_note.empty());
+  EXPECT_EQ(fallback.u, forward.u);
+  o.method = Method::kIpopt;
+  o.gradient = Gradient::kExact;
+  const OptimisationSummary ipopt = optimise(response, o);
+  EXPECT_TRUE(ipopt.usable()) << ipopt.message;
+  EXPECT_EQ(ipopt.gradient, "finite_difference");
+  EXPECT_NE(ipopt.derivatives_note.find("central-difference gradients"), std::string::npos) << ipopt.derivatives_note;
+  // A model with exact derivatives keeps them.
+  const rotor::RotorModel exact_model(with("test_constant_lift", "uniform"));
+  const RotorResponse exact(exact_model, {3}, {.warm_start = true, .pitch_extrema = false});
+  o.method = Method::kSingleStep;
+  o.single_step_scheme = Scheme::kExact;
+  const OptimisationSummary kept = optimise(exact, o);
+  EXPECT_EQ(kept.gradient, "exact");
+  EXPECT_TRUE(kept.derivatives_note.empty());
+}
+
+TEST(PluggedModels, VortexModelGivesAFiniteSensitivityMatrixByDifferences) {
+  // The discrete-vortex model (double only) at a small step count: 48 steps of the march (7.5 deg),
+  // 3 revolutions, one blade-passage harmonic pair. The matrix comes by forward differences (the
+  // fallback) and is finite; its 4/Rev entries are not zero (the 3/Rev input moves the 4/Rev load).
+  rotor::PerformanceCase c = test::default_case();
+  c.model.aerodynamics = "vortex";
+  c.model.inflow = "none";
+  c.model.steps_per_revolution = 48;
+  c.model.vibration_harmonic_count = 1;
+  c.model.vortex.steps_per_revolution = 48;
+  c.model.vortex.min_revolutions = c.model.vortex.max_revolutions = 3;
+  c.model.vortex.average_revolutions = 1;
+  const rotor::RotorModel model(c);
+  EXPECT_FALSE(model.supports_exact_derivatives());
+  const RotorResponse response(model, {3}, {.warm_start = false, .pitch_extrema = false});
+  SensitivityOptions o;
+  o.harmonics = {3};
+  o.scheme = Scheme::kExact;
+  const SensitivitySummary s = compute_sensitivity(response, o);
+  EXPECT_EQ(s.scheme, Scheme::kForward);
+  EXPECT_NE(s.note.find("'vortex'"), std::string::npos) << s.note;
+  ASSERT_EQ(s.matrix.rows(), 4);
+  ASSERT_EQ(s.matrix.cols(), 2);
+  EXPECT_TRUE(s.matrix.allFinite());
+  EXPECT_GT(s.matrix.norm(), 0.0);
+  EXPECT_EQ(s.work.solves, 3);
 }
 
 }  // namespace

@@ -13,5 +13,5 @@ cyclo_test(rotor_stall_tests
 target_compile_definitions(rotor_stall_tests PRIVATE CYCLO_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 
 cyclo_test(vortex_tests
-  SOURCES vortex_summation_test.cc vortex_plate_test.cc vortex_rotor_test.cc
+  SOURCES vortex_summation_test.cc vortex_plate_test.cc vortex_rotor_test.cc vortex_model_test.cc
   LIBS cyclo::vortex)

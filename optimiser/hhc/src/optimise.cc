@@ -267,6 +267,29 @@ std::vector<ConstraintReport> Problem::report(const Evaluation& e, const Eigen::
 OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptions& o) {
   std::string why;
   if (!o.IsValid(model.output_count(), &why)) throw std::invalid_argument(why);
+  const bool step_exact = (o.method == Method::kSingleStep && o.single_step_scheme == Scheme::kExact);
+  const bool uses_gradient = o.method == Method::kIpopt ||
+                             (o.method == Method::kNlopt && (o.nlopt_algorithm == NloptAlgorithm::kSlsqp ||
+                                                             o.nlopt_algorithm == NloptAlgorithm::kMma));
+  const bool gradient_exact = o.method != Method::kSingleStep && o.gradient == Gradient::kExact &&
+                              (uses_gradient || o.start == StartPoint::kSingleStep);
+  std::string no_exact;
+  if ((step_exact || gradient_exact) && !model.exact_derivatives(&no_exact)) {
+    OptimisationOptions f = o;
+    std::string instead;
+    if (step_exact) {
+      f.single_step_scheme = Scheme::kForward;
+      instead = "a forward-difference sensitivity matrix";
+    }
+    if (gradient_exact) {
+      f.gradient = Gradient::kFiniteDifference;
+      instead = "central-difference gradients";
+    }
+    OptimisationSummary s = optimise(model, f);
+    s.derivatives_note = no_exact + "; " + instead + " instead";
+    s.message += " (" + s.derivatives_note + ")";
+    return s;
+  }
   if (model.harmonics() != o.harmonics) throw std::invalid_argument("the model's inputs are not the options' harmonics");
   const auto t0 = std::chrono::steady_clock::now();
   const Counters c0 = model.counters();

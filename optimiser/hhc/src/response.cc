@@ -124,8 +124,19 @@ void RotorResponse::derivative_pass(const Eigen::VectorXd& u, const std::vector<
     for (int q = 0; q < count; ++q) (*f_d)(r, first + q) = f[r]->d[q];
 }
 
+bool RotorResponse::exact_derivatives(std::string* why) const {
+  if (model_.supports_exact_derivatives()) return true;
+  try {
+    model_.require_exact_derivatives();
+  } catch (const rotor::UnsupportedScalarError& e) {
+    if (why) *why = e.what();
+  }
+  return false;
+}
+
 Evaluation RotorResponse::Evaluate(const Eigen::VectorXd& u, Jacobian* jac) const {
   if (u.size() != input_count()) throw std::invalid_argument("RotorResponse: wrong input size");
+  if (jac) model_.require_exact_derivatives();  // rotor::UnsupportedScalarError for a double-only model, before any work
   if (options_.budget) options_.budget->charge();
   const auto& c = model_.performance_case();
   const std::vector<rotor::HarmonicInput> sched = schedule(u);
@@ -152,7 +163,6 @@ Evaluation RotorResponse::Evaluate(const Eigen::VectorXd& u, Jacobian* jac) cons
     e.peak_pitch_rad = peak.value_rad, e.trough_pitch_rad = trough.value_rad;
   }
   if (!jac) return e;
-  model_.require_exact_derivatives();  // throws rotor::UnsupportedScalarError for a double-only model
 
   // Forward-mode passes over the directions [x (m), u (k)] in chunks (each pass one revolution).
   const int m = static_cast<int>(st.state.size()), k = input_count();

@@ -1,6 +1,7 @@
 #include "cyclo/hhc/sensitivity.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <set>
 
@@ -72,9 +73,17 @@ SensitivitySummary compute_sensitivity(const ResponseModel& model, const Sensiti
   const auto t0 = std::chrono::steady_clock::now();
   const Counters c0 = model.counters();
   SensitivitySummary s;
+  s.scheme = o.scheme;
+  std::string why;
+  if (o.scheme == Scheme::kExact && !model.exact_derivatives(&why)) {
+    s.scheme = Scheme::kForward;
+    char step[32];
+    std::snprintf(step, sizeof step, "%.6g", o.perturbation_rad * rotor::kDegPerRad);
+    s.note = why + "; forward differences with a " + step + " deg perturbation instead";
+  }
   const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(model.input_count());
   s.baseline = model.Evaluate(u0, nullptr);
-  s.matrix = sensitivity_at(model, u0, s.baseline, o.scheme, o.perturbation_rad);
+  s.matrix = sensitivity_at(model, u0, s.baseline, s.scheme, o.perturbation_rad);
   s.rows = model.output_labels();
   s.columns = input_labels(model.harmonics());
   s.work = model.counters() - c0;

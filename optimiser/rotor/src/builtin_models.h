@@ -4,3 +4,5 @@
 // CYCLO_BUILTIN_MODEL(register_NAME)
 CYCLO_BUILTIN_MODEL(register_attached_aerodynamics)
 CYCLO_BUILTIN_MODEL(register_uniform_inflow)
+CYCLO_BUILTIN_MODEL(register_no_inflow)
+CYCLO_BUILTIN_MODEL(register_vortex_aerodynamics)

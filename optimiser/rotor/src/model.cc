@@ -29,6 +29,9 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
   trig_ = TrigTable(n);
   end_plate_power_ = opt.end_plates ? rotor::end_plate_power_w(g, case_.air, omega_) : 0.0;
 
+  // The selected models, for every scalar each supports.
+  const ModelRegistry& registry = model_registry();
+  const auto aero = registry.aerodynamics(opt.aerodynamics);
   // Kinematics stage, baseline part: the blade grids and the eccentric's schedule on them.
   const PitchSchedule schedule(EccentricLinkage(g), case_.eccentricity_m, case_.eccentric_rotation_rad);
   layout_.samples = n;
@@ -38,7 +41,7 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
   for (int q = 0; q < g.blade_count; ++q) {
     BladeGrid& b = layout_.grids[q];
     b.offset_rad = 2.0 * kPi * q / g.blade_count;
-    if ((static_cast<long>(n) * q) % g.blade_count == 0) {
+    if (!aero->every_blade && (static_cast<long>(n) * q) % g.blade_count == 0) {
       b.shift = static_cast<int>(static_cast<long>(n) * q / g.blade_count);
       if (q > 0) continue;  // reuses blade 1's series
     }
@@ -52,10 +55,12 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
     }
   }
 
-  // The selected models, for every scalar each supports.
-  const ModelRegistry& registry = model_registry();
-  const auto aero = registry.aerodynamics(opt.aerodynamics);
+
   const auto inflow = registry.inflow(opt.inflow);
+  if (aero->owns_inflow && opt.inflow != "none")
+    throw std::invalid_argument("aerodynamics model '" + aero->name +
+                                "' carries the induced flow in its own wake: the inflow model must be \"none\", got \"" +
+                                opt.inflow + "\"");
   std::vector<std::shared_ptr<const LoadEntry>> extra;
   for (const auto& name : opt.extra_loads) extra.push_back(registry.load_contribution(name));
   exact_ = aero->scalars == ScalarSupport::kDoubleAndJets && inflow->scalars == ScalarSupport::kDoubleAndJets;

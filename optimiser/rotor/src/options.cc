@@ -42,6 +42,19 @@ bool AirProperties::IsValid(std::string* why) const {
   return true;
 }
 
+bool VortexModelOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) { if (why) *why = "vortex: " + m; return false; };
+  if (steps_per_revolution < 16) return fail("steps per revolution must be >= 16, got " + std::to_string(steps_per_revolution));
+  if (min_revolutions < 2) return fail("minimum revolutions must be >= 2, got " + std::to_string(min_revolutions));
+  if (max_revolutions < min_revolutions)
+    return fail("maximum revolutions must be >= minimum revolutions (" + std::to_string(min_revolutions) + "), got " +
+                std::to_string(max_revolutions));
+  if (average_revolutions < 1) return fail("averaged revolutions must be >= 1, got " + std::to_string(average_revolutions));
+  if (!(periodicity_tolerance > 0.0)) return fail("periodicity tolerance must be > 0");
+  if (!(lesp_critical > 0.0)) return fail("critical LESP must be > 0");
+  return true;
+}
+
 bool ModelOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
   if (steps_per_revolution < 16) return fail("steps per revolution must be >= 16");
@@ -53,6 +66,7 @@ bool ModelOptions::IsValid(std::string* why) const {
   if (harmonic_count < 1) return fail("harmonic count must be >= 1");
   if (aerodynamics.empty()) return fail("an aerodynamics model name is needed (e.g. \"attached\")");
   if (inflow.empty()) return fail("an inflow model name is needed (e.g. \"uniform\")");
+  if (!vortex.IsValid(why)) return false;
   for (std::size_t i = 0; i < extra_loads.size(); ++i) {
     if (extra_loads[i].empty() || extra_loads[i] == "aerodynamic")
       return fail("extra load " + std::to_string(i) + " must name a registered contribution other than \"aerodynamic\"");

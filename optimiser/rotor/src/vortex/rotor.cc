@@ -70,6 +70,22 @@ bool VortexRotorOptions::IsValid(std::string* why) const {
 
 VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& air, double rpm,
                                    const PitchSchedule& schedule, const VortexRotorOptions& o) {
+  if (!o.IsValid(nullptr) || !(rpm > 0.0) || !std::isfinite(rpm) || !g.IsValid(nullptr))
+    return run_vortex_rotor(g, air, rpm, BladePitch{}, o);  // throws, naming the field
+  const int nb = g.blade_count, n = o.steps_per_revolution;
+  // Every azimuth the blades visit, checked once so that a schedule the linkage cannot reach fails
+  // before the march (GeometryError, with the reachable range).
+  for (int j = 0; j < n; ++j) (void)schedule(2.0 * kPi * j / n);
+  return run_vortex_rotor(
+      g, air, rpm,
+      [&](int q, int j) {
+        return schedule(2.0 * kPi * (static_cast<double>(j) / n + static_cast<double>(q) / nb));
+      },
+      o);
+}
+
+VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& air, double rpm,
+                                   const BladePitch& pitch, const VortexRotorOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!g.IsValid(&why)) throw std::invalid_argument("rotor: " + why);
@@ -81,14 +97,13 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
   const double omega = 2.0 * kPi * rpm / 60.0, R = g.radius_m, c = g.chord_m, S = g.span_m;
   const double dt = 2.0 * kPi / (omega * n);
   const double rho = air.density_kg_m3();
-  // Every azimuth the blades visit, checked once so that a schedule the linkage cannot reach fails
-  // before the march (GeometryError, with the reachable range).
-  for (int j = 0; j < n; ++j) (void)schedule(2.0 * kPi * j / n);
+  if (!pitch) throw std::invalid_argument("vortex rotor: no pitch given");
 
   LdvmOptions lo;
   lo.time_step_s = dt;
   lo.reference_speed_m_s = omega * R;
   lo.density_kg_m3 = rho;
+  lo.free_stream_m_s = o.free_stream_m_s;
   lo.chord_points = o.chord_points;
   lo.fourier_terms = o.fourier_terms;
   lo.leading_edge_shedding = o.leading_edge_shedding;
@@ -145,7 +160,7 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
       const int j = s % n;  // sample index: blade 1 at 2 pi j / n
       for (int q = 0; q < nb; ++q) {
         const double psi = 2.0 * kPi * (static_cast<double>(j) / n + static_cast<double>(q) / nb);
-        const PitchState<double> ps = schedule(psi);
+        const PitchState<double> ps = pitch(q, j);
         const double cp = std::cos(psi), sp = std::sin(psi);
         motion[q].pivot_m = {R * cp, R * sp};
         motion[q].pivot_velocity_m_s = {-omega * R * sp, omega * R * cp};

@@ -117,10 +117,16 @@ struct OptimisationSummary {
   Counters work;            ///< model work in all
   double wall_time_s = 0;
   std::string gradient;     ///< "exact", "finite_difference" or "none"
+  /// Set when exact derivatives were asked for but the model has none (a double-only model): the
+  /// reason, and what was used instead (also appended to `message`).
+  std::string derivatives_note;
 };
 
 /// Runs the chosen method on `model` (its inputs must be options.harmonics, in order).
 /// Never throws for solver trouble: that is a Status. Throws std::invalid_argument for invalid options.
+/// With a model without exact derivatives (ResponseModel::exact_derivatives), an exact gradient becomes
+/// Gradient::kFiniteDifference (central, finite_difference_step_rad) and an exact single-step matrix
+/// Scheme::kForward (single_step_perturbation_rad); derivatives_note says so.
 OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptions& options);
 
 /// u = argmin (z0 + T u - z_ref)^T Wz (..) + u^T Wu u by SVD of [Wz^1/2 T; Wu^1/2].

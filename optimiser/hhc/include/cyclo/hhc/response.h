@@ -26,7 +26,8 @@
 // up to 34 directions (uniform inflow and 16 harmonics: 2 + 32), several for more (a 72-unknown inflow
 // with 2 inputs: 34 + 34 + 6). Every pass is one revolution. With a double-only model (ScalarSupport::
 // kDoubleOnly) exact derivatives are unavailable: Evaluate with a Jacobian throws
-// rotor::UnsupportedScalarError; use finite differences (Scheme::kForward/kCentral) instead.
+// rotor::UnsupportedScalarError before it evaluates anything; exact_derivatives() says so beforehand,
+// and compute_sensitivity() and optimise() then use finite differences and state why in their result.
 #pragma once
 
 #include <Eigen/Core>
@@ -116,6 +117,12 @@ class ResponseModel {
   /// Must be safe to call concurrently from several threads.
   virtual Evaluation Evaluate(const Eigen::VectorXd& u, Jacobian* jacobian) const = 0;
   virtual Counters counters() const = 0;
+  /// True when Evaluate can give exact derivatives; otherwise false with the reason in `why` (the
+  /// sensitivity and the optimisers then fall back to finite differences and say so).
+  virtual bool exact_derivatives(std::string* why) const {
+    (void)why;
+    return true;
+  }
 };
 
 /// The rotor blade-element model seen through its harmonic inputs, added on top of the case's own
@@ -142,6 +149,9 @@ class RotorResponse final : public ResponseModel {
   std::vector<std::string> output_labels() const override { return model_.vibration_labels(); }
   Evaluation Evaluate(const Eigen::VectorXd& u, Jacobian* jacobian) const override;
   Counters counters() const override;
+  /// False for a double-only model (rotor::RotorModel::supports_exact_derivatives), with the
+  /// UnsupportedScalarError's message as the reason.
+  bool exact_derivatives(std::string* why) const override;
 
   const rotor::RotorModel& model() const { return model_; }
   /// The full schedule's harmonic inputs for u: the case's own, then u's (same harmonic may repeat;

@@ -2,7 +2,9 @@
 //
 // One row per z entry (ctx_s_4, ctx_c_4, ...), one column per input (3s, 3c, ...), per radian.
 // By forward differences (one model run per column plus the baseline), central differences (two
-// per column) or exactly (derivatives carried through the model, see response.h).
+// per column) or exactly (derivatives carried through the model, see response.h). Exact asked of a
+// model without exact derivatives (a double-only model such as "vortex") falls back to forward
+// differences with the options' perturbation (MODEL 8's default scheme); the summary says so.
 //
 //   hhc::SensitivityOptions o;                  // harmonics 1..16, 1 deg, forward
 //   hhc::RotorResponse response(model, o.harmonics);
@@ -34,6 +36,8 @@ struct SensitivitySummary {
   Evaluation baseline;                ///< response at u = 0
   Counters work;                      ///< model work this computation did
   double wall_time_s = 0.0;
+  Scheme scheme = Scheme::kForward;   ///< the scheme used (differs from the options' after a fallback)
+  std::string note;                   ///< why the scheme differs from the one asked for; empty otherwise
 };
 
 /// T at u = 0 of `model` (whose inputs are options.harmonics, in order).

@@ -59,6 +59,12 @@ struct ModelEntry {
 /// An aerodynamics model: per blade (run through BladeElementRotor) or coupled (per rotor).
 struct AerodynamicsEntry : ModelEntry {
   bool coupled = false;
+  /// The model carries the induced flow itself (a free wake): RotorModel then requires the inflow
+  /// model "none", so the induced velocity is not counted twice.
+  bool owns_inflow = false;
+  /// Every blade has its own history (a marched wake is not exactly periodic, so blade q is not
+  /// blade 1 shifted): RotorModel then computes every blade grid (no shifted grids, revolution.h).
+  bool every_blade = false;
   PerScalar<BladeAerodynamicsFactory> blade;  ///< when !coupled; empty functions for unsupported scalars
   PerScalar<RotorAerodynamicsFactory> rotor;  ///< when coupled
 };
@@ -111,10 +117,17 @@ class ModelRegistry {
     });
     add(std::move(e));
   }
+  /// Traits of a coupled model (AerodynamicsEntry): owns_inflow, every_blade.
+  struct CoupledTraits {
+    bool owns_inflow = false;
+    bool every_blade = false;
+  };
   template <class Model>
-  void add_rotor_aerodynamics_double(std::string name, std::string description) {
+  void add_rotor_aerodynamics_double(std::string name, std::string description, CoupledTraits traits = {}) {
     AerodynamicsEntry e = entry<AerodynamicsEntry>(std::move(name), std::move(description), ScalarSupport::kDoubleOnly);
     e.coupled = true;
+    e.owns_inflow = traits.owns_inflow;
+    e.every_blade = traits.every_blade;
     e.rotor.template get<double>() = [](const ModelContext& c) { return std::unique_ptr<RotorAerodynamics<double>>(new Model(c)); };
     add(std::move(e));
   }

@@ -64,6 +64,24 @@ enum class HubLoads {
   kTotal,        ///< the sum of every contribution (what a force balance measures)
 };
 
+/// Settings of the "vortex" aerodynamics model (vortex/rotor.h's VortexRotorOptions, the ones a user
+/// chooses; the rest keep their defaults there). README, "The vortex model".
+struct VortexModelOptions {
+  /// Time steps per revolution of the vortex march; ModelOptions::steps_per_revolution must be a
+  /// multiple of it (the forces are carried to the finer grid by trigonometric interpolation, exact
+  /// for every harmonic below steps_per_revolution / 2).
+  int steps_per_revolution = 180;
+  int min_revolutions = 6;
+  int max_revolutions = 12;
+  int average_revolutions = 4;          ///< the reported revolution is the phase average of the last these
+  double periodicity_tolerance = 2e-3;  ///< C_T units, on the mean and harmonics of C_Tx, C_Ty
+  double lesp_critical = 0.18;          ///< vortex::kNaca0018LespCritical (NACA 0018, Re ~ 3e4)
+  bool leading_edge_shedding = true;
+  bool finite_span = true;              ///< the lifting-line correction with AR = S / c
+
+  bool IsValid(std::string* why) const;
+};
+
 struct ModelOptions {
   int steps_per_revolution = 360;        ///< N_psi (5.62)
   double inflow_factor = 1.0;            ///< kappa in V_i = kappa sqrt(T / (2 rho A_R))
@@ -82,6 +100,7 @@ struct ModelOptions {
   int vibration_harmonic_count = 4;      ///< K: z holds k Nb/Rev for k = 1..K
   int harmonic_count = 16;               ///< harmonics reported, n = 1..this
   bool time_history = false;             ///< keep the periodic revolution, per blade and hub
+  VortexModelOptions vortex;             ///< "vortex" aerodynamics
 
   bool IsValid(std::string* why) const;
 };

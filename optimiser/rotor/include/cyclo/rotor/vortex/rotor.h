@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,7 @@ struct VortexRotorOptions {
   int harmonic_count = 16;           ///< harmonics reported, n = 1..this
   int vibration_harmonic_count = 4;  ///< K: z holds k Nb/Rev for k = 1..K (MODEL 7)
   int snapshot_count = 0;            ///< flow pictures over the reported revolution, evenly spaced in azimuth
+  Vec2 free_stream_m_s;              ///< a uniform free stream (inertial); zero in hover
   SummationOptions summation;
 
   bool IsValid(std::string* why) const;
@@ -168,5 +170,14 @@ struct VortexRotorResult {
 /// or options (the message names the field), GeometryError if the schedule cannot be realised.
 VortexRotorResult run_vortex_rotor(const RotorGeometry& rotor, const AirProperties& air, double rpm,
                                    const PitchSchedule& schedule, const VortexRotorOptions& options);
+
+/// The pitch of blade q (0..Nb-1) at sample j (0..N_psi-1) of the revolution, that is at blade azimuth
+/// 2 pi (j / N_psi + q / Nb): theta, dtheta/dpsi (d2theta/dpsi2 is not used).
+using BladePitch = std::function<PitchState<double>(int blade, int sample)>;
+
+/// The same march with the pitch given per blade and sample (the rotor model's kinematics table,
+/// HHC inputs included). Throws std::invalid_argument as above.
+VortexRotorResult run_vortex_rotor(const RotorGeometry& rotor, const AirProperties& air, double rpm,
+                                   const BladePitch& pitch, const VortexRotorOptions& options);
 
 }  // namespace cyclo::rotor::vortex
