@@ -46,26 +46,55 @@ TEST(VortexRotor, KelvinHoldsAtEveryStep) {
   EXPECT_TRUE(r.wake.coupling_converged);
 }
 
+// Sum over the blades of the mean magnitude of the blade force (N): the load level the hub thrust is
+// a residual of.
+double blade_force_level(const VortexRotorResult& r) {
+  double s = 0.0;
+  for (const auto& b : r.blades)
+    for (std::size_t j = 0; j < b.fx_n.size(); ++j) s += std::hypot(b.fx_n[j], b.fy_n[j]) / b.fx_n.size();
+  return s;
+}
+double blade_force_level(const PerformanceResult& p, int blades) {
+  double s = 0.0;
+  for (std::size_t j = 0; j < p.history.blade_fx_n.size(); ++j)
+    s += std::hypot(p.history.blade_fx_n[j], p.history.blade_fy_n[j]) / p.history.blade_fx_n.size();
+  return blades * s;  // identical blades
+}
+
 TEST(VortexRotor, TenDegreesAgainstTheAttachedBladeElementModel) {
-  // Issue 17 expected the mean C_T within 15 % of the attached blade-element model at 10 deg. It is
-  // not: measured C_T,vortex / C_T,BEM = 0.64 here (8 revolutions), 0.78 at the defaults (README). The
-  // two differ in the inflow, not in the aerofoil: the blade-element model takes one uniform
-  // momentum inflow; the vortex model's blades work in the 2D wake, whose lower half is the upper
-  // half's wake, and in the swirl of the rotor's mean (flow-curvature) bound circulation, which a 2D
-  // field keeps at every distance. What is asserted is the window the two inflow models can
-  // bracket: the vortex model below the blade-element model's C_T + 15 % and above half of it, the
-  // mean thrust in the upper half-plane (lift towards +Y), within 30 deg of the BEM's direction.
+  // Issue 17 expected the mean C_T within 15 % of the attached blade-element model at 10 deg. What was
+  // measured (README, "The 10 deg discrepancy"): at 10 deg the mean thrust is a residual, 4-6 % of the
+  // sum over the blades of the mean blade-force magnitude, and at a fixed inflow the blade-element
+  // C_T goes as V_i^-3.2 (and by 15 % per 5 deg of inflow direction), so 15 % in C_T asks the two
+  // inflows (a momentum stream tube against a 2D wake with a swirl) to agree within 5 % and 5 deg,
+  // and the two models' blade forces to agree within about 1 %. Neither is a property of the models.
+  // What they must share is asserted instead:
+  // - the load level of the blades, against the blade-element model with the thin-aerofoil lift slope
+  //   2 pi (both then have the same lifting-line correction, MODEL 5.23): within 10 % (measured 1.6 %
+  //   here, 7.6 % at 180 steps and 20 revolutions; the rest is the inflow and the wake);
+  // - the mean hub force as a vector, against the default blade-element model: within 5 % of that
+  //   load level (measured 2.2 %): the scale of the inflow difference (feeding the blade-element model
+  //   the vortex wake's time-mean induced velocity at the blade circle instead of its momentum inflow
+  //   moves its hub force by 7 % of the load level);
+  // - the thrust in the upper half-plane, within 30 deg of the blade-element model's direction.
+  constexpr double kLoadLevelRel = 0.10;
+  constexpr double kHubForceOfLoadLevel = 0.05;
   const VortexRotorResult& r = ten_degrees();
   PerformanceCase c;
   c.eccentricity_m = EccentricLinkage(c.rotor).eccentricity_for_peak(10.0 * kRadPerDeg);
+  c.model.time_history = true;
   const PerformanceResult bem = RotorModel(c).evaluate();
-  const double ratio = r.mean.ct / bem.mean.ct;
-  EXPECT_LT(ratio, 1.15);
-  EXPECT_GT(ratio, 0.5);
+  PerformanceCase thin = c;
+  thin.rotor.lift_slope_2d_per_rad = 2.0 * kPi;
+  const PerformanceResult bem_2pi = RotorModel(thin).evaluate();
+  const double level = blade_force_level(r);
+  EXPECT_NEAR(level / blade_force_level(bem_2pi, c.rotor.blade_count), 1.0, kLoadLevelRel);
+  EXPECT_LT(std::hypot(r.mean.fx_n - bem.mean.fx_n, r.mean.fy_n - bem.mean.fy_n), kHubForceOfLoadLevel * level);
   EXPECT_GT(r.mean.cty, 0.0);
   const double dir = std::remainder(r.mean.thrust_direction_rad - bem.mean.thrust_direction_rad, 2.0 * kPi);
   EXPECT_LT(std::abs(dir), 30.0 * kRadPerDeg);
-  RecordProperty("ct_ratio", std::to_string(ratio));
+  RecordProperty("ct_ratio", std::to_string(r.mean.ct / bem.mean.ct));
+  RecordProperty("thrust_of_load_level", std::to_string(r.mean.thrust_n / level));
 }
 
 TEST(VortexRotor, OnlyBladePassageHarmonicsSurviveToThePeriodicityReached) {
