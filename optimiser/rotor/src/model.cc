@@ -242,14 +242,25 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
   std::tie(r.peak, r.trough) = schedule.extrema();
 
   const Kinematics<double> kin = kinematics<double>(harmonics);
-  InflowSolution sol = solve(kin, start);
-  r.inflow = std::move(sol.state);
-  RotorLoads<double> loads = std::move(sol.loads);
   const int n = opt.steps_per_revolution;
-  if (opt.time_history) {  // re-run the converged revolution with the trace on
+  RotorLoads<double> loads;
+  if (opt.time_history && inflow_model<double>().state_size() == 0) {
+    // No inflow unknowns: the solution is the one revolution at the model's air field, so it is run
+    // once with the trace on (a marched model, "vortex", would otherwise be marched twice).
     AirField<double> air;
-    inflow_model<double>().air_velocity(r.inflow.state, layout_, &air);
+    inflow_model<double>().air_velocity({}, layout_, &air);
     loads = this->loads<double>(kin, air, &r.history);
+    r.inflow.iterations = 1;
+    r.inflow.converged = true;
+  } else {
+    InflowSolution sol = solve(kin, start);
+    r.inflow = std::move(sol.state);
+    loads = std::move(sol.loads);
+    if (opt.time_history) {  // re-run the converged revolution with the trace on
+      AirField<double> air;
+      inflow_model<double>().air_velocity(r.inflow.state, layout_, &air);
+      loads = this->loads<double>(kin, air, &r.history);
+    }
   }
   const HubRevolution<double>& aero = loads.aerodynamic();
   const HubRevolution<double>& hub = loads.hub(opt.hub_loads);

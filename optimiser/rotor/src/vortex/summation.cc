@@ -117,6 +117,7 @@ struct Store {
   std::vector<std::pair<int, int>> m2l, p2p;
   std::vector<int> m2l_start, m2l_source, p2p_start, p2p_source, leaves;
   std::vector<double> binom;
+  std::vector<double> m2l_binom;  // (p + 1) x (p + 1): row l holds C(k + l, k), k = 0..p (contiguous in k)
 };
 
 Store& thread_store() {
@@ -168,6 +169,10 @@ class Tree {
       for (int l = 1; l <= m; ++l)
         s_.binom[m * nb + l] = s_.binom[(m - 1) * nb + l - 1] + (l < m ? s_.binom[(m - 1) * nb + l] : 0.0);
     }
+    const int terms = p_ + 1;
+    s_.m2l_binom.resize(static_cast<std::size_t>(terms) * terms);
+    for (int l = 0; l < terms; ++l)
+      for (int k = 0; k < terms; ++k) s_.m2l_binom[l * terms + k] = s_.binom[(k + l) * nb + k];
     multipoles();
   }
 
@@ -222,20 +227,20 @@ class Tree {
           const Cx inv{D.re * id, -D.im * id};
           // b_l += (-1)^l D^-(l + 1) sum_k C(k + l, k) a'_k,  a'_k = a_k D^-k.
           const Cx* a = &s_.a[static_cast<std::size_t>(sc) * terms];
-          Cx ap[40 + 1];
+          // a'_k as separate real and imaginary arrays, so the sums over k vectorise.
+          alignas(32) double ap_re[40 + 1], ap_im[40 + 1];
           Cx pk{1.0, 0.0};
           for (int k = 0; k < terms; ++k) {
-            ap[k] = mul(a[k], pk);
+            const Cx t = mul(a[k], pk);
+            ap_re[k] = t.re, ap_im[k] = t.im;
             pk = mul(pk, inv);
           }
           Cx pl = inv;
           for (int l = 0; l < terms; ++l) {
             double re = 0.0, im = 0.0;
-            const double* bin = &s_.binom[0];
-            for (int k = 0; k < terms; ++k) {
-              const double f = bin[(k + l) * nb + k];
-              re += f * ap[k].re, im += f * ap[k].im;
-            }
+            const double* bin = &s_.m2l_binom[static_cast<std::size_t>(l) * terms];
+#pragma omp simd reduction(+ : re, im)
+            for (int k = 0; k < terms; ++k) re += bin[k] * ap_re[k], im += bin[k] * ap_im[k];
             Cx t = mul(Cx{re, im}, pl);
             if (l & 1) t.re = -t.re, t.im = -t.im;
             b[l] = add(b[l], t);
