@@ -88,6 +88,13 @@ void for_each_model_scalar(F&& f) {
   f(std::type_identity<Jet<34>>{});
 }
 
+/// Traits of a coupled aerodynamics model (AerodynamicsEntry::owns_inflow, every_blade). At namespace
+/// scope: a nested class with default member initialisers cannot be a default argument inside its class.
+struct CoupledTraits {
+  bool owns_inflow = false;
+  bool every_blade = false;
+};
+
 class ModelRegistry {
  public:
   void add(AerodynamicsEntry e);
@@ -117,11 +124,6 @@ class ModelRegistry {
     });
     add(std::move(e));
   }
-  /// Traits of a coupled model (AerodynamicsEntry): owns_inflow, every_blade.
-  struct CoupledTraits {
-    bool owns_inflow = false;
-    bool every_blade = false;
-  };
   template <class Model>
   void add_rotor_aerodynamics_double(std::string name, std::string description, CoupledTraits traits = {}) {
     AerodynamicsEntry e = entry<AerodynamicsEntry>(std::move(name), std::move(description), ScalarSupport::kDoubleOnly);
