@@ -30,6 +30,9 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
   trig_ = TrigTable(n);
   end_plate_power_ = opt.end_plates ? rotor::end_plate_power_w(g, case_.air, omega_) : 0.0;
 
+  // The selected models, for every scalar each supports.
+  const ModelRegistry& registry = model_registry();
+  const auto aero = registry.aerodynamics(opt.aerodynamics);
   // Kinematics stage, baseline part: the blade grids and the eccentric's schedule on them.
   const PitchSchedule schedule(EccentricLinkage(g), case_.eccentricity_m, case_.eccentric_rotation_rad);
   layout_.samples = n;
@@ -39,7 +42,7 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
   for (int q = 0; q < g.blade_count; ++q) {
     BladeGrid& b = layout_.grids[q];
     b.offset_rad = 2.0 * kPi * q / g.blade_count;
-    if ((static_cast<long>(n) * q) % g.blade_count == 0) {
+    if (!aero->every_blade && (static_cast<long>(n) * q) % g.blade_count == 0) {
       b.shift = static_cast<int>(static_cast<long>(n) * q / g.blade_count);
       if (q > 0) continue;  // reuses blade 1's series
     }
@@ -53,10 +56,12 @@ RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
     }
   }
 
-  // The selected models, for every scalar each supports.
-  const ModelRegistry& registry = model_registry();
-  const auto aero = registry.aerodynamics(opt.aerodynamics);
+
   const auto inflow = registry.inflow(opt.inflow);
+  if (aero->owns_inflow && opt.inflow != "none")
+    throw std::invalid_argument("aerodynamics model '" + aero->name +
+                                "' carries the induced flow in its own wake: the inflow model must be \"none\", got \"" +
+                                opt.inflow + "\"");
   std::vector<std::shared_ptr<const LoadEntry>> extra;
   for (const auto& name : opt.extra_loads) extra.push_back(registry.load_contribution(name));
   exact_ = aero->scalars == ScalarSupport::kDoubleAndJets && inflow->scalars == ScalarSupport::kDoubleAndJets;
@@ -241,17 +246,33 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
   std::tie(r.peak, r.trough) = schedule.extrema();
 
   const Kinematics<double> kin = kinematics<double>(harmonics);
-  InflowSolution sol = solve(kin, start);
-  r.inflow = std::move(sol.state);
-  RotorLoads<double> loads = std::move(sol.loads);
   const int n = opt.steps_per_revolution;
-  if (opt.time_history) {  // re-run the converged revolution with the trace on
-    AirField<double> air;
-    inflow_model<double>().air_velocity(r.inflow.state, layout_, &air);
-    loads = this->loads<double>(kin, air, &r.history);
+  RotorLoads<double> loads;
+  // The air the blades see along the orbit, for the time history (blade 1's grid).
+  const auto trace_inflow = [&](const AirField<double>& air) {
     for (int j = 0; j < n; ++j) {
       r.history.inflow_x_m_s.push_back(air.uniform ? air.x : air.grid_x[0][j]);
       r.history.inflow_y_m_s.push_back(air.uniform ? air.y : air.grid_y[0][j]);
+    }
+  };
+  if (opt.time_history && inflow_model<double>().state_size() == 0) {
+    // No inflow unknowns: the solution is the one revolution at the model's air field, so it is run
+    // once with the trace on (a marched model, "vortex", would otherwise be marched twice).
+    AirField<double> air;
+    inflow_model<double>().air_velocity({}, layout_, &air);
+    loads = this->loads<double>(kin, air, &r.history);
+    trace_inflow(air);
+    r.inflow.iterations = 1;
+    r.inflow.converged = true;
+  } else {
+    InflowSolution sol = solve(kin, start);
+    r.inflow = std::move(sol.state);
+    loads = std::move(sol.loads);
+    if (opt.time_history) {  // re-run the converged revolution with the trace on
+      AirField<double> air;
+      inflow_model<double>().air_velocity(r.inflow.state, layout_, &air);
+      loads = this->loads<double>(kin, air, &r.history);
+      trace_inflow(air);
     }
   }
   const HubRevolution<double>& aero = loads.aerodynamic();
