@@ -268,14 +268,17 @@ paths:
       description: |
         The same document as `cyclo cam`. The cam is generated, checked and stored in one transaction; the
         201 comes only after the commit. A cam that fails a manufacturability check gives 422 with code
-        infeasible, pointer /cam and the check report (unless "cam": {"draft": true}).
+        infeasible, pointer /cam and the check report (unless "cam": {"draft": true}). Optional "label" and
+        "notes" are stored with the cam as its metadata: they are not part of the request that is cut, stored
+        and hashed (the 3MF's request hash is that of the request without them), and PATCH edits them later.
+        A bad label or notes is 422 at /label or /notes and stores nothing.
       security: [{}, {bearer: []}]
       requestBody:
         required: true
         content:
           application/json:
             schema: {$ref: '#/components/schemas/CamRequest'}
-            example: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}, hhc: [{harmonic: 3, amplitude_deg: 2, phase_deg: 10}], cam: {bearing_od_mm: 10}}
+            example: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}}, hhc: [{harmonic: 3, amplitude_deg: 2, phase_deg: 10}], cam: {bearing_od_mm: 10}, label: '3/Rev 2 deg at 10 deg, rig A'}
       responses:
         '201':
           description: Stored; Location names the cam.
@@ -314,7 +317,7 @@ paths:
     post:
       operationId: previewCam
       summary: Generate a cam as a draft without storing it (the web form's groove preview)
-      description: The cam request with "cam.draft" forced to true; checks are reported in the manifest, not enforced, and nothing is stored.
+      description: The cam request with "cam.draft" forced to true; checks are reported in the manifest, not enforced, and nothing is stored. A "label" and "notes" are checked as for an order and otherwise ignored.
       security: [{}, {bearer: []}]
       requestBody:
         required: true
@@ -373,6 +376,36 @@ paths:
             application/problem+json:
               schema: {$ref: '#/components/schemas/Problem'}
         '503': {$ref: '#/components/responses/Overloaded'}
+    patch:
+      operationId: editCamLabel
+      summary: Edit a stored cam's label and notes
+      description: |
+        Access as for DELETE (the write scope when tokens are configured). Only "label" and "notes": the cam's
+        request, files and manifest never change. A member absent stays as it is; null or "" clears it. A bad
+        member is 422 and changes nothing.
+      security: [{}, {bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/CamLabelEdit'}
+            example: {label: '3/Rev 2.15 deg at 9.1 deg, rig A', notes: "printed 2 Dec\nshimmed 0.1 mm"}
+      responses:
+        '200':
+          description: The cam, with its new label and notes.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Cam'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '403': {$ref: '#/components/responses/Forbidden'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '413': {$ref: '#/components/responses/PayloadTooLarge'}
+        '415': {$ref: '#/components/responses/UnsupportedMediaType'}
+        '422': {$ref: '#/components/responses/Unprocessable'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
   /v1/cams/{id}/cam.stl:
     parameters:
       - {$ref: '#/components/parameters/CamId'}
@@ -1733,6 +1766,25 @@ components:
         model: {$ref: '#/components/schemas/ModelOptions'}
         optimisation: {type: object, description: As in the optimisation request.}
         cam: {$ref: '#/components/schemas/CamOptions'}
+        label: {$ref: '#/components/schemas/CamLabel'}
+        notes: {$ref: '#/components/schemas/CamNotes'}
+    CamLabel:
+      type: string
+      maxLength: 120
+      description: |
+        A short label for telling cams apart ("3/Rev 2.15 deg at 9.1 deg, rig A"): at most 120 characters (code
+        points), no control characters other than newline and tab (else 422 invalid_value). "" is no label.
+    CamNotes:
+      type: string
+      maxLength: 4000
+      description: Free text about the cam, at most 4000 characters, no control characters other than newline and tab.
+    CamLabelEdit:
+      type: object
+      additionalProperties: false
+      minProperties: 1
+      properties:
+        label: {oneOf: [{$ref: '#/components/schemas/CamLabel'}, {type: 'null'}]}
+        notes: {oneOf: [{$ref: '#/components/schemas/CamNotes'}, {type: 'null'}]}
     CamCheck:
       type: object
       description: |
@@ -2393,6 +2445,8 @@ components:
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
         created_at: {type: string, format: date-time}
+        label: {type: ['string', 'null'], maxLength: 120, description: 'The cam''s label (null: none); PATCH /v1/cams/{id} edits it.'}
+        notes: {type: ['string', 'null'], maxLength: 4000, description: 'The cam''s notes (null: none).'}
         links:
           type: object
           required: [self, stl, dxf, preview, departure]

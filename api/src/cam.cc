@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -311,6 +312,76 @@ std::string request_sha256(const json& body) {
     hex.push_back(kHex[digest[i] & 15]);
   }
   return hex;
+}
+
+namespace {
+
+// Checks one label or notes member: a string of valid UTF-8, at most max_chars code points, no control
+// characters but newline and tab (C0, DEL and C1 refused: a label is shown in a list, notes in a text box).
+std::string check_label_text(const json& v, const std::string& pointer, std::size_t max_chars) {
+  const std::string expected = "text of at most " + std::to_string(max_chars) +
+                               " characters, without control characters other than newline and tab";
+  if (!v.is_string()) throw FieldError(code::kWrongType, pointer, "a string: " + expected, brief(v));
+  const std::string& s = v.get_ref<const std::string&>();
+  std::size_t chars = 0;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const std::size_t len = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : (b >> 3) == 0x1E ? 4 : 0;
+    std::uint32_t cp = len == 1 ? b : len == 2 ? (b & 0x1F) : len == 3 ? (b & 0x0F) : (b & 0x07);
+    bool ok = len != 0 && i + len <= s.size();
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      ok = (c >> 6) == 0x2;
+      cp = (cp << 6) | (c & 0x3F);
+    }
+    static constexpr std::uint32_t kMinOfLength[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (ok) ok = cp >= kMinOfLength[len] && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    if (!ok) throw FieldError(code::kInvalidValue, pointer, expected, "bytes that are not UTF-8 at byte " + std::to_string(i));
+    if ((cp < 0x20 && cp != '\n' && cp != '\t') || (cp >= 0x7F && cp <= 0x9F)) {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "U+%04X", static_cast<unsigned>(cp));
+      throw FieldError(code::kInvalidValue, pointer, expected,
+                       "the control character " + std::string(buf) + " at character " + std::to_string(chars + 1));
+    }
+    ++chars;
+    i += len;
+  }
+  if (chars > max_chars) {
+    throw FieldError(code::kInvalidValue, pointer, expected, std::to_string(chars) + " characters");
+  }
+  return s;
+}
+
+std::optional<std::string> label_member(const json& body, const char* member, std::size_t max_chars, bool null_clears) {
+  const auto it = body.find(member);
+  if (it == body.end()) return std::nullopt;
+  if (it->is_null() && null_clears) return std::string();
+  return check_label_text(*it, pointer_child("", member), max_chars);
+}
+
+}  // namespace
+
+CamLabel take_cam_label(json& body) {
+  CamLabel out;
+  if (!body.is_object()) return out;  // decode_cam_request says what a request must be
+  out.label = label_member(body, "label", kMaxCamLabelChars, false);
+  out.notes = label_member(body, "notes", kMaxCamNotesChars, false);
+  body.erase("label");
+  body.erase("notes");
+  return out;
+}
+
+CamLabel decode_cam_label_edit(const json& body) {
+  if (!body.is_object()) throw FieldError(code::kWrongType, "", "an object with \"label\" and/or \"notes\"", brief(body));
+  for (const auto& [k, v] : body.items()) {
+    if (k != "label" && k != "notes")
+      throw FieldError(code::kUnknownField, pointer_child("", k), "only \"label\" and \"notes\" (a cam's files never change)", brief(v));
+  }
+  CamLabel out;
+  out.label = label_member(body, "label", kMaxCamLabelChars, true);
+  out.notes = label_member(body, "notes", kMaxCamNotesChars, true);
+  if (!out.label && !out.notes) throw FieldError(code::kMissingField, "/label", "\"label\" and/or \"notes\"", "absent");
+  return out;
 }
 
 CamArtifacts run_cam(const json& body, const Limits& limits, const CamStamp& stamp) {

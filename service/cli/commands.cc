@@ -28,7 +28,13 @@ void write_file(const std::filesystem::path& path, const std::string& bytes) {
 api::json cut_cam(const api::json& req, const std::filesystem::path& dir, const Options& opt) {
   std::filesystem::create_directories(dir);
   try {
-    const api::CamArtifacts a = api::run_cam(req);
+    // "label" and "notes" (as for POST /v1/cams) are not part of the cut request: taken out, checked, and
+    // written into manifest.json beside what the cut gives.
+    api::json body = req;
+    const api::CamLabel label = api::take_cam_label(body);
+    api::CamArtifacts a = api::run_cam(body);
+    if (label.label && !label.label->empty()) a.manifest["label"] = *label.label;
+    if (label.notes && !label.notes->empty()) a.manifest["notes"] = *label.notes;
     write_file(dir / "cam.stl", a.stl);
     if (!a.threemf.empty()) write_file(dir / "cam.3mf", a.threemf);
     write_file(dir / "cam.dxf", a.dxf);
@@ -262,6 +268,9 @@ and writes into DIR:
   departure.svg   the groove's radial departure from that circle against azimuth (magnified)
   loads.svg       M_pin, the groove force (by wall) and the contact pressure against azimuth
   manifest.json   every input, the checks, predicted performance and vibration (also printed)
+
+"label" (at most 120 characters) and "notes" (at most 4000), optional, beside "cam": the cam's label,
+written into manifest.json; not part of the request that is cut and hashed (POST /v1/cams stores them).
 
 "cam" members, all optional (defaults for SLS PA12 and a 623 bearing on the pitch pin):
   bearing_od_mm 10, clearance_mm 0.3 (per side), groove_depth_mm 5, plate_thickness_mm 10,

@@ -8,7 +8,7 @@ void Router::add(const std::string& method, const std::string& path_template, Ac
   // "{id}" in a template matches one path segment; the handler validates it.
   const std::string re = std::regex_replace(path_template, std::regex(R"(\{[a-z_]+\})"), "([^/]+)");
   const std::string literal = path_template.find('{') == std::string::npos ? path_template : std::string();
-  routes_.push_back({method, literal, std::regex(re), path_template, access, std::move(h), method == "POST"});
+  routes_.push_back({method, literal, std::regex(re), path_template, access, std::move(h), method == "POST" || method == "PATCH"});
 }
 
 const Route& Router::match(const httplib::Request& req, std::smatch& m) const {

@@ -27,7 +27,7 @@ struct Route {
 
 class Router {
  public:
-  /// Adds a route; "{id}" in a template matches one path segment (the handler validates it), and a POST
+  /// Adds a route; "{id}" in a template matches one path segment (the handler validates it), and a POST or PATCH
   /// takes a JSON body.
   void add(const std::string& method, const std::string& path_template, Access access, Handler h);
   /// The route for this method and path; throws HttpError 404 / 405.

@@ -110,6 +110,12 @@ CREATE TABLE aerofoils (
   summary     TEXT NOT NULL
 );
 )sql",
+    // 9: a cam's label and notes, the researcher's metadata about the stored cam (editable; not part of its
+    // request, files or manifest). NULL: none, as for every cam stored before this version.
+    R"sql(
+ALTER TABLE cams ADD COLUMN label TEXT;
+ALTER TABLE cams ADD COLUMN notes TEXT;
+)sql",
 };
 
 class Stmt {
@@ -293,8 +299,8 @@ void Store::migrate() {
 
 void Store::insert_cam(const CamRecord& c) {
   Stmt s(db_,
-       "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf) "
-       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+       "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf, label, notes) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   s.text(1, c.id)
       .text(2, c.created_at)
       .text(3, api::json_text(c.request))
@@ -304,6 +310,8 @@ void Store::insert_cam(const CamRecord& c) {
       .blob(7, c.svg)
       .blob(8, c.departure_svg);
   if (c.threemf.empty()) s.null(9); else s.blob(9, c.threemf);
+  if (c.label.empty()) s.null(10); else s.text(10, c.label);
+  if (c.notes.empty()) s.null(11); else s.text(11, c.notes);
   s.step();
 }
 
@@ -321,7 +329,7 @@ void Store::transaction(const std::function<void()>& body) {
 namespace {
 std::size_t cam_bytes(const CamRecord& c) {
   return c.stl.size() + c.dxf.size() + c.svg.size() + c.departure_svg.size() + c.threemf.size() + api::json_text(c.request).size() +
-         api::json_text(c.manifest).size();
+         api::json_text(c.manifest).size() + c.label.size() + c.notes.size();
 }
 }  // namespace
 
@@ -403,12 +411,35 @@ CamDeletion Store::delete_cam(const std::string& id, std::string* user) {
   return result;
 }
 
+namespace {
+const char* const kCamColumns = "SELECT id, created_at, manifest, threemf IS NOT NULL, label, notes FROM cams";
+CamSummary cam_row(const Stmt& s) {
+  return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2)), s.col_int(3) != 0, s.col_text(4), s.col_text(5)};
+}
+}  // namespace
+
+bool Store::set_cam_label(const std::string& id, const std::optional<std::string>& label,
+                          const std::optional<std::string>& notes) {
+  std::lock_guard lock(mu_);
+  check_quota((label ? label->size() : 0) + (notes ? notes->size() : 0));
+  bool found = false;
+  transaction([&] {
+    // ?2/?3 flag which of the two are set; an empty text is stored as NULL (none).
+    Stmt s(db_, "UPDATE cams SET label = CASE WHEN ?2 THEN NULLIF(?4, '') ELSE label END, "
+                "notes = CASE WHEN ?3 THEN NULLIF(?5, '') ELSE notes END WHERE id = ?1");
+    s.text(1, id).integer(2, label ? 1 : 0).integer(3, notes ? 1 : 0).text(4, label.value_or("")).text(5, notes.value_or(""));
+    s.step();
+    found = sqlite3_changes(db_) > 0;
+  });
+  return found;
+}
+
 std::optional<CamSummary> Store::cam(const std::string& id) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "SELECT id, created_at, manifest, threemf IS NOT NULL FROM cams WHERE id = ?1");
+  Stmt s(db_, (std::string(kCamColumns) + " WHERE id = ?1").c_str());
   s.text(1, id);
   if (!s.step()) return std::nullopt;
-  return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2)), s.col_int(3) != 0};
+  return cam_row(s);
 }
 
 std::optional<std::string> Store::cam_file(const std::string& id, CamFile which) {
@@ -425,9 +456,7 @@ std::optional<std::string> Store::cam_file(const std::string& id, CamFile which)
 
 std::vector<CamSummary> Store::list_cams(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
-  return list_page(db_, "SELECT id, created_at, manifest, threemf IS NOT NULL FROM cams", "id", limit, before, [](const Stmt& s) {
-    return CamSummary{s.col_text(0), s.col_text(1), parse_stored(s.col_text(2)), s.col_int(3) != 0};
-  });
+  return list_page(db_, kCamColumns, "id", limit, before, cam_row);
 }
 
 long long Store::cam_count() {

@@ -312,5 +312,87 @@ TEST(CamApi, OptimisationOnTopOfTheRequestsOwnHhcCutsTheSum) {
   EXPECT_NEAR(m["pitch"]["hhc"][1]["cosine_deg"].get<double>(), 0.2, 1e-12);
 }
 
+// A cam's label and notes (issue 11): taken out of the request (so the hash and the cut are the request's without
+// them), checked as UTF-8 text of at most 120 / 4000 code points without control characters but newline and tab.
+TEST(CamApi, LabelAndNotesAreTakenOutAndChecked) {
+  json body = {{"hhc", json::array()}, {"label", "3/Rev 2.15\u00b0 \u2014 rig A"}, {"notes", "line 1\n\tline 2"}};
+  const json without = {{"hhc", json::array()}};
+  const CamLabel l = take_cam_label(body);
+  EXPECT_EQ(body, without);
+  EXPECT_EQ(*l.label, "3/Rev 2.15\u00b0 \u2014 rig A");
+  EXPECT_EQ(*l.notes, "line 1\n\tline 2");
+  EXPECT_EQ(request_sha256(body), request_sha256(without));
+  json none = without;
+  EXPECT_FALSE(take_cam_label(none).label);
+
+  // 120 code points pass however many bytes they take (a 2-byte and a 4-byte character); 121 do not.
+  for (const std::string c : {"a", "\u00e9", "\U0001F600"}) {
+    std::string ok;
+    for (int i = 0; i < 120; ++i) ok += c;
+    json b = {{"label", ok}};
+    EXPECT_EQ(*take_cam_label(b).label, ok);
+    json over = {{"label", ok + c}};
+    try {
+      take_cam_label(over);
+      ADD_FAILURE() << "121 characters passed";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, "/label");
+      EXPECT_EQ(e.code, code::kInvalidValue);
+      EXPECT_EQ(e.got, "121 characters");
+    }
+  }
+  const auto refused = [](json b, const std::string& pointer, const std::string& got_has) {
+    try {
+      take_cam_label(b);
+      ADD_FAILURE() << "accepted " << b.dump(-1, ' ', false, json::error_handler_t::replace);
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, pointer);
+      EXPECT_NE(e.got.find(got_has), std::string::npos) << e.got;
+    }
+  };
+  refused({{"label", std::string("a\0b", 3)}}, "/label", "U+0000");
+  refused({{"label", "a\x1b[31m"}}, "/label", "U+001B");
+  refused({{"label", "a\x7f"}}, "/label", "U+007F");
+  refused({{"notes", "a\xc2\x9b"}}, "/notes", "U+009B");  // C1 CSI
+  refused({{"notes", "a\rb"}}, "/notes", "U+000D at character 2");
+  refused({{"notes", std::string(4001, 'n')}}, "/notes", "4001 characters");
+  refused({{"label", "\xc0\xaf"}}, "/label", "not UTF-8 at byte 0");         // overlong '/'
+  refused({{"label", "ab\xed\xa0\x80"}}, "/label", "not UTF-8 at byte 2");   // a UTF-16 surrogate
+  refused({{"label", "\xe2\x82"}}, "/label", "not UTF-8 at byte 0");         // cut short
+  refused({{"label", json::array()}}, "/label", "[]");
+  json notes_ok = {{"notes", std::string(4000, 'n')}};
+  EXPECT_EQ(take_cam_label(notes_ok).notes->size(), 4000u);
+
+  // An edit: label and/or notes, null clears; nothing else.
+  const CamLabel e = decode_cam_label_edit({{"notes", nullptr}});
+  EXPECT_FALSE(e.label);
+  EXPECT_EQ(*e.notes, "");
+  EXPECT_THROW(decode_cam_label_edit(json::object()), FieldError);
+  EXPECT_THROW(decode_cam_label_edit({{"label", "x"}, {"hhc", json::array()}}), FieldError);
+  EXPECT_THROW(decode_cam_label_edit(json::array()), FieldError);
+}
+
+// `cyclo cam` takes the same members and writes them into manifest.json (and the printed manifest); the files are
+// those of the request without them.
+TEST(CamApi, CliWritesTheLabelIntoTheManifest) {
+  const std::string bin = env("CYCLO_BIN");
+  ASSERT_FALSE(bin.empty()) << "CYCLO_BIN not set";
+  TempDir dir;
+  const auto req = dir.write("req.json", R"({"label": "rig A", "notes": "first\nsecond", "cam": {"chord_tolerance_mm": 0.05}})");
+  const auto out = dir.path() / "out";
+  const auto r = run(bin + "/cyclo cam " + req.string() + " --out " + out.string() + " --compact");
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream mf(out / "manifest.json");
+  const json written = json::parse(mf);
+  EXPECT_EQ(written["label"], "rig A");
+  EXPECT_EQ(written["notes"], "first\nsecond");
+  EXPECT_EQ(parse_json(r.out)["label"], "rig A");
+  EXPECT_FALSE(written["inputs"]["request"].contains("label"));
+  const auto bad = dir.write("bad.json", R"({"label": "a\u0007"})");
+  const auto rb = run(bin + "/cyclo cam " + bad.string() + " --out " + (dir.path() / "bad").string() + " 2>&1");
+  EXPECT_EQ(rb.status, 2) << rb.out;
+  EXPECT_NE(rb.out.find("/label"), std::string::npos) << rb.out;
+}
+
 }  // namespace
 }  // namespace cyclo::api

@@ -62,6 +62,9 @@ test('auth on, --open-reads (also from CYCLO_OPEN_READS)', async () => {
       assert.equal((await request(svc.base, 'GET', '/metrics')).status, 200);
       assert.equal((await request(svc.base, 'POST', '/v1/performance', {body: perf})).status, 401);
       assert.equal((await request(svc.base, 'DELETE', '/v1/jobs/01ARZ3NDEKTSV4RRFFQ69G5FAV', {token: READ})).status, 403);
+      // A cam's label is edited with the write scope, as it is deleted.
+      assert.equal((await request(svc.base, 'PATCH', '/v1/cams/01ARZ3NDEKTSV4RRFFQ69G5FAV', {body: {label: 'x'}})).status, 401);
+      assert.equal((await request(svc.base, 'PATCH', '/v1/cams/01ARZ3NDEKTSV4RRFFQ69G5FAV', {body: {label: 'x'}, token: READ})).status, 403);
     } finally { await svc.stop(); }
   }
 });

@@ -15,7 +15,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 8);
+  assert.equal(h.json.schema_version, 9);
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');
@@ -306,6 +306,96 @@ test('cams: the 3MF package (model/3mf) holds the STL\'s mesh and the stored cam
   const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/cam.3mf');
   assert.equal(ghost.status, 404);
   assertContract('GET', '/v1/cams/{id}/cam.3mf', ghost);
+});
+
+// Issue 11: a cam's label and notes, stored with it, listed, edited with PATCH; they are not part of its request
+// (the 3MF's request hash is that of the request without them) and a bad one stores or changes nothing.
+test('cams: label and notes on create, get and list; PATCH edits only them; bad ones refused storing nothing', async () => {
+  const label = '3/Rev 2.15 deg at 9.1 deg, rig A \u2014 \u00e9t\u00e9';
+  const notes = 'printed 2 Dec\n\tshimmed 0.1 mm';
+  const r = await call('POST', '/v1/cams', {body: {...smallCam, label, notes}});
+  assert.equal(r.status, 201, r.text);
+  assertContract('POST', '/v1/cams', r);
+  const {id} = r.json;
+  assert.equal(r.json.label, label);
+  assert.equal(r.json.notes, notes);
+  assert.equal(r.json.manifest.inputs.request.label, undefined, 'the label is not in the cut request');
+  const plain = await call('POST', '/v1/cams', {body: smallCam});
+  assert.equal(plain.json.label, null);
+  assert.equal(plain.json.notes, null);
+  assert.deepEqual(plain.json.manifest.inputs.request, r.json.manifest.inputs.request);
+  const hash = async (camId) => readZip((await call('GET', `/v1/cams/${camId}/cam.3mf`)).bytes).get('3D/3dmodel.model')
+    .toString('utf8').match(/request_sha256=([0-9a-f]{64})/)[1];
+  assert.equal(await hash(id), await hash(plain.json.id), 'the same request hash with and without a label');
+
+  const g = await call('GET', '/v1/cams/' + id);
+  assertContract('GET', '/v1/cams/{id}', g);
+  assert.equal(g.json.label, label);
+  assert.equal(g.json.notes, notes);
+  const listed = await call('GET', '/v1/cams?limit=2');
+  assertContract('GET', '/v1/cams', listed);
+  assert.deepEqual(listed.json.items.map((c) => [c.id, c.label]), [[plain.json.id, null], [id, label]]);
+
+  // PATCH: only the members given change; null or "" clears; the manifest and files stay.
+  const stl = (await call('GET', `/v1/cams/${id}/cam.stl`)).bytes;
+  const p1 = await call('PATCH', '/v1/cams/' + id, {body: {label: 'rig B'}});
+  assert.equal(p1.status, 200, p1.text);
+  assertContract('PATCH', '/v1/cams/{id}', p1);
+  assert.equal(p1.json.label, 'rig B');
+  assert.equal(p1.json.notes, notes);
+  assert.deepEqual(p1.json.manifest, g.json.manifest);
+  const p2 = await call('PATCH', '/v1/cams/' + id, {body: {notes: null}});
+  assert.equal(p2.status, 200, p2.text);
+  assert.equal(p2.json.notes, null);
+  assert.equal(p2.json.label, 'rig B');
+  const p3 = await call('PATCH', '/v1/cams/' + id, {body: {label: '', notes: 'n'.repeat(4000)}});
+  assert.equal(p3.status, 200, p3.text);
+  assert.equal(p3.json.label, null);
+  assert.equal(p3.json.notes.length, 4000);
+  assert.ok((await call('GET', `/v1/cams/${id}/cam.stl`)).bytes.equals(stl), 'the files never change');
+  assert.equal((await call('GET', '/v1/cams/' + id)).json.notes.length, 4000);
+
+  // Refused: each a field error (pointer, expected, given) that stores or changes nothing.
+  const before = (await call('GET', '/v1/cams?limit=100')).json.items.length;
+  const bad = [
+    [{label: 'x'.repeat(121)}, '/label', 'invalid_value', /121 characters/],
+    [{label: 'rig\u0007A'}, '/label', 'invalid_value', /U\+0007/],
+    [{label: 'a\rb'}, '/label', 'invalid_value', /U\+000D/],
+    [{label: 'a\u0085b'}, '/label', 'invalid_value', /U\+0085/],
+    [{label: 42}, '/label', 'wrong_type', /42/],
+    [{notes: 'n'.repeat(4001)}, '/notes', 'invalid_value', /4001 characters/],
+  ];
+  for (const [extra, pointer, code, given] of bad) {
+    const e = await call('POST', '/v1/cams', {body: {...smallCam, ...extra}});
+    assert.equal(e.status, 422, e.text);
+    assertContract('POST', '/v1/cams', e);
+    const err = e.json.errors[0];
+    assert.equal(err.pointer, pointer, e.text);
+    assert.equal(err.code, code, e.text);
+    assert.match(err.expected, /at most (120|4000) characters/);
+    assert.match(err.got, given);
+    const pe = await call('PATCH', '/v1/cams/' + id, {body: extra});
+    assert.equal(pe.status, 422, pe.text);
+    assertContract('PATCH', '/v1/cams/{id}', pe);
+    assert.equal(pe.json.errors[0].pointer, pointer);
+  }
+  assert.equal((await call('GET', '/v1/cams?limit=100')).json.items.length, before, 'no refused cam was stored');
+  const unchanged = (await call('GET', '/v1/cams/' + id)).json;
+  assert.equal(unchanged.label, null);
+  assert.equal(unchanged.notes.length, 4000);
+  for (const [body, pointer, code] of [[{stl: 'x'}, '/stl', 'unknown_field'], [{}, '/label', 'missing_field'],
+                                       [{manifest: {}, label: 'x'}, '/manifest', 'unknown_field']]) {
+    const e = await call('PATCH', '/v1/cams/' + id, {body});
+    assert.equal(e.status, 422, e.text);
+    assert.equal(e.json.errors[0].pointer, pointer);
+    assert.equal(e.json.errors[0].code, code);
+  }
+  assert.equal((await call('GET', '/v1/cams/' + id)).json.label, null);
+  const ghost = await call('PATCH', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T', {body: {label: 'x'}});
+  assert.equal(ghost.status, 404);
+  assertContract('PATCH', '/v1/cams/{id}', ghost);
+  const badId = await call('PATCH', '/v1/cams/nope', {body: {label: 'x'}});
+  assert.equal(badId.status, 400);
 });
 
 // Issue 14 item 4: aerofoils stored by name (CSV, AeroDyn or JSON arrays), listed, read, plotted, and named as

@@ -26,6 +26,26 @@ test('a cam survives a graceful restart (SIGTERM)', async () => {
   }
 });
 
+// Issue 11: a cam's label and an edit of its notes are on disk when acknowledged, and stay after a restart.
+test('a cam\'s label and edited notes survive a restart', async () => {
+  const dataDir = tempDir();
+  let svc = await startService({dataDir});
+  const c = await request(svc.base, 'POST', '/v1/cams', {body: {...smallCam, label: 'rig A', notes: 'first'}});
+  assert.equal(c.status, 201, c.text);
+  const p = await request(svc.base, 'PATCH', '/v1/cams/' + c.json.id, {body: {notes: 'reprinted\n0.1 mm shim'}});
+  assert.equal(p.status, 200, p.text);
+  await svc.stop('SIGTERM');
+  svc = await startService({dataDir});
+  try {
+    const g = await request(svc.base, 'GET', '/v1/cams/' + c.json.id);
+    assertContract('GET', '/v1/cams/{id}', g);
+    assert.equal(g.json.label, 'rig A');
+    assert.equal(g.json.notes, 'reprinted\n0.1 mm shim');
+  } finally {
+    await svc.stop();
+  }
+});
+
 test('SIGTERM lets an in-flight cam request finish and be stored', async () => {
   const dataDir = tempDir();
   let svc = await startService({dataDir});

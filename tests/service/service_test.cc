@@ -332,7 +332,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
-        "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
+        "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
         "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -381,7 +381,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
+    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
                        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
                        "UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -420,7 +420,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
+    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
                        "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -457,7 +457,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
+    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -513,7 +513,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
+    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -540,6 +540,59 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
   EXPECT_EQ(list[1].name, "n18");
   EXPECT_TRUE(list[1].aerodyn.empty());  // the listing carries no tables
   EXPECT_EQ(s.list_aerofoils(10, list[0].id).size(), 1u);
+  std::filesystem::remove_all(dir);
+}
+
+// Version 9: a cam's label and notes. A version-8 database's cams come back with none and unchanged otherwise; a
+// label is set, edited and cleared without touching the cam's request, manifest or files.
+TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
+  const auto dir = temp_dir("store-v8");
+  CamRecord old_cam{new_ulid(), now_rfc3339(), json{{"hhc", json::array()}}, json{{"passed", true}}, "stl", "dxf",
+                    "<svg/>", "<svg/>", "3mf"};
+  {
+    Store s(dir);
+    s.put_cam(old_cam);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; "
+                       "UPDATE schema_version SET version = 8;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  Store s(dir);
+  EXPECT_EQ(s.schema_version(), 9);
+  ASSERT_TRUE(s.cam(old_cam.id));
+  EXPECT_EQ(s.cam(old_cam.id)->label, "");
+  EXPECT_EQ(s.cam(old_cam.id)->notes, "");
+  EXPECT_EQ(s.cam(old_cam.id)->manifest, old_cam.manifest);
+  EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kThreeMf), "3mf");
+
+  CamRecord labelled = old_cam;
+  labelled.id = new_ulid();
+  labelled.label = "3/Rev 2.15 \u00b0 at 9.1 \u00b0, rig A";
+  labelled.notes = "printed 2 Dec\n\tshimmed 0.1 mm";
+  s.put_cam(labelled);
+  EXPECT_EQ(s.cam(labelled.id)->label, labelled.label);
+  EXPECT_EQ(s.cam(labelled.id)->notes, labelled.notes);
+  const auto listed = s.list_cams(10, std::nullopt);
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[0].label, labelled.label);  // newest first
+  EXPECT_EQ(listed[1].label, "");
+
+  // Notes only: the label stays; "" clears; an unknown cam is false and changes nothing.
+  EXPECT_TRUE(s.set_cam_label(labelled.id, std::nullopt, std::string("reprinted")));
+  EXPECT_EQ(s.cam(labelled.id)->label, labelled.label);
+  EXPECT_EQ(s.cam(labelled.id)->notes, "reprinted");
+  EXPECT_TRUE(s.set_cam_label(old_cam.id, std::string("baseline"), std::nullopt));
+  EXPECT_EQ(s.cam(old_cam.id)->label, "baseline");
+  EXPECT_TRUE(s.set_cam_label(labelled.id, std::string(""), std::string("")));
+  EXPECT_EQ(s.cam(labelled.id)->label, "");
+  EXPECT_EQ(s.cam(labelled.id)->notes, "");
+  EXPECT_FALSE(s.set_cam_label("01ARZ3NDEKTSV4RRFFQ69G5FAV", std::string("x"), std::nullopt));
+  EXPECT_EQ(s.cam(old_cam.id)->manifest, old_cam.manifest);
+  EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
   std::filesystem::remove_all(dir);
 }
 

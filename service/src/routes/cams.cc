@@ -9,7 +9,9 @@ json Service::Impl::cam_doc(const CamSummary& c) {
   json links = {{"self", base}, {"stl", base + "/cam.stl"}, {"dxf", base + "/cam.dxf"}, {"preview", base + "/preview.svg"},
                 {"departure", base + "/departure.svg"}};
   if (c.has_threemf) links["3mf"] = base + "/cam.3mf";  // none for a draft without a mesh, or a cam from before 3MF
-  return {{"id", c.id}, {"created_at", c.created_at}, {"links", links}, {"manifest", c.manifest}};
+  const auto text_or_null = [](const std::string& t) { return t.empty() ? json(nullptr) : json(t); };
+  return {{"id", c.id},       {"created_at", c.created_at},         {"label", text_or_null(c.label)},
+          {"notes", text_or_null(c.notes)}, {"links", links}, {"manifest", c.manifest}};
 }
 
 void Service::Impl::send_file(const std::smatch& m, httplib::Response& res, CamFile which, const char* type, const char* name,
@@ -26,7 +28,10 @@ void Service::Impl::send_file(const std::smatch& m, httplib::Response& res, CamF
 void Service::Impl::add_cam_routes() {
   // Order a cam: generated, checked, stored in one transaction, then acknowledged.
   add("POST", "/v1/cams", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
-    const json body = body_of(req);
+    json body = body_of(req);
+    // The label and notes are the stored cam's metadata, not its request: taken out before the cut, so the
+    // stored request, its hash (in the 3MF) and the files are those of the same request without them.
+    const api::CamLabel label = api::take_cam_label(body);
     // The id and time are the stored cam's, and are written into its 3MF.
     const api::CamStamp stamp{new_ulid(), now_rfc3339()};
     api::CamArtifacts art = [&] {
@@ -35,15 +40,17 @@ void Service::Impl::add_cam_routes() {
     }();
     metrics.count_evaluations("cam");
     CamRecord rec{stamp.request_id, stamp.created_at, body, std::move(art.manifest), std::move(art.stl), std::move(art.dxf),
-                  std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf)};
+                  std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf),
+                  label.label.value_or(""), label.notes.value_or("")};
     store.put_cam(rec);
     res.set_header("Location", "/v1/cams/" + rec.id);
-    send_json(res, 201, cam_doc({rec.id, rec.created_at, rec.manifest, !rec.threemf.empty()}));
+    send_json(res, 201, cam_doc({rec.id, rec.created_at, rec.manifest, !rec.threemf.empty(), rec.label, rec.notes}));
   });
   // Preview before ordering: the same document, generated as a draft (checks reported, not enforced),
   // nothing stored. The web form shows its groove preview and check list.
   add("POST", "/v1/cam-previews", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
-    const json body = body_of(req);
+    json body = body_of(req);
+    api::take_cam_label(body);  // checked as for an order, then not part of the draft
     api::CamArtifacts art = [&] {
       auto ticket = compute_slot();
       return budgeted(cam_advice(), [&](const api::Limits& limits) { return api::run_cam_preview(body, limits); });
@@ -59,6 +66,15 @@ void Service::Impl::add_cam_routes() {
   });
   add("GET", "/v1/cams/{id}", Access::kRead, [this](const auto&, auto& res, const auto& m) {
     const std::string id = id_param(m, "cam");
+    auto cam = store.cam(id);
+    if (!cam) throw HttpError(404, "not_found", "no cam " + id);
+    send_json(res, 200, cam_doc(*cam));
+  });
+  // Edits a stored cam's label and notes (access as for DELETE); its request, files and manifest never change.
+  add("PATCH", "/v1/cams/{id}", Access::kWrite, [this](const auto& req, auto& res, const auto& m) {
+    const std::string id = id_param(m, "cam");
+    const api::CamLabel edit = api::decode_cam_label_edit(body_of(req));
+    if (!store.set_cam_label(id, edit.label, edit.notes)) throw HttpError(404, "not_found", "no cam " + id);
     auto cam = store.cam(id);
     if (!cam) throw HttpError(404, "not_found", "no cam " + id);
     send_json(res, 200, cam_doc(*cam));

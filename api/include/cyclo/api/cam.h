@@ -11,6 +11,7 @@
 // are produced and the manifest says which checks failed.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "cyclo/api/performance.h"
@@ -80,6 +81,25 @@ std::string request_sha256(const json& body);
 /// up front from estimate_cam_size, and again from the generated mesh and files (STL, 3MF, DXF, SVGs: the files
 /// the service stores). `stamp` is written into the 3MF (the service gives the stored cam's id and time).
 CamArtifacts run_cam(const json& body, const Limits& limits = {}, const CamStamp& stamp = {});
+
+/// A cam's label and notes: metadata about the stored cam (how a researcher tells cams apart), not part of the
+/// request it is cut from, its hash, its files or its manifest. Both are UTF-8 text without control characters
+/// other than newline and tab; the label at most kMaxCamLabelChars characters (code points), the notes at most
+/// kMaxCamNotesChars. An empty string is no label (no notes).
+inline constexpr std::size_t kMaxCamLabelChars = 120;
+inline constexpr std::size_t kMaxCamNotesChars = 4000;
+struct CamLabel {
+  std::optional<std::string> label;  ///< absent: not given (a PATCH leaves it); "" clears it
+  std::optional<std::string> notes;
+};
+
+/// Reads and removes the optional "label" and "notes" members of a cam request (POST /v1/cams, `cyclo cam`), so
+/// that what is left is the request run_cam cuts and hashes. A bad member is a FieldError at /label or /notes.
+CamLabel take_cam_label(json& body);
+
+/// A label edit (PATCH /v1/cams/{id}): an object with "label" and/or "notes" (a string; null or "" clears it);
+/// any other member is unknown_field, an object with neither is missing_field.
+CamLabel decode_cam_label_edit(const json& body);
 
 /// A preview before ordering: the same request cut as a draft (checks reported, not enforced).
 CamArtifacts run_cam_preview(const json& body, const Limits& limits = {});

@@ -51,6 +51,8 @@ struct CamRecord {
   json manifest;
   std::string stl, dxf, svg, departure_svg;
   std::string threemf;  ///< the 3MF package; empty: none (a draft without a mesh), stored as NULL
+  std::string label;    ///< the researcher's label and notes (schema 9); empty: none, stored as NULL
+  std::string notes;
 };
 
 struct CamSummary {
@@ -58,6 +60,8 @@ struct CamSummary {
   std::string created_at;
   json manifest;
   bool has_threemf = false;  ///< a 3MF is stored (none for a draft without a mesh, or a cam stored before version 6)
+  std::string label;         ///< empty: none (every cam stored before version 9)
+  std::string notes;
 };
 
 enum class CamFile { kStl, kDxf, kSvg, kDepartureSvg, kThreeMf };
@@ -153,7 +157,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 8;
+  static constexpr int kSchemaVersion = 9;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
@@ -177,6 +181,10 @@ class Store {
   /// Newest first; `before` (an id) continues a listing after its last item.
   std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
   long long cam_count();
+  /// Sets a stored cam's label and/or notes (nullopt: unchanged; "": cleared); nothing else of the cam changes.
+  /// False when there is no such cam.
+  bool set_cam_label(const std::string& id, const std::optional<std::string>& label,
+                     const std::optional<std::string>& notes);
 
   /// Several cams in one transaction: all stored or none.
   void put_cams(const std::vector<CamRecord>& cams);
