@@ -541,7 +541,11 @@ async function order() {
   if (!ok) { fieldsProblem($('status')); return; }
   const key = JSON.stringify(request);
   if (!state.predicted || state.predicted.key !== key) { status($('status'), 'Predict first: the inputs changed since the prediction.'); refresh(); return; }
-  const cam = await act(() => call('POST', '/v1/cams', request),
+  // The label and notes are the stored cam's metadata, not part of the inputs the prediction was for.
+  const body = structuredClone(request);
+  if ($('cam_label').value !== '') body.label = $('cam_label').value;
+  if ($('cam_notes').value !== '') body.notes = $('cam_notes').value;
+  const cam = await act(() => call('POST', '/v1/cams', body),
                         {where: $('status'), fields: $('form'), buttons: [$('order'), $('predict')], busyText: 'Generating and storing the cam…', after: refresh,
                          onProblem: (p) => { if (p.report && Array.isArray(p.report.checks)) renderChecks(p.report.checks); }});
   if (!cam) return;
@@ -585,6 +589,7 @@ function camRow(c) {
   pick.addEventListener('change', () => { togglePick('c:' + c.id, pick.checked); });
   tr.appendChild(el('td', {dataset: {label: 'compare'}}, pick));
   tr.appendChild(el('td', {dataset: {label: 'ordered'}, text: shortTime(c.created_at), title: c.created_at}));
+  tr.appendChild(labelCell(c));
   const rpm = m.inputs && m.inputs.resolved ? m.inputs.resolved.rpm : undefined;
   tr.appendChild(el('td', {dataset: {label: 'speed, pitch'}, text: `${isNum(rpm) ? sig(rpm) + ' RPM' : '—'}, ${m.pitch ? fixed(m.pitch.amplitude_deg, 1) + '°' : '—'}`}));
   tr.appendChild(el('td', {dataset: {label: 'HHC inputs'}, text: hhcSummary(m.pitch && m.pitch.hhc)}));
@@ -605,6 +610,48 @@ function camRow(c) {
   }
   tr.appendChild(files);
   return tr;
+}
+
+// The cam's label (its notes as a paragraph under it) and an editor for both: PATCH /v1/cams/{id} changes only them.
+function labelCell(c) {
+  const td = el('td', {dataset: {label: 'label'}, class: 'cam-label'});
+  const show = () => {
+    td.textContent = '';
+    td.append(el('span', {class: 'label-text', text: c.label || '—'}));
+    if (c.notes) td.append(el('p', {class: 'unit notes-text', text: c.notes}));
+    const edit = el('button', {type: 'button', class: 'small edit-label', text: 'Edit', 'aria-label': `edit the label and notes of cam ${c.id}`});
+    edit.addEventListener('click', editor);
+    td.append(' ', edit);
+  };
+  const editor = () => {
+    td.textContent = '';
+    const box = el('div', {class: 'label-edit'});
+    const lab = el('input', {type: 'text', 'aria-label': `label of cam ${c.id}`, dataset: {pointer: '/label', kind: 'text'}, class: 'edit-label-input'});
+    lab.value = c.label || '';
+    const notes = el('textarea', {rows: 3, 'aria-label': `notes of cam ${c.id}`, dataset: {pointer: '/notes'}, class: 'edit-notes-input'});
+    notes.value = c.notes || '';
+    const save = el('button', {type: 'button', class: 'small save-label', text: 'Save'});
+    const cancel = el('button', {type: 'button', class: 'small', text: 'Cancel'});
+    const st = el('p', {class: 'status', role: 'status', hidden: true});
+    const buttons = el('div', {}, save, ' ', cancel);
+    box.append(lab, notes, buttons, st);
+    td.append(box);
+    lab.focus();
+    cancel.addEventListener('click', show);
+    save.addEventListener('click', async () => {
+      clearErrors(box);
+      const cam = await act(() => call('PATCH', `/v1/cams/${c.id}`, {label: lab.value, notes: notes.value}),
+                            {where: st, fields: box, buttons: [save, cancel], busyText: 'Saving…'});
+      if (!cam) return;
+      c = cam;
+      state.cams.set(cam.id, cam);
+      if (state.lastCam && state.lastCam.id === cam.id) state.lastCam = cam;
+      show();
+      td.querySelector('.edit-label').focus();
+    });
+  };
+  show();
+  return td;
 }
 
 // Form fields filled from a cam's request; what the form cannot show is kept (and said) so the request stays

@@ -2,7 +2,7 @@
 // to end, with the HHC inputs found by an optimisation; the campaign page's runs, identification, cams and
 // calibrations; and, each at 1280 px and at 390 px wide, the defects of issue 11 (typed text, defaults, stale
 // cam links, the optimiser's report, the checks, errors beside their fields, no horizontal scroll, ticks,
-// the groove preview, past cams, the campaign case, buttons, labels, favicon) and the comparison, exports and
+// the groove preview, past cams and their labels, the campaign case, buttons, labels, favicon) and the comparison, exports and
 // 3D view; the campaign's ordered cams after a reload, a typed z as a run and the air inputs; the closed-loop
 // controller's convergence chart and simulated campaigns side by side. Expected values come from the contract file (api/openapi.yaml read by the yaml package), from the
 // service's own documents fetched by the test, or from definitions (the HHC part of a schedule without HHC is 0).
@@ -1058,6 +1058,52 @@ for (const width of WIDTHS) {
     assert.equal(await page.getAttribute('#ordered', 'data-cam'), cam.id);
     await page.click('#extras_drop');
     await page.waitForFunction(() => !document.querySelector('#ordered').dataset.cam);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
+  test(`form at ${width} px: a label and notes when ordering, shown under past cams and edited there`, async () => {
+    const count = async () => (await request(svc.base, 'GET', '/v1/cams?limit=100')).json.items.length;
+    const {context, page, log} = await open('/', width);
+    await assertNoHorizontalScroll(page, 'the form with its label and notes');
+    await predictOnPage(page);
+    // A label of 121 characters: the service's error beside the label field, and no cam stored.
+    const stored = await count();
+    await page.fill('#cam_label', 'x'.repeat(121));
+    await page.click('#order');
+    await page.waitForFunction(() => document.querySelector('#cam_label').classList.contains('invalid'));
+    const gap = await messageGap(page, '#cam_label');
+    assertBeside(gap, 'the label');
+    assert.match(gap.text, /120 characters/);
+    assert.equal(await count(), stored, 'a refused label stores nothing');
+    const label = `3/Rev 2.15° at 9.1°, rig A (${width} px)`;
+    await page.fill('#cam_label', label);
+    await page.fill('#cam_notes', 'printed 2 Dec\nshimmed 0.1 mm');
+    await page.click('#order');
+    await page.waitForFunction(() => document.querySelector('#ordered').dataset.cam, null, {timeout: 60000});
+    const id = await page.getAttribute('#ordered', 'data-cam');
+    const sent = postsTo(log, '/v1/cams').at(-1).postDataJSON();
+    assert.equal(sent.label, label);
+    assert.equal(sent.notes, 'printed 2 Dec\nshimmed 0.1 mm');
+    const row = `#cam_list tr[data-id="${id}"]`;
+    await page.waitForSelector(row);
+    assert.equal(await page.textContent(`${row} .label-text`), label);
+    assert.equal(await page.textContent(`${row} .notes-text`), 'printed 2 Dec\nshimmed 0.1 mm');
+    await assertNoHorizontalScroll(page, 'the past cams with a label');
+    const ordered = (await request(svc.base, 'GET', `/v1/cams/${id}`)).json;
+    // Edit: the label changes, the notes are cleared; the cam's manifest is the one it was ordered with.
+    await page.click(`${row} button.edit-label`);
+    await page.fill(`${row} .edit-label-input`, 'rig A, reprinted');
+    await page.fill(`${row} .edit-notes-input`, '');
+    await assertNoHorizontalScroll(page, 'the label editor');
+    await page.click(`${row} button.save-label`);
+    await page.waitForFunction((sel) => document.querySelector(sel + ' .label-text')?.textContent === 'rig A, reprinted', row);
+    assert.equal(await page.$(`${row} .notes-text`), null);
+    const edited = (await request(svc.base, 'GET', `/v1/cams/${id}`)).json;
+    assert.equal(edited.label, 'rig A, reprinted');
+    assert.equal(edited.notes, null);
+    assert.deepEqual(edited.manifest, ordered.manifest);
+    assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
   });
