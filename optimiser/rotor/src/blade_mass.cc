@@ -6,15 +6,12 @@
 #include <numbers>
 #include <stdexcept>
 #include <utility>
+#include "format.h"
 
 namespace cyclo::rotor {
 namespace {
 
-std::string fmt(const char* f, double a) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
+using detail::fmt;
 
 // NACA 4-digit thickness coefficients (open trailing edge, the published form).
 constexpr std::array<double, 5> kNaca = {0.2969, 0.1260, 0.3516, 0.2843, 0.1015};

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
+#include "format.h"
 
 namespace cyclo::rotor {
 namespace {
@@ -16,11 +17,7 @@ using std::sqrt;
 
 constexpr double kPiD = std::numbers::pi;
 
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
+using detail::fmt;
 
 template <typename T>
 const T& vmin(const T& a, const T& b) { return value(b) < value(a) ? b : a; }

@@ -5,15 +5,12 @@
 #include <limits>
 
 #include "taylor2.h"
+#include "format.h"
 
 namespace cyclo::rotor {
 namespace {
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
+using detail::fmt;
 
 double wrap_positive(double x, double period) {
   double r = std::fmod(x, period);

@@ -6,15 +6,12 @@
 
 #include "cyclo/rotor/aerofoil.h"
 #include "cyclo/rotor/case.h"
+#include "format.h"
 
 namespace cyclo::rotor {
 namespace {
 
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
+using detail::fmt;
 
 }  // namespace
 

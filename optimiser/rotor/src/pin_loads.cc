@@ -4,15 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include "format.h"
 
 namespace cyclo::rotor {
 namespace {
 
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b);
-  return buf;
-}
+using detail::fmt;
 
 double cross(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
 double dot(const Vec2& a, const Vec2& b) { return a.x * b.x + a.y * b.y; }
