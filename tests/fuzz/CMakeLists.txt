@@ -52,9 +52,10 @@ else()
     cmake_parse_arguments(F "" "NAME" "SOURCES;LIBS" ${ARGN})
     set(bin ${CMAKE_BINARY_DIR}/fuzz/bin/${F_NAME})
     set(dir ${CMAKE_CURRENT_SOURCE_DIR})
+    # Each test has its own work directory (run.sh empties it first): ctest -j runs a target's two tests at once.
     if(EXISTS ${dir}/regressions/${F_NAME})
       add_test(NAME fuzz.${F_NAME}.regressions
-               COMMAND ${dir}/run.sh regressions ${bin} ${dir}/regressions/${F_NAME} ${CMAKE_BINARY_DIR}/fuzz/work/${F_NAME})
+               COMMAND ${dir}/run.sh regressions ${bin} ${dir}/regressions/${F_NAME} ${CMAKE_BINARY_DIR}/fuzz/work/${F_NAME}.regressions)
       set_tests_properties(fuzz.${F_NAME}.regressions PROPERTIES TIMEOUT 120 FIXTURES_REQUIRED fuzz_targets)
     endif()
     add_test(NAME fuzz.${F_NAME}
