@@ -312,15 +312,19 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
 
   // Harmonics and vibration: the hub series ModelOptions::hub_loads names.
   const int count = std::max(opt.harmonic_count, opt.vibration_harmonic_count * g.blade_count);
-  std::vector<double> ctx(hub.fx.size()), cty(hub.fx.size()), cq(hub.fx.size());
-  for (std::size_t j = 0; j < hub.fx.size(); ++j) {
-    ctx[j] = hub.fx[j] / force_ref_;
-    cty[j] = hub.fy[j] / force_ref_;
-    cq[j] = -hub.qz[j] / (force_ref_ * g.radius_m);
-  }
-  r.ctx = fourier(ctx, count, trig_);
-  r.cty = fourier(cty, count, trig_);
-  r.cq = fourier(cq, count, trig_);
+  // A hub series in coefficients (C_Tx, C_Ty, C_Q), transformed.
+  auto to_harmonics = [&](const HubRevolution<double>& h, auto* ctx, auto* cty, auto* cq) {
+    std::vector<double> x(h.fx.size()), y(h.fx.size()), q(h.fx.size());
+    for (std::size_t j = 0; j < h.fx.size(); ++j) {
+      x[j] = h.fx[j] / force_ref_;
+      y[j] = h.fy[j] / force_ref_;
+      q[j] = -h.qz[j] / (force_ref_ * g.radius_m);
+    }
+    *ctx = fourier(x, count, trig_);
+    *cty = fourier(y, count, trig_);
+    *cq = fourier(q, count, trig_);
+  };
+  to_harmonics(hub, &r.ctx, &r.cty, &r.cq);
   // Every series side by side. The DFT is linear, so the total's harmonics are the sum of the contributions'
   // (to round-off), and the series hub_loads names is the one just computed: each series is transformed once.
   const bool total_selected = opt.hub_loads == HubLoads::kTotal && loads.contributions.size() > 1;
@@ -334,15 +338,7 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
       out.ctx = r.ctx, out.cty = r.cty, out.cq = r.cq;
       return out;
     }
-    std::vector<double> x(h.fx.size()), y(h.fx.size()), q(h.fx.size());
-    for (std::size_t j = 0; j < h.fx.size(); ++j) {
-      x[j] = h.fx[j] / force_ref_;
-      y[j] = h.fy[j] / force_ref_;
-      q[j] = -h.qz[j] / (force_ref_ * g.radius_m);
-    }
-    out.ctx = fourier(x, count, trig_);
-    out.cty = fourier(y, count, trig_);
-    out.cq = fourier(q, count, trig_);
+    to_harmonics(h, &out.ctx, &out.cty, &out.cq);
     return out;
   };
   auto add = [](std::vector<Harmonic>* to, const std::vector<Harmonic>& from, double sign) {
