@@ -22,6 +22,7 @@ image_build_pkgs=(
   lib3mf-dev               # 3MF writer for the cam part (what SLS print preparation reads natively, with units)
   libssl-dev               # SHA-256 of a cam's request, written into its 3MF (also under cpp-httplib)
   libsqlite3-dev           # embedded persistence
+  libpq-dev                # PostgreSQL client library (libpq): the shared store and job queue of several replicas
   ccache                   # compiler cache the container test hands the image build (tests/container)
 )
 # What `make test` needs beyond that (Node.js and npm are checked below).
@@ -34,6 +35,7 @@ test_pkgs=(
   wrk                      # HTTP load benchmark (tests/bench/load.sh)
   python3 curl jq          # the example clients in examples/ and their test
   debootstrap debian-archive-keyring podman buildah  # the container test: debian:12 base made locally, image built
+  postgresql               # the server (initdb, pg_ctl) of the tests' throw-away PostgreSQL cluster (tests/pg)
 )
 # Running the binaries: every package one of whose shared libraries cyclo or cyclo-service loads (ldd; the
 # before-stop check compares), except libc6, libstdc++6, libgcc-s1 and zlib1g, which every Debian 12 system
@@ -45,6 +47,9 @@ runtime_pkgs=(
   lib3mf1                  # the cam's 3MF
   libzip4 libuuid1         # under lib3mf (libzip4 also loads libssl3's libcrypto and libbz2-1.0)
   libssl3 libbrotli1       # under cpp-httplib; libssl3's libcrypto also for the request hash
+  libpq5                   # PostgreSQL's client library (--database postgresql://...)
+  libgssapi-krb5-2 libkrb5-3 libk5crypto3 libkrb5support0 libcom-err2 libkeyutils1  # under libpq5 (Kerberos)
+  libldap-2.5-0 libsasl2-2 libgnutls30 libnettle8 libhogweed6 libp11-kit0 libidn2-0 libunistring2 libtasn1-6 libffi8  # under libpq5 (LDAP lookup)
   curl                     # the container's health check
 )
 

@@ -47,6 +47,13 @@ add_custom_command(
   VERBATIM
 )
 
+# PostgreSQL client layer (libpq): the PostgreSQL store and job queue link it.
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+add_library(cyclo_pg src/pg.cc)
+add_library(cyclo::pg ALIAS cyclo_pg)
+target_include_directories(cyclo_pg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cyclo_pg PRIVATE PkgConfig::LIBPQ)
+
 add_library(cyclo_service
   ${CMAKE_CURRENT_BINARY_DIR}/assets.cc
   src/auth.cc
@@ -69,7 +76,7 @@ add_library(cyclo_service
 add_library(cyclo::service ALIAS cyclo_service)
 target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cyclo_service
-  PUBLIC cyclo::api
+  PUBLIC cyclo::api cyclo::pg
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
 )
 
