@@ -2477,11 +2477,12 @@ components:
         departure_svg: {type: string}
     Health:
       type: object
-      required: [status, schema_version, uptime_s]
+      required: [status, schema_version, store, uptime_s]
       additionalProperties: false
       properties:
         status: {type: string, const: ok}
         schema_version: {type: integer, description: The store's schema version.}
+        store: {type: string, enum: [sqlite, postgresql], description: "The store's backend (--database)."}
         uptime_s: {type: number}
     RecordUnits:
       type: object

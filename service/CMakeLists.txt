@@ -70,7 +70,9 @@ add_library(cyclo_service
   src/routes/cams.cc
   src/routes/jobs.cc
   src/routes/model.cc
+  src/pg_store.cc
   src/server.cc
+  src/sqlite_store.cc
   src/store.cc
 )
 add_library(cyclo::service ALIAS cyclo_service)

@@ -1,5 +1,7 @@
 #include "cyclo/service/config.h"
 
+#include "cyclo/service/store.h"
+
 #include <charconv>
 #include <sstream>
 #include <thread>
@@ -40,6 +42,10 @@ const std::vector<Flag>& flags() {
        [](Config& c, const std::string& v) { c.threads = std::stoi(v); }},
       {"data-dir", "CYCLO_DATA_DIR", Kind::kString, "directory of the SQLite store (default ./data)",
        [](Config& c, const std::string& v) { c.data_dir = v; }},
+      {"database", "CYCLO_DATABASE", Kind::kString,
+       "the store: sqlite:PATH, or a PostgreSQL URI postgresql://USER:PASSWORD@HOST:5432/DB that several replicas "
+       "share (default: SQLite at <data-dir>/cyclo.db; the password is never printed)",
+       [](Config& c, const std::string& v) { c.database = v; }},
       {"max-body-bytes", "CYCLO_MAX_BODY_BYTES", Kind::kSize, "largest request body accepted, else 413 (default 16777216: a 60 s rig record at 5 kHz as CSV is about 12 MB)",
        [](Config& c, const std::string& v) { c.max_body_bytes = std::stoull(v); }},
       {"max-queue", "CYCLO_MAX_QUEUE", Kind::kInt,
@@ -121,6 +127,7 @@ bool Config::IsValid(std::string* why) const {
   if (threads < 0 || threads > 256) return *why = "--threads must be in [0, 256]", false;
   if (max_queue < 0 || max_queue > 10000) return *why = "--max-queue must be in [0, 10000]", false;
   if (data_dir.empty()) return *why = "--data-dir must not be empty", false;
+  if (!valid_database(database, why)) return false;
   if (max_body_bytes < 1024) return *why = "--max-body-bytes must be at least 1024", false;
   if (limits.max_steps_per_revolution < 36) return *why = "--max-steps-per-revolution must be at least 36", false;
   if (limits.max_harmonic < 1) return *why = "--max-harmonic must be at least 1", false;
@@ -186,8 +193,9 @@ std::string usage_text() {
   std::ostringstream o;
   o << "usage: cyclo-service [--flag VALUE]...\n\n"
        "Serves the cyclo HTTP API (contract: GET /openapi.yaml), the web form at /, and stores cams and\n"
-       "jobs in SQLite under the data directory. Each flag may also be given by its environment variable;\n"
-       "a flag wins over the variable. Stops cleanly on SIGTERM or SIGINT.\n\nflags:\n";
+       "jobs in SQLite under the data directory, or in PostgreSQL (--database). Each flag may also be\n"
+       "given by its environment variable; a flag wins over the variable. Stops cleanly on SIGTERM or SIGINT.\n\n"
+       "flags:\n";
   for (const auto& f : flags()) {
     std::string left = std::string("  --") + f.name + (f.kind == Kind::kBool ? "[=BOOL]" : " VALUE");
     o << left << std::string(left.size() < 36 ? 36 - left.size() : 1, ' ') << f.help << "\n"

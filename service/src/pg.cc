@@ -37,7 +37,7 @@ std::string trim(std::string s) {
 
 /// The password as written in a URI (between "user:" and the '@' before the host), percent-encoding kept.
 std::string written_password(const std::string& uri) {
-  if (!is_uri(uri)) return {};
+  if (uri.find("://") == std::string::npos) return {};  // any scheme: a mistyped one keeps its password hidden too
   const std::size_t start = uri.find("://") + 3;
   const std::size_t path = uri.find_first_of("/?", start);
   const std::size_t at = uri.rfind('@', path == std::string::npos ? std::string::npos : path);
@@ -198,7 +198,9 @@ void Connection::fail(pg_result* r, const std::string& what) {
     if (detail) message += std::string(" (") + detail + ")";
   }
   if (message.empty()) message = trim(c_ ? PQerrorMessage(c_) : "no connection");
-  if (state.empty() && (!c_ || PQstatus(c_) != CONNECTION_OK)) state = "08006";  // the connection broke
+  // The connection broke (the server went away or ended this session, 57P01 say): 08006 whatever the server
+  // said last, so that callers see one code for "connect again".
+  if (!c_ || PQstatus(c_) != CONNECTION_OK) state = "08006";
   if (r) PQclear(r);
   throw Error(state, scrub("pg " + what + (state.empty() ? "" : " [" + state + "]") + ": " + message));
 }
@@ -283,7 +285,7 @@ std::string redact(const std::string& uri) {
   // A password given as a query parameter (?password=...&) or in key=value form (password=... ).
   for (std::size_t at = out.find("password="); at != std::string::npos; at = out.find("password=", at + 1)) {
     const std::size_t from = at + 9;
-    const std::size_t to = out.find_first_of(is_uri(out) ? "&" : " ", from);
+    const std::size_t to = out.find_first_of(out.find("://") != std::string::npos ? "&" : " ", from);
     out.replace(from, (to == std::string::npos ? out.size() : to) - from, "***");
   }
   return out;

@@ -42,7 +42,8 @@ std::string safe_request_id(const std::string& given) {
 
 Service::Impl::Impl(Config c)
     : config(std::move(c)),
-      store(config.data_dir),
+      store_owner(open_store(config.database, config.data_dir)),
+      store(*store_owner),
       admission(config.threads, config.max_queue),
       jobs(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
            {}),
@@ -357,7 +358,9 @@ std::string Service::Impl::gauges() {
        "# TYPE cyclo_compute_queue_depth gauge\n"
     << "cyclo_compute_queue_depth " << admission.waiting() << "\n"
     << "# HELP cyclo_cams_stored Cams in the store.\n# TYPE cyclo_cams_stored gauge\n"
-    << "cyclo_cams_stored " << store.cam_count() << "\n";
+    << "cyclo_cams_stored " << store.cam_count() << "\n"
+    << "# HELP cyclo_store_info The store's backend (--database).\n# TYPE cyclo_store_info gauge\n"
+    << "cyclo_store_info{backend=\"" << store.backend() << "\"} 1\n";
   return o.str();
 }
 
@@ -370,7 +373,7 @@ void Service::Impl::add_routes() {
   }
   add("GET", "/healthz", Access::kOpen, [this](const auto&, auto& res, const auto&) {
     const double up = std::chrono::duration<double>(Clock::now() - started).count();
-    send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"uptime_s", up}});
+    send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"store", store.backend()}, {"uptime_s", up}});
   });
   add("GET", "/metrics", Access::kRead, [this](const auto&, auto& res, const auto&) {
     res.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
@@ -440,6 +443,8 @@ int Service::bind() {
               {"port", port},
               {"threads", s.config.threads},
               {"data_dir", s.config.data_dir},
+              {"store", s.store.backend()},
+              {"database", s.store.location()},
               {"auth", s.tokens.enabled() ? (s.config.open_reads ? "writes" : "all") : "off"}});
   return port;
 }

@@ -37,7 +37,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Service::Impl {
   Config config;
-  Store store;
+  std::unique_ptr<Store> store_owner;  ///< the backend --database names (open_store)
+  Store& store;
   TokenTable tokens;
   Metrics metrics;
   Admission admission;

@@ -3,6 +3,8 @@
 # installed by setup.sh as a CTest fixture; the browser is Debian's chromium (docker/install-deps.sh).
 find_package(SQLite3 REQUIRED)
 cyclo_test(service_tests SOURCES service_test.cc LIBS cyclo::service SQLite::SQLite3)
+# The store's contract against both backends (PostgreSQL on the tests' cluster, tests/pg).
+cyclo_test(store_contract_tests PG SOURCES store_contract_test.cc LIBS cyclo::service SQLite::SQLite3 Threads::Threads)
 
 find_program(NODE node REQUIRED)
 find_program(NPM npm REQUIRED)

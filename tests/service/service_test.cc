@@ -11,6 +11,7 @@
 #include "cyclo/service/config.h"
 #include "cyclo/service/ids.h"
 #include "cyclo/service/problem.h"
+#include "cyclo/service/sqlite_store.h"
 #include "cyclo/service/store.h"
 #include "cyclo/hhc/response.h"
 
@@ -194,7 +195,7 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
   const auto dir = temp_dir("store");
   std::string cam_id;
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
     CamRecord c{new_ulid(), now_rfc3339(), json{{"cam", json::object()}}, json{{"passed", true}}, std::string(84, '\0'),
                 "0\nSECTION", "<svg/>", "<svg/>"};
@@ -205,7 +206,7 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
     s.put_job(j);
     EXPECT_EQ(s.job(j.id)->state, "running");
   }
-  Store again(dir);  // a restart
+  SqliteStore again(dir);  // a restart
   EXPECT_EQ(again.interrupted_jobs(), 1);
   EXPECT_EQ(again.cam_count(), 1);
   EXPECT_EQ(again.cam_file(cam_id, CamFile::kStl)->size(), 84u);
@@ -250,7 +251,7 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
     ASSERT_EQ(sqlite3_exec(db, v1, nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(s.cam_count(), 1);
   EXPECT_EQ(*s.cam_file("01M9S5EW45V5B7M7RQ88JDR50T", CamFile::kStl), "stl");
@@ -290,7 +291,7 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
 // when a cam is deleted; a set is stored whole or not at all.
 TEST(Store, CampaignCamsKeepTheirOrderAndOutliveTheirCams) {
   const auto dir = temp_dir("store-campaign-cams");
-  Store s(dir);
+  SqliteStore s(dir);
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   s.put_campaign(c);
   CamRecord a{new_ulid(), now_rfc3339(), json::object(), json::object(), "a", "a", "a", "a"};
@@ -324,7 +325,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
   const auto dir = temp_dir("store-v2");
   const std::string campaign_id = new_ulid();
   {
-    Store s(dir);  // today's binary, then the database is put back to version 2 as a v2 binary left it
+    SqliteStore s(dir);  // today's binary, then the database is put back to version 2 as a v2 binary left it
     CampaignRecord c{campaign_id, now_rfc3339(), "old rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
     s.put_campaign(c);
   }
@@ -338,7 +339,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   ASSERT_TRUE(s.campaign(campaign_id));
   EXPECT_EQ(s.campaign(campaign_id)->name, "old rig");
@@ -374,7 +375,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   RunRecord old_run{new_ulid(), c.id, now_rfc3339(), "baseline", json::array(), std::nullopt, json{{"z", {0.1}}}, nullptr, false};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_campaign(c);
     s.put_run(old_run);
   }
@@ -387,7 +388,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   const auto missing = s.runs_without_model();
   ASSERT_EQ(missing.size(), 1u);
@@ -414,7 +415,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   const auto dir = temp_dir("store-v5");
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_campaign(c);
   }
   {
@@ -427,7 +428,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   }
   const json settings = {{"identification", "kalman"}, {"measurement_sd", 1e-4}};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
     ASSERT_TRUE(s.campaign(c.id));
     EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
@@ -435,7 +436,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
     EXPECT_FALSE(s.set_campaign_controller(new_ulid(), settings));
   }
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.campaign(c.id)->controller, settings);
     EXPECT_TRUE(s.set_campaign_controller(c.id, nullptr));
     EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
@@ -450,7 +451,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
   CamRecord old_cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>"};
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(old_cam);
     s.put_campaign(c);
   }
@@ -461,7 +462,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
   EXPECT_FALSE(s.cam_file(old_cam.id, CamFile::kThreeMf));
@@ -507,7 +508,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
   const auto dir = temp_dir("store-aerofoils");
   CamRecord cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>", "3mf"};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(cam);
   }
   {
@@ -517,7 +518,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(cam.id, CamFile::kThreeMf), "3mf");
   const json summary = {{"tables", json::array({json{{"reynolds", 40000}}})}};
@@ -550,7 +551,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
   CamRecord old_cam{new_ulid(), now_rfc3339(), json{{"hhc", json::array()}}, json{{"passed", true}}, "stl", "dxf",
                     "<svg/>", "<svg/>", "3mf"};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(old_cam);
   }
   {
@@ -561,7 +562,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), 9);
   ASSERT_TRUE(s.cam(old_cam.id));
   EXPECT_EQ(s.cam(old_cam.id)->label, "");
@@ -600,7 +601,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
 // deleted cam's pages are used again. A cam a run names cannot be deleted.
 TEST(Store, QuotaAndDeletingCams) {
   const auto dir = temp_dir("store-quota");
-  Store s(dir);
+  SqliteStore s(dir);
   const std::size_t empty = s.used_bytes();
   EXPECT_GT(empty, 0u);
   s.set_quota(empty + (600u << 10));

@@ -36,6 +36,7 @@ struct Config {
   int read_timeout_s = 60;                 ///< the whole request, body included (else 408)
   int max_connections_per_address = 16;    ///< open connections from one client address (else 503)
   // Storage.
+  std::string database;                    ///< "": SQLite at <data_dir>/cyclo.db; sqlite:PATH; postgresql://... (store.h)
   std::size_t store_quota_bytes = std::size_t(2) << 30;  ///< database pages in use (else 507 store_full)
   bool help = false;
 

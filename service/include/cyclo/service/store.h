@@ -1,44 +1,44 @@
-// The embedded store: one SQLite database, <data-dir>/cyclo.db, in WAL mode.
-//
-// Durability: synchronous=FULL. In WAL mode NORMAL already survives a killed process, but may lose the
-// last commits on power loss; the service acknowledges a cam (201) only after its commit, so FULL makes
-// "acknowledged" mean "on disk". A cam is a handful of fsyncs next to seconds of geometry, so the cost
-// does not show.
+// The store: cams, jobs, campaigns and their runs, calibrations and aerofoils. One interface (Store), two
+// backends with the same schema versions, migrations and semantics:
+//   SqliteStore (sqlite_store.h)   the embedded default, one SQLite file (<data-dir>/cyclo.db or sqlite:PATH)
+//   PgStore     (pg_store.h)       a PostgreSQL database (postgresql://...), which several replicas share
+// open_store() picks one from --database / CYCLO_DATABASE.
 //
 // Atomicity: a campaign, a run (with its reduction) and a set of perturbation cams are each one
 // transaction. A cam (request, manifest, STL, 3MF, DXF, SVGs) is one row written in one transaction, so a
-// process killed at any moment leaves the cam either whole or absent.
+// process killed at any moment leaves the cam either whole or absent. Both backends keep a cam's files in its
+// row (SQLite BLOB, PostgreSQL bytea).
 //
-// Schema: table schema_version holds the version; open() applies the missing migrations in order, each in
+// Schema: table schema_version holds the version; opening applies the missing migrations in order, each in
 // its own transaction. Version 1: cams, jobs. Version 2 adds campaigns and their runs (runs.campaign_id
 // references campaigns; foreign keys are on). Version 3 adds stored calibrations (transfer-function
 // tables, unique by name, never changed once stored) and a campaign's default calibration
 // (campaigns.calibration references calibrations.name). Version 4 stores with each run what the model predicted
 // at its inputs (runs.model), so that reading a campaign never runs the model; rows stored before version 4
 // have it null until the service fills them in once (runs_without_model, set_run_model). Version 5 lists the
-  // cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
-  // campaign's controller (campaigns.controller, JSON; null for the batch identification). Version 7 stores each
-  // cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 8
-  // adds stored aerofoils (tables unique by name, never changed once stored). Jobs that were queued or running
-  // when the previous process died are marked failed with error code "interrupted" on open.
+// cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
+// campaign's controller (campaigns.controller, JSON; null for the batch identification). Version 7 stores each
+// cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 8
+// adds stored aerofoils (tables unique by name, never changed once stored). Version 9 adds a cam's label and
+// notes.
 //
-// Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
-// of deleted rows, are used again first) throws StoreFull and changes nothing. Small bookkeeping writes
-// (job states, errors) are not counted, so a job can always be recorded as failed.
+// Quota (set_quota): a write that would take the store's used_bytes() past the quota throws StoreFull and
+// changes nothing; what used_bytes() measures is each backend's (its header). Small bookkeeping writes (job
+// states, errors) are not counted, so a job can always be recorded as failed.
 //
-// All methods are thread-safe (one connection behind a mutex; SQLite serialises writers anyway).
+// A uniqueness constraint (a calibration or aerofoil name, an id) refusing a write throws StoreConflict; any
+// other refusal (a foreign key, a check) StoreError; nothing is written either way.
+//
+// All methods are thread-safe.
 #pragma once
 
 #include <filesystem>
-#include <functional>
-#include <mutex>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cyclo/api/problem.h"
-
-struct sqlite3;
 
 namespace cyclo::service {
 
@@ -159,92 +159,92 @@ class Store {
  public:
   static constexpr int kSchemaVersion = 9;
 
-  /// Creates the directory if needed, opens (or creates) the database and migrates it.
-  explicit Store(const std::filesystem::path& data_dir);
-  ~Store();
+  Store() = default;
+  virtual ~Store() = default;
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
 
-  /// How many jobs open() found interrupted (queued or running when the last process stopped).
-  int interrupted_jobs() const { return interrupted_; }
-  int schema_version();
+  /// "sqlite" or "postgresql".
+  virtual std::string backend() const = 0;
+  /// Where the store is, fit to print: the SQLite file, or the PostgreSQL URI with its password as "***".
+  virtual std::string location() const = 0;
+  /// How many jobs opening found interrupted (queued or running when the last process stopped). SQLite
+  /// marks them failed ("interrupted"); PostgreSQL, which several replicas share, leaves other replicas'
+  /// jobs alone (0: the job queue's leases decide which jobs are dead).
+  virtual int interrupted_jobs() const = 0;
+  virtual int schema_version() = 0;
 
-  /// The most the database's pages in use may reach; 0: no quota.
-  void set_quota(std::size_t bytes);
-  /// Bytes of the database's pages in use (page size x (pages - free pages)).
-  std::size_t used_bytes();
+  /// The most used_bytes() may reach; 0: no quota.
+  virtual void set_quota(std::size_t bytes) = 0;
+  /// What the quota measures (each backend's header says what that is).
+  virtual std::size_t used_bytes() = 0;
 
-  void put_cam(const CamRecord& cam);
-  std::optional<CamSummary> cam(const std::string& id);
+  virtual void put_cam(const CamRecord& cam) = 0;
+  virtual std::optional<CamSummary> cam(const std::string& id) = 0;
   /// The file's bytes; nullopt when there is no such cam, or (kThreeMf) when the cam has no 3MF.
-  std::optional<std::string> cam_file(const std::string& id, CamFile which);
+  virtual std::optional<std::string> cam_file(const std::string& id, CamFile which) = 0;
   /// Newest first; `before` (an id) continues a listing after its last item.
-  std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before);
-  long long cam_count();
+  virtual std::vector<CamSummary> list_cams(int limit, const std::optional<std::string>& before) = 0;
+  virtual long long cam_count() = 0;
   /// Sets a stored cam's label and/or notes (nullopt: unchanged; "": cleared); nothing else of the cam changes.
   /// False when there is no such cam.
-  bool set_cam_label(const std::string& id, const std::optional<std::string>& label,
-                     const std::optional<std::string>& notes);
+  virtual bool set_cam_label(const std::string& id, const std::optional<std::string>& label,
+                             const std::optional<std::string>& notes) = 0;
 
   /// Several cams in one transaction: all stored or none.
-  void put_cams(const std::vector<CamRecord>& cams);
+  virtual void put_cams(const std::vector<CamRecord>& cams) = 0;
   /// Cams ordered from a campaign and their entries in its list, all in one transaction (the entries are
   /// appended after the campaign's earlier ones, positions numbered on).
-  void put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
-                         const std::vector<CampaignCamRecord>& links);
+  virtual void put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
+                                 const std::vector<CampaignCamRecord>& links) = 0;
   /// The campaign's cams in the order they were ordered.
-  std::vector<CampaignCamRecord> campaign_cams(const std::string& campaign_id);
+  virtual std::vector<CampaignCamRecord> campaign_cams(const std::string& campaign_id) = 0;
   /// Removes a cam unless a campaign run names it (kInUse, with that run's "campaign/run" in *user).
-  CamDeletion delete_cam(const std::string& id, std::string* user = nullptr);
+  virtual CamDeletion delete_cam(const std::string& id, std::string* user = nullptr) = 0;
 
-  void put_campaign(const CampaignRecord& campaign);
+  virtual void put_campaign(const CampaignRecord& campaign) = 0;
   /// Sets a campaign's controller settings (null: back to the batch identification); false when no such campaign.
-  bool set_campaign_controller(const std::string& id, const json& controller);
-  std::optional<CampaignRecord> campaign(const std::string& id);
+  virtual bool set_campaign_controller(const std::string& id, const json& controller) = 0;
+  virtual std::optional<CampaignRecord> campaign(const std::string& id) = 0;
   /// Newest first, like list_cams.
-  std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before);
+  virtual std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before) = 0;
   /// One run in one transaction (the campaign must exist).
-  void put_run(const RunRecord& run);
+  virtual void put_run(const RunRecord& run) = 0;
   /// Removes a run posted by mistake; false when the campaign has no such run.
-  bool delete_run(const std::string& campaign_id, const std::string& run_id);
+  virtual bool delete_run(const std::string& campaign_id, const std::string& run_id) = 0;
   /// A campaign's runs, oldest first; the reduction documents only when asked for.
-  std::vector<RunRecord> runs(const std::string& campaign_id, bool with_reduction = false);
+  virtual std::vector<RunRecord> runs(const std::string& campaign_id, bool with_reduction = false) = 0;
   /// Runs stored without the model's prediction (before schema 4): id, campaign id and hhc filled in.
-  std::vector<RunRecord> runs_without_model();
-  void set_run_model(const std::string& run_id, const json& model);
+  virtual std::vector<RunRecord> runs_without_model() = 0;
+  virtual void set_run_model(const std::string& run_id, const json& model) = 0;
 
   /// Throws StoreConflict when the name is taken.
-  void put_calibration(const CalibrationRecord& calibration);
+  virtual void put_calibration(const CalibrationRecord& calibration) = 0;
   /// By name; the posted request only when asked for.
-  std::optional<CalibrationRecord> calibration(const std::string& name, bool with_request = false);
+  virtual std::optional<CalibrationRecord> calibration(const std::string& name, bool with_request = false) = 0;
   /// Newest first, without the requests.
-  std::vector<CalibrationRecord> list_calibrations(int limit, const std::optional<std::string>& before);
+  virtual std::vector<CalibrationRecord> list_calibrations(int limit, const std::optional<std::string>& before) = 0;
 
   /// Throws StoreConflict when the name is taken.
-  void put_aerofoil(const AerofoilRecord& aerofoil);
+  virtual void put_aerofoil(const AerofoilRecord& aerofoil) = 0;
   /// By name, with its AeroDyn text; the posted request only when asked for.
-  std::optional<AerofoilRecord> aerofoil(const std::string& name, bool with_request = false);
+  virtual std::optional<AerofoilRecord> aerofoil(const std::string& name, bool with_request = false) = 0;
   /// Newest first, without the requests or the tables' text.
-  std::vector<AerofoilRecord> list_aerofoils(int limit, const std::optional<std::string>& before);
+  virtual std::vector<AerofoilRecord> list_aerofoils(int limit, const std::optional<std::string>& before) = 0;
 
-  void put_job(const JobRecord& job);
-  void update_job(const std::string& id, const std::string& state, double progress, const json& result,
-                  const json& error);
-  std::optional<JobRecord> job(const std::string& id);
-  std::vector<std::pair<std::string, long long>> job_counts();
-
- private:
-  void exec(const char* sql);
-  void insert_cam(const CamRecord& cam);
-  void transaction(const std::function<void()>& body);
-  void migrate();
-  std::size_t used_bytes_locked();
-  /// Throws StoreFull when `incoming` more bytes would pass the quota. The caller holds the lock.
-  void check_quota(std::size_t incoming);
-  sqlite3* db_ = nullptr;
-  std::mutex mu_;
-  int interrupted_ = 0;
-  std::size_t quota_ = 0;
+  virtual void put_job(const JobRecord& job) = 0;
+  virtual void update_job(const std::string& id, const std::string& state, double progress, const json& result,
+                          const json& error) = 0;
+  virtual std::optional<JobRecord> job(const std::string& id) = 0;
+  virtual std::vector<std::pair<std::string, long long>> job_counts() = 0;
 };
+
+/// The store --database names: "" (or unset) for SQLite at <data_dir>/cyclo.db, "sqlite:PATH" for SQLite at
+/// PATH, "postgresql://..." or "postgres://..." for PostgreSQL. Opens, creates and migrates; throws StoreError
+/// (a bad value, an unreachable server: the message never holds the password).
+std::unique_ptr<Store> open_store(const std::string& database, const std::filesystem::path& data_dir);
+
+/// Checks a --database value without opening anything; false with the reason (the password cut out).
+bool valid_database(const std::string& database, std::string* why);
 
 }  // namespace cyclo::service
