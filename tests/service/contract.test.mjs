@@ -3,7 +3,7 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE} from './lib/harness.mjs';
+import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE, STORE} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -16,6 +16,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
   assert.equal(h.json.schema_version, 9);
+  assert.equal(h.json.store, STORE, 'the backend the suite runs on (CYCLO_TEST_STORE)');
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');
@@ -526,7 +527,8 @@ test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', 
                     /^cyclo_model_evaluations_total\{operation="performance"\} [1-9]\d*$/m,
                     /^cyclo_jobs\{state="succeeded"\} [1-9]\d*$/m,
                     /^cyclo_jobs\{state="cancelled"\} [1-9]\d*$/m,
-                    /^cyclo_cams_stored [1-9]\d*$/m]) {
+                    /^cyclo_cams_stored [1-9]\d*$/m,
+                    new RegExp(`^cyclo_store_info\\{backend="${STORE}"\\} 1$`, 'm')]) {
     assert.match(r.text, re);
   }
 });

@@ -1,8 +1,10 @@
 // Persistence: cams and jobs survive a restart; SIGKILL in the middle of cam requests leaves the store
-// consistent (every listed cam whole); jobs a killed process left running come back failed/interrupted.
+// consistent (every listed cam whole); jobs a killed process left running come back failed/interrupted (SQLite).
+// ctest runs it twice: on SQLite, and as service.pg.persistence with every service on PostgreSQL.
 import {test} from 'node:test';
 import assert from 'node:assert/strict';
-import {startService, request, assertContract, tempDir, smallCam, waitJob} from './lib/harness.mjs';
+import {spawnSync} from 'node:child_process';
+import {startService, request, assertContract, tempDir, smallCam, waitJob, STORE, SERVICE, databaseFor} from './lib/harness.mjs';
 
 test('a cam survives a graceful restart (SIGTERM)', async () => {
   const dataDir = tempDir();
@@ -102,7 +104,10 @@ test('SIGKILL during cam requests: after restart every acknowledged cam is whole
   }
 });
 
-test('a sweep running when the process is killed comes back failed with code interrupted', async () => {
+// SQLite only: its one process owns the file, so a restart marks what it left running. A PostgreSQL store is
+// shared by replicas and leaves the jobs of a process that died to the job queue's leases (store.h).
+test('a sweep running when the process is killed comes back failed with code interrupted',
+     {skip: STORE === 'postgresql' && 'a PostgreSQL store leaves other processes\' jobs to the queue\'s leases'}, async () => {
   const dataDir = tempDir();
   let svc = await startService({dataDir});
   const big = {sweep: {harmonics: [3, 4, 5, 6], amplitudes_deg: {min: 0, max: 6, count: 30}, phase_count: 72}};
@@ -147,4 +152,34 @@ test('SIGTERM with a sweep running: the process stops promptly and records the j
   } finally {
     await svc.stop();
   }
+});
+
+// --database: a bad value stops the service at start with the reason, and a password given in it is printed
+// nowhere (the refusal, the log, /healthz, /metrics).
+test('--database: a bad value is refused at start; the password is never printed', async () => {
+  const secret = 'n0t-f0r-l0gs';
+  for (const bad of [`mysql://cyclo:${secret}@db/cyclo`, `postgresql://cyclo:${secret}@db/cyclo?sslmod=off`, 'sqlite:']) {
+    const r = spawnSync(SERVICE, ['--database', bad, '--port', '0'], {encoding: 'utf8', timeout: 20000});
+    assert.equal(r.status, 2, r.stderr);
+    assert.match(r.stderr, /--database/);
+    assert.ok(!r.stderr.includes(secret), r.stderr);
+  }
+  if (STORE !== 'postgresql') return;
+  // The tests' cluster trusts loopback, so a password in the URI is accepted and ignored: a running service
+  // holds one, and must not show it.
+  const dataDir = tempDir();
+  const uri = databaseFor(dataDir).replace('postgres@', `postgres:${secret}@`);
+  const svc = await startService({dataDir, args: ['--database', uri]});
+  try {
+    const h = await request(svc.base, 'GET', '/healthz');
+    assert.equal(h.json.store, 'postgresql');
+    const m = await request(svc.base, 'GET', '/metrics');
+    assert.ok(!m.text.includes(secret) && !h.text.includes(secret));
+    const listening = svc.lines.map((l) => JSON.parse(l)).find((l) => l.message === 'listening');
+    assert.equal(listening.store, 'postgresql');
+    assert.ok(listening.database.includes('postgres:***@'), listening.database);
+  } finally {
+    await svc.stop();
+  }
+  assert.ok(!svc.lines.join('\n').includes(secret), 'no log line holds the password');
 });

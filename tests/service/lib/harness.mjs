@@ -1,6 +1,6 @@
 // Shared test harness: starts cyclo-service on a free loopback port, validates responses against
 // api/openapi.yaml with ajv (OpenAPI 3.1 schemas are JSON Schema 2020-12), and cleans up.
-import {spawn} from 'node:child_process';
+import {execFileSync, spawn} from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
@@ -19,8 +19,30 @@ export function tempDir(prefix = 'cyclo-svc-') {
   return fs.mkdtempSync(path.join(os.tmpdir(), prefix));
 }
 
+// The store the services under test use: 'sqlite' (the default, in the data directory) or, with
+// CYCLO_TEST_STORE=postgresql, a database of its own per data directory on the tests' PostgreSQL cluster
+// (tests/pg: the file CYCLO_TEST_PG_URI_FILE names holds its URI), so that a restart on the same data directory
+// finds the same store, as it would with SQLite.
+export const STORE = process.env.CYCLO_TEST_STORE || 'sqlite';
+
+/// The --database for a data directory: none for SQLite; for PostgreSQL the URI of the directory's database,
+/// created on first use and remembered in the directory.
+export function databaseFor(dataDir) {
+  if (STORE !== 'postgresql') return null;
+  const marker = path.join(dataDir, '.pg-database');
+  if (fs.existsSync(marker)) return fs.readFileSync(marker, 'utf8').trim();
+  const cluster = fs.readFileSync(process.env.CYCLO_TEST_PG_URI_FILE, 'utf8').trim();
+  const name = 'svc_' + path.basename(dataDir).toLowerCase().replace(/[^a-z0-9]/g, '_');
+  execFileSync('psql', [cluster, '-qAtc', `CREATE DATABASE "${name}"`], {stdio: ['ignore', 'ignore', 'inherit']});
+  const uri = cluster.slice(0, cluster.lastIndexOf('/') + 1) + name;
+  fs.writeFileSync(marker, uri + '\n');
+  return uri;
+}
+
 /// Starts the service with --port 0 and waits for its "listening" log line (at most 20 s).
 export async function startService({dataDir = tempDir(), args = [], env = {}} = {}) {
+  const database = args.includes('--database') ? null : databaseFor(dataDir);
+  if (database) args = ['--database', database, ...args];
   const proc = spawn(SERVICE, ['--bind', '127.0.0.1', '--port', '0', '--data-dir', dataDir, ...args], {
     env: {...process.env, ...env},
     stdio: ['ignore', 'ignore', 'pipe'],
