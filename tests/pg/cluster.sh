@@ -3,6 +3,8 @@
 #   tests/pg/cluster.sh start DIR   initdb in DIR/data, start it on a free loopback port (its unix socket in
 #                                   DIR/run), write the connection URI to DIR/uri
 #   tests/pg/cluster.sh stop DIR    stop it (fast shutdown) and remove DIR
+# Under root, when the server's user cannot reach DIR (a checkout under /root, mode 700), the cluster lives in a
+# directory of its own under /tmp instead, named in DIR/home; DIR/uri is written all the same.
 # Trust authentication, for loopback and the socket only (listen_addresses is 127.0.0.1). Durability is off
 # (fsync, synchronous_commit): the cluster lives for one test run. initdb refuses to run as root, so under root
 # the server runs as the unprivileged `postgres` user Debian's package creates (else `nobody`), DIR owned by it.
@@ -33,10 +35,20 @@ as_owner() {
   if [ -n "$owner" ]; then runuser -u "$owner" -- "$@"; else "$@"; fi
 }
 
+# Where the cluster's files are: DIR, or the directory DIR/home names.
+home_of() {
+  if [ -f "$dir/home" ]; then cat "$dir/home"; else echo "$dir"; fi
+}
+
 stop() {
-  if [ -f "$dir/data/postmaster.pid" ] && [ -n "$bindir" ]; then
-    as_owner "$bindir/pg_ctl" stop -D "$dir/data" -m fast -w -t 60 >/dev/null 2>&1 ||
-      as_owner "$bindir/pg_ctl" stop -D "$dir/data" -m immediate -w -t 30 >/dev/null 2>&1 || true
+  local home
+  home=$(home_of)
+  if [ -f "$home/data/postmaster.pid" ] && [ -n "$bindir" ]; then
+    as_owner "$bindir/pg_ctl" stop -D "$home/data" -m fast -w -t 60 >/dev/null 2>&1 ||
+      as_owner "$bindir/pg_ctl" stop -D "$home/data" -m immediate -w -t 30 >/dev/null 2>&1 || true
+  fi
+  if [ "$home" != "$dir" ]; then
+    case "$home" in /tmp/cyclo-pg.*) rm -rf "$home" ;; esac
   fi
   rm -rf "$dir"
 }
@@ -48,30 +60,35 @@ free_port() {
 start() {
   [ -n "$bindir" ] || { echo "cluster.sh: no initdb/pg_ctl (install Debian's postgresql: docker/install-deps.sh)" >&2; exit 1; }
   stop  # a cluster a killed run left behind
-  mkdir -p "$dir/run"
+  mkdir -p "$dir"
+  local home=$dir
   if [ -n "$owner" ]; then
-    chown -R "$owner" "$dir"
-    # The owner must reach DIR through its parents.
+    chown "$owner" "$dir"
+    # The server's user must reach DIR through its parents; else the cluster goes to /tmp.
     if ! runuser -u "$owner" -- test -w "$dir"; then
-      echo "cluster.sh: $owner cannot write $dir (a parent directory closed to other users?)" >&2
-      exit 1
+      home=$(mktemp -d /tmp/cyclo-pg.XXXXXX)
+      echo "$home" >"$dir/home"
     fi
+    mkdir -p "$home/run"
+    chown -R "$owner" "$home"
+  else
+    mkdir -p "$home/run"
   fi
-  as_owner "$bindir/initdb" -D "$dir/data" -U postgres --auth=trust --encoding=UTF8 --locale=C.UTF-8 --no-sync \
-    >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; exit 1; }
-  cat >"$dir/data/pg_hba.conf" <<'EOF'
+  as_owner "$bindir/initdb" -D "$home/data" -U postgres --auth=trust --encoding=UTF8 --locale=C.UTF-8 --no-sync \
+    >"$home/initdb.log" 2>&1 || { cat "$home/initdb.log" >&2; exit 1; }
+  cat >"$home/data/pg_hba.conf" <<'EOF'
 # The test cluster: trust, from this machine only (the socket and loopback).
 local all all              trust
 host  all all 127.0.0.1/32 trust
 host  all all ::1/128      trust
 EOF
   # A unix socket path must fit in 107 bytes; a deep build directory keeps only TCP.
-  local sockdir="$dir/run"
+  local sockdir="$home/run"
   if [ ${#sockdir} -gt 90 ]; then sockdir=""; fi
   local port tries=0
   while :; do
     port=$(free_port)
-    cat >"$dir/data/postgresql.auto.conf" <<EOF
+    cat >"$home/data/postgresql.auto.conf" <<EOF
 listen_addresses = '127.0.0.1'
 port = $port
 unix_socket_directories = '$sockdir'
@@ -82,17 +99,17 @@ full_page_writes = off
 shared_buffers = 32MB
 log_min_messages = warning
 EOF
-    [ -z "$owner" ] || chown "$owner" "$dir/data/postgresql.auto.conf" "$dir/data/pg_hba.conf"
-    if as_owner "$bindir/pg_ctl" start -D "$dir/data" -l "$dir/server.log" -w -t 60 >/dev/null 2>&1; then break; fi
+    [ -z "$owner" ] || chown "$owner" "$home/data/postgresql.auto.conf" "$home/data/pg_hba.conf"
+    if as_owner "$bindir/pg_ctl" start -D "$home/data" -l "$home/server.log" -w -t 60 >/dev/null 2>&1; then break; fi
     tries=$((tries + 1))
     if [ $tries -ge 5 ]; then
       echo "cluster.sh: the server did not start (last port $port):" >&2
-      tail -20 "$dir/server.log" >&2 || true
+      tail -20 "$home/server.log" >&2 || true
       exit 1
     fi
   done
   echo "postgresql://postgres@127.0.0.1:$port/postgres" >"$dir/uri"
-  echo "cluster.sh: PostgreSQL $("$bindir/pg_ctl" --version | awk '{print $3}') on 127.0.0.1:$port, data in $dir/data${owner:+ (run as $owner)}"
+  echo "cluster.sh: PostgreSQL $("$bindir/pg_ctl" --version | awk '{print $3}') on 127.0.0.1:$port, data in $home/data${owner:+ (run as $owner)}"
 }
 
 case "$cmd" in
