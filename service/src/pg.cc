@@ -211,6 +211,12 @@ Result Connection::exec(const std::string& sql, const std::vector<Param>& params
   std::vector<int> lengths(params.size()), formats(params.size());
   for (std::size_t i = 0; i < params.size(); ++i) {
     const Param& p = params[i];
+    // libpq reads a text parameter up to its first NUL, and PostgreSQL text cannot hold one anyway: refuse it
+    // rather than store a shorter text.
+    if (p.kind() == Param::Kind::kText && p.value().find('\0') != std::string::npos) {
+      throw Error("22021", "pg: parameter $" + std::to_string(i + 1) +
+                               " holds the character U+0000, which PostgreSQL text cannot store");
+    }
     values[i] = p.kind() == Param::Kind::kNull ? nullptr : p.value().data();
     lengths[i] = static_cast<int>(p.value().size());
     formats[i] = p.kind() == Param::Kind::kBinary ? 1 : 0;

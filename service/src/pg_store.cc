@@ -118,6 +118,11 @@ std::string json_or_empty(const json& j) { return j.is_null() ? std::string() : 
 /// The store's error for one of PostgreSQL's.
 [[noreturn]] void rethrow(const pg::Error& e) {
   if (e.unique_violation()) throw StoreConflict(e.what());
+  if (e.sqlstate() == "22021") {  // U+0000 in a text (a name or description): SQLite keeps it, PostgreSQL cannot
+    throw api::OperationError(api::Refusal::kUnprocessable, "invalid_value",
+                              "a text of this request holds the character U+0000, which the store (PostgreSQL) cannot "
+                              "hold; nothing was stored");
+  }
   if (e.sqlstate() == "53100") throw StoreFull(std::string("the disk holding the PostgreSQL database is full (") + e.what() + ")");
   throw StoreError(e.what());
 }

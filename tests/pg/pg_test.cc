@@ -56,6 +56,14 @@ TEST_F(PgTest, TextNumbersAndNullsRoundTrip) {
   EXPECT_THROW(r.text(5, 0), Error);
   EXPECT_THROW(r.int64(0, 2), Error);  // text, not an integer
   EXPECT_EQ(db.exec("UPDATE t SET s = 'x' WHERE i IS NOT NULL").affected(), 4);
+  // A NUL in a text parameter: refused, not cut at the NUL (libpq reads text parameters as C strings).
+  try {
+    db.exec("INSERT INTO t (s) VALUES ($1)", {std::string("ab\0cd", 5)});
+    FAIL() << "stored";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.sqlstate(), "22021") << e.what();
+  }
+  EXPECT_EQ(db.exec("SELECT count(*) FROM t WHERE s = 'ab'").int64(0, 0), 0);
 }
 
 TEST_F(PgTest, ByteaRoundTripsByteForByte) {

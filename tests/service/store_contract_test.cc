@@ -396,6 +396,34 @@ TEST_P(StoreContract, JobsAndTheirCounts) {
   EXPECT_EQ(s.job_counts(), want);
 }
 
+// U+0000 in a name: SQLite stores it as given; PostgreSQL text cannot hold it, so the write is refused (422
+// invalid_value) and nothing stored -- never a shorter name.
+TEST_P(StoreContract, ANulInANameIsKeptOrRefusedNeverCut) {
+  Store& s = *store_;
+  CampaignRecord c = make_campaign(std::string("rig\0A", 5));
+  if (postgres()) {
+    try {
+      s.put_campaign(c);
+      FAIL() << "stored";
+    } catch (const api::OperationError& e) {
+      EXPECT_EQ(e.refusal, api::Refusal::kUnprocessable);
+      EXPECT_EQ(e.code, "invalid_value");
+    }
+    EXPECT_FALSE(s.campaign(c.id));
+  } else {
+    s.put_campaign(c);
+    EXPECT_EQ(s.campaign(c.id)->name, c.name);
+  }
+  AerofoilRecord a{new_ulid(), "n18", now_rfc3339(), std::string("tun\0nel", 7), json::object(), "text", json::object()};
+  if (postgres()) {
+    EXPECT_THROW(s.put_aerofoil(a), api::OperationError);
+    EXPECT_FALSE(s.aerofoil("n18"));
+  } else {
+    s.put_aerofoil(a);
+    EXPECT_EQ(s.aerofoil("n18")->description, a.description);
+  }
+}
+
 // What a restart does to jobs left queued or running: SQLite, whose one process owns the file, marks them
 // failed (interrupted); PostgreSQL, shared by replicas, leaves them to the job queue's leases.
 TEST_P(StoreContract, JobsLeftRunningOnReopen) {

@@ -13,7 +13,8 @@
 // message this layer builds or passes on, and redact() gives the URI to print.
 //
 // Parameters go as text (numbers printed to round-trip) or, for bytea, binary (the bytes as they are: no
-// escaping, no size growth). Results come back as text, bytea columns decoded by bytes().
+// escaping, no size growth). Results come back as text, bytea columns decoded by bytes(). A text parameter
+// holding U+0000 is refused (pg::Error 22021): PostgreSQL text cannot hold it, and libpq would cut it there.
 //
 // A Connection is one libpq connection: not for two threads at once (the store keeps its own behind a mutex).
 #pragma once
