@@ -183,3 +183,37 @@ test('--database: a bad value is refused at start; the password is never printed
   }
   assert.ok(!svc.lines.join('\n').includes(secret), 'no log line holds the password');
 });
+
+// Two services started at once on one empty PostgreSQL database (two replicas): one migrates, the other waits
+// for it; both answer with the one schema, and a cam stored through one is listed and downloaded through the
+// other, byte for byte.
+test('two services on one PostgreSQL database: one schema, a cam stored by one is served by the other',
+     {skip: STORE !== 'postgresql' && 'PostgreSQL only'}, async () => {
+  const dataA = tempDir(), dataB = tempDir();
+  const uri = databaseFor(dataA);
+  const [a, b] = await Promise.all([startService({dataDir: dataA, args: ['--database', uri]}),
+                                    startService({dataDir: dataB, args: ['--database', uri]})]);
+  try {
+    for (const svc of [a, b]) {
+      const h = await request(svc.base, 'GET', '/healthz');
+      assert.equal(h.status, 200);
+      assert.equal(h.json.schema_version, 9);
+      assert.equal(h.json.store, 'postgresql');
+    }
+    const c = await request(a.base, 'POST', '/v1/cams', {body: smallCam});
+    assert.equal(c.status, 201, c.text);
+    const listed = await request(b.base, 'GET', '/v1/cams?limit=5');
+    assert.ok(listed.json.items.some((i) => i.id === c.json.id), 'listed by the other service');
+    for (const file of ['cam.stl', 'cam.3mf', 'cam.dxf']) {
+      const one = await request(a.base, 'GET', `/v1/cams/${c.json.id}/${file}`);
+      const other = await request(b.base, 'GET', `/v1/cams/${c.json.id}/${file}`);
+      assert.equal(other.status, 200, file);
+      assert.ok(other.bytes.length > 0 && other.bytes.equals(one.bytes), `${file}: the same bytes through both`);
+    }
+    const deleted = await request(b.base, 'DELETE', `/v1/cams/${c.json.id}`);
+    assert.equal(deleted.status, 204);
+    assert.equal((await request(a.base, 'GET', `/v1/cams/${c.json.id}`)).status, 404);
+  } finally {
+    await Promise.all([a.stop(), b.stop()]);
+  }
+});
