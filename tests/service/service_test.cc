@@ -75,6 +75,34 @@ TEST(Config, HelpNamesEveryFlagAndVariable) {
     EXPECT_NE(help.find(f), std::string::npos) << f;
 }
 
+// Issue 16: --database / CYCLO_DATABASE. Unset is SQLite in the data directory (as before); sqlite:PATH and
+// PostgreSQL URIs are taken; anything else stops the start with the reason, and a password in it never shows.
+TEST(Config, DatabaseIsSqliteByDefaultOrASqlitePathOrAPostgresUri) {
+  Config c;
+  std::string why;
+  ASSERT_TRUE(parse_config({}, env_of({}), c, &why)) << why;
+  EXPECT_EQ(c.database, "");
+  ASSERT_TRUE(parse_config({}, env_of({{"CYCLO_DATABASE", "postgresql://cyclo:pw@db:5432/cyclo"}}), c, &why)) << why;
+  EXPECT_EQ(c.database, "postgresql://cyclo:pw@db:5432/cyclo");
+  ASSERT_TRUE(parse_config({"--database", "sqlite:/var/lib/cyclo/cyclo.db"},
+                           env_of({{"CYCLO_DATABASE", "postgresql://db/cyclo"}}), c, &why))
+      << why;
+  EXPECT_EQ(c.database, "sqlite:/var/lib/cyclo/cyclo.db");  // the flag over the variable
+  ASSERT_TRUE(parse_config({"--database=postgres://db/cyclo?sslmode=require"}, env_of({}), c, &why)) << why;
+  const std::string secret = "s3cr3t";
+  const std::vector<std::string> bads = {"mysql://cyclo:" + secret + "@db/cyclo",
+                                         "postgresql://cyclo:" + secret + "@db/cyclo?sslmod=on", "sqlite:", "cyclo.db"};
+  for (const std::string& bad : bads) {
+    EXPECT_FALSE(parse_config({"--database", bad}, env_of({}), c, &why)) << bad;
+    EXPECT_NE(why.find("--database"), std::string::npos) << why;
+    EXPECT_EQ(why.find(secret), std::string::npos) << why;
+  }
+  EXPECT_FALSE(parse_config({}, env_of({{"CYCLO_DATABASE", "postgresql://u:" + secret + "@h/d?x=1"}}), c, &why));
+  EXPECT_EQ(why.find(secret), std::string::npos) << why;
+  EXPECT_NE(usage_text().find("--database"), std::string::npos);
+  EXPECT_NE(usage_text().find("CYCLO_DATABASE"), std::string::npos);
+}
+
 // The limits of issue 10: documented defaults, each settable by flag and environment, nonsense refused.
 TEST(Config, LimitsHaveDefaultsFlagsAndVariables) {
   Config c;
