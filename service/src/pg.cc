@@ -205,7 +205,10 @@ void Connection::fail(pg_result* r, const std::string& what) {
   throw Error(state, scrub("pg " + what + (state.empty() ? "" : " [" + state + "]") + ": " + message));
 }
 
-Result Connection::exec(const std::string& sql, const std::vector<Param>& params) {
+Result Connection::exec(const std::string& sql, const std::vector<Param>& params) { return run(sql, params, 0); }
+Result Connection::exec_binary(const std::string& sql, const std::vector<Param>& params) { return run(sql, params, 1); }
+
+Result Connection::run(const std::string& sql, const std::vector<Param>& params, int result_format) {
   if (!c_) throw Error("08003", "pg: no connection");
   std::vector<const char*> values(params.size());
   std::vector<int> lengths(params.size()), formats(params.size());
@@ -222,7 +225,7 @@ Result Connection::exec(const std::string& sql, const std::vector<Param>& params
     formats[i] = p.kind() == Param::Kind::kBinary ? 1 : 0;
   }
   pg_result* r = PQexecParams(c_, sql.c_str(), static_cast<int>(params.size()), nullptr, values.data(), lengths.data(),
-                              formats.data(), 0);
+                              formats.data(), result_format);
   const ExecStatusType st = r ? PQresultStatus(r) : PGRES_FATAL_ERROR;
   if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) fail(r, "query");
   return Result(r);

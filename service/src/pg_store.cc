@@ -404,7 +404,7 @@ std::optional<std::string> PgStore::cam_file(const std::string& id, CamFile whic
       "SELECT svg FROM cams WHERE id = $1", "SELECT departure_svg FROM cams WHERE id = $1",
       "SELECT threemf FROM cams WHERE id = $1"};
   return run([&](pg::Connection& db) -> std::optional<std::string> {
-    pg::Result r = db.exec(kSql[static_cast<int>(which)], {id});
+    pg::Result r = db.exec_binary(kSql[static_cast<int>(which)], {id});  // the bytes as stored, no hex text
     if (r.rows() == 0 || r.is_null(0, 0)) return std::nullopt;
     return r.bytes(0, 0);
   });

@@ -87,6 +87,11 @@ TEST_F(PgTest, ByteaRoundTripsByteForByte) {
   EXPECT_FALSE(r.is_null(2, 1));
   EXPECT_EQ(r.bytes(2, 1), "");
   EXPECT_TRUE(r.is_null(3, 1));
+  // Binary results: the same bytes, as they came.
+  Result b = db.exec_binary("SELECT data FROM f WHERE id = $1", {2});
+  EXPECT_TRUE(b.bytes(0, 0) == large);
+  EXPECT_EQ(db.exec_binary("SELECT data FROM f WHERE id = 1").bytes(0, 0), every);
+  EXPECT_TRUE(db.exec_binary("SELECT data FROM f WHERE id = 4").is_null(0, 0));
 }
 
 TEST_F(PgTest, ErrorsCarryTheSqlstate) {

@@ -132,6 +132,10 @@ class Connection {
 
   /// One statement with $1, $2, ... parameters (an extended-protocol query: one statement only).
   Result exec(const std::string& sql, const std::vector<Param>& params = {});
+  /// The same with the results in binary format: for reading bytea (bytes() then copies them as they came,
+  /// half the transfer of the hex text). text() gives a column's raw binary value; int64() and float64() do
+  /// not apply.
+  Result exec_binary(const std::string& sql, const std::vector<Param>& params = {});
   /// Several statements separated by ';' without parameters (simple protocol: migrations, BEGIN, ...).
   void exec_script(const std::string& sql);
 
@@ -143,6 +147,7 @@ class Connection {
   pg_conn* raw() { return c_; }
 
  private:
+  Result run(const std::string& sql, const std::vector<Param>& params, int result_format);
   [[noreturn]] void fail(pg_result* r, const std::string& what);
   std::string scrub(std::string message) const;
   pg_conn* c_ = nullptr;
