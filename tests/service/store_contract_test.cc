@@ -561,12 +561,29 @@ TEST(PgStore, ReconnectsAfterTheServerEndsItsSession) {
   const CamRecord c = make_cam();
   s.put_cam(c);
   pg::Connection admin(uri);
-  const long long ended = admin.exec(
-      "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid()")
-                              .int64(0, 0);
-  EXPECT_EQ(ended, 1);
+  const char* const others =
+      "FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid() AND backend_type = 'client backend'";
+  const long long ended = admin.exec(std::string("SELECT count(pg_terminate_backend(pid)) ") + others).int64(0, 0);
+  EXPECT_EQ(ended, 1);  // the store's one connection
+  // pg_terminate_backend only signals: wait until the session is gone, so that the next call meets a dead one.
+  for (int i = 0; i < 1000 && admin.exec(std::string("SELECT count(*) ") + others).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(admin.exec(std::string("SELECT count(*) ") + others).int64(0, 0), 0);
   EXPECT_EQ(s.cam_count(), 1);
   EXPECT_EQ(*s.cam_file(c.id, CamFile::kStl), c.stl);
+  // What the store saw on its dead session, seen directly: the call fails as a lost connection (08006).
+  pg::Connection raw(uri);
+  const std::string pid = raw.exec("SELECT pg_backend_pid()").text(0, 0);
+  admin.exec("SELECT pg_terminate_backend($1::int)", {pid});
+  for (int i = 0; i < 1000 && admin.exec("SELECT count(*) FROM pg_stat_activity WHERE pid = $1::int", {pid}).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  try {
+    raw.exec("SELECT 1");
+    FAIL() << "a terminated session answered";
+  } catch (const pg::Error& e) {
+    EXPECT_TRUE(e.connection_lost()) << e.sqlstate() << " " << e.what();
+  }
+  EXPECT_FALSE(raw.ok());
 }
 
 // Errors name the database without its password; a wrong --database value is refused before anything opens.
