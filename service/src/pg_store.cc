@@ -178,7 +178,8 @@ auto PgStore::run(F&& body) {
   std::lock_guard lock(mu_);
   // A connection that broke (the server restarted, or ended the session) is opened again and the call run
   // once more: each call is whole transactions, so nothing of the failed attempt was kept, except when the
-  // break came between a COMMIT and its answer (the retry then finds the id taken: StoreConflict).
+  // break came between a COMMIT and its answer (the retry then finds the id taken: StoreConflict). A deadlock
+  // or serialisation failure (40P01, 40001: the server rolled the transaction back) is run once more too.
   for (int attempt = 0;; ++attempt) {
     try {
       if (!db_.ok()) {
@@ -187,7 +188,7 @@ auto PgStore::run(F&& body) {
       }
       return body(db_);
     } catch (const pg::Error& e) {
-      if (attempt == 0 && e.connection_lost()) continue;
+      if (attempt == 0 && (e.connection_lost() || e.retryable())) continue;
       rethrow(e);
     }
   }

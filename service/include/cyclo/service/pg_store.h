@@ -20,9 +20,11 @@
 // pass the quota with the last free bytes. A full disk on the server (SQLSTATE 53100) is StoreFull too.
 //
 // Errors: a unique violation (23505) is StoreConflict, any other refusal StoreError, with the server's message
-// (never the password). One difference from SQLite: PostgreSQL text cannot hold U+0000, so a name or
-// description holding it is refused (api::OperationError, 422 invalid_value) and nothing is stored; SQLite
-// stores it. (Every JSON column holds JSON text, where U+0000 is written \u0000, so this is names and descriptions.) A connection that broke is opened again at the next call.
+// (never the password). A call whose connection broke (the server restarted) connects again and runs once more,
+// and so does one that met a deadlock or a serialisation failure (the server rolled it back).
+// One difference from SQLite: PostgreSQL text cannot hold U+0000, so a name or description holding it is
+// refused (api::OperationError, 422 invalid_value) and nothing is stored; SQLite stores it. (The JSON columns
+// hold JSON text, where U+0000 is written \u0000.)
 //
 // Thread-safe: one connection behind a mutex.
 #pragma once
