@@ -30,14 +30,14 @@ foreach(name contract errors persistence auth concurrency browser docker campaig
 endforeach()
 # The suites that exercise the store, once more with every service on PostgreSQL (a database per data directory
 # on the tests' cluster: tests/service/lib/harness.mjs, tests/pg).
-foreach(name contract persistence campaign)
+foreach(name contract persistence campaign errors limits)
   add_test(NAME service.pg.${name}
     COMMAND ${NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(service.pg.${name} PROPERTIES FIXTURES_REQUIRED "service_npm;pg_cluster" TIMEOUT 600
                        ENVIRONMENT "${svc_env};CYCLO_TEST_STORE=postgresql;CYCLO_TEST_PG_URI_FILE=${CYCLO_TEST_PG_URI_FILE}")
 endforeach()
-set_tests_properties(service.pg.persistence PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(service.pg.persistence service.pg.limits PROPERTIES RUN_SERIAL TRUE)
 # The browser suite drives both pages at two widths: give it longer than the others.
 set_tests_properties(service.browser PROPERTIES TIMEOUT 1500)
 # Timing-sensitive ones do not share the two cores with other tests.
