@@ -73,7 +73,7 @@ add_library(cyclo_service
   src/pg_store.cc
   src/server.cc
   src/sqlite_store.cc
-  src/store.cc
+  src/open_store.cc
 )
 add_library(cyclo::service ALIAS cyclo_service)
 target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

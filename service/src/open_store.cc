@@ -1,4 +1,4 @@
-// open_store(): the backend --database names.
+// open_store() (store.h): the backend --database names.
 #include "cyclo/service/store.h"
 
 #include "cyclo/service/pg.h"
