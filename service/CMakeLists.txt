@@ -63,6 +63,8 @@ add_library(cyclo_service
   src/ids.cc
   src/jobs.cc
   src/metrics.cc
+  src/open_store.cc
+  src/pg_store.cc
   src/router.cc
   src/routes/aerofoils.cc
   src/routes/calibrations.cc
@@ -70,10 +72,8 @@ add_library(cyclo_service
   src/routes/cams.cc
   src/routes/jobs.cc
   src/routes/model.cc
-  src/pg_store.cc
   src/server.cc
   src/sqlite_store.cc
-  src/open_store.cc
 )
 add_library(cyclo::service ALIAS cyclo_service)
 target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
