@@ -173,20 +173,53 @@ CampaignRecord campaign_row(const pg::Result& r, int i) {
 
 }  // namespace
 
+std::unique_ptr<pg::Connection> PgStore::acquire() {
+  std::unique_lock lock(mu_);
+  free_.wait(lock, [&] { return !idle_.empty() || open_ < kConnections; });
+  if (!idle_.empty()) {
+    auto c = std::move(idle_.back());
+    idle_.pop_back();
+    return c;
+  }
+  ++open_;
+  lock.unlock();
+  try {
+    return std::make_unique<pg::Connection>(connect(uri_));
+  } catch (...) {
+    lock.lock();
+    --open_;
+    free_.notify_one();
+    throw;
+  }
+}
+
+void PgStore::release(std::unique_ptr<pg::Connection> c) {
+  std::lock_guard lock(mu_);
+  idle_.push_back(std::move(c));
+  free_.notify_one();
+}
+
 template <class F>
 auto PgStore::run(F&& body) {
-  std::lock_guard lock(mu_);
+  // A connection of the pool for this call, given back however the call ends (a broken one is reset at its
+  // next use).
+  struct Lease {
+    PgStore* store;
+    std::unique_ptr<pg::Connection> c;
+    ~Lease() { store->release(std::move(c)); }
+  } lease{this, acquire()};
+  pg::Connection& db = *lease.c;
   // A connection that broke (the server restarted, or ended the session) is opened again and the call run
   // once more: each call is whole transactions, so nothing of the failed attempt was kept, except when the
   // break came between a COMMIT and its answer (the retry then finds the id taken: StoreConflict). A deadlock
   // or serialisation failure (40P01, 40001: the server rolled the transaction back) is run once more too.
   for (int attempt = 0;; ++attempt) {
     try {
-      if (!db_.ok()) {
-        db_.reset();
-        db_.exec_script("SET client_encoding TO 'UTF8'");
+      if (!db.ok()) {
+        db.reset();
+        db.exec_script("SET client_encoding TO 'UTF8'");
       }
-      return body(db_);
+      return body(db);
     } catch (const pg::Error& e) {
       if (attempt == 0 && (e.connection_lost() || e.retryable())) continue;
       rethrow(e);
@@ -194,27 +227,30 @@ auto PgStore::run(F&& body) {
   }
 }
 
-PgStore::PgStore(const std::string& uri) : uri_(uri), redacted_(pg::redact(uri)), db_(connect(uri)) {
+PgStore::PgStore(const std::string& uri) : uri_(uri), redacted_(pg::redact(uri)) {
+  auto first = std::make_unique<pg::Connection>(connect(uri));
   try {
-    migrate();
-    prepare_usage_query();
+    migrate(*first);
+    prepare_usage_query(*first);
   } catch (const pg::Error& e) {
     rethrow(e);
   }
+  idle_.push_back(std::move(first));
+  open_ = 1;
 }
 
 PgStore::~PgStore() = default;
 
-void PgStore::migrate() {
-  pg::AdvisoryLock lock(db_, kMigrationLock);  // replicas starting together: one migrates, the others wait
-  db_.exec_script("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+void PgStore::migrate(pg::Connection& db) {
+  pg::AdvisoryLock lock(db, kMigrationLock);  // replicas starting together: one migrates, the others wait
+  db.exec_script("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
   int version = 0;
   {
-    pg::Result r = db_.exec("SELECT version FROM schema_version");
+    pg::Result r = db.exec("SELECT version FROM schema_version");
     if (r.rows() > 0) {
       version = static_cast<int>(r.int64(0, 0));
     } else {
-      db_.exec("INSERT INTO schema_version (version) VALUES (0)");
+      db.exec("INSERT INTO schema_version (version) VALUES (0)");
     }
   }
   constexpr int kKnown = static_cast<int>(std::size(kMigrations));
@@ -224,15 +260,15 @@ void PgStore::migrate() {
                      std::to_string(kKnown) + ")");
   }
   for (int v = version; v < kKnown; ++v) {
-    pg::Transaction tx(db_);
-    db_.exec_script(kMigrations[v]);
-    db_.exec("UPDATE schema_version SET version = $1", {v + 1});
+    pg::Transaction tx(db);
+    db.exec_script(kMigrations[v]);
+    db.exec("UPDATE schema_version SET version = $1", {v + 1});
     tx.commit();
   }
 }
 
-void PgStore::prepare_usage_query() {
-  pg::Result cols = db_.exec(
+void PgStore::prepare_usage_query(pg::Connection& db) {
+  pg::Result cols = db.exec(
       "SELECT table_name, column_name FROM information_schema.columns "
       "WHERE table_schema = current_schema() AND data_type IN ('text', 'bytea') AND table_name <> 'schema_version' "
       "ORDER BY table_name, ordinal_position");
@@ -265,36 +301,34 @@ int PgStore::schema_version() {
   });
 }
 
-void PgStore::set_quota(std::size_t bytes) {
-  std::lock_guard lock(mu_);
-  quota_ = bytes;
-}
+void PgStore::set_quota(std::size_t bytes) { quota_ = bytes; }
 
 std::size_t PgStore::used_bytes() {
-  return run([this](pg::Connection&) { return used_bytes_locked(); });
+  return run([this](pg::Connection& db) { return measure(db); });
 }
 
-std::size_t PgStore::used_bytes_locked() {
-  pg::Result r = db_.exec(usage_sql_);
+std::size_t PgStore::measure(pg::Connection& db) {
+  pg::Result r = db.exec(usage_sql_);
   return static_cast<std::size_t>(r.int64(0, 0));
 }
 
-void PgStore::check_quota(std::size_t incoming) {
-  if (quota_ == 0) return;
-  pg::advisory_xact_lock(db_, kQuotaLock);
-  const std::size_t used = used_bytes_locked();
-  if (used + incoming <= quota_) return;
+void PgStore::check_quota(pg::Connection& db, std::size_t incoming) {
+  const std::size_t quota = quota_;
+  if (quota == 0) return;
+  pg::advisory_xact_lock(db, kQuotaLock);
+  const std::size_t used = measure(db);
+  if (used + incoming <= quota) return;
   const auto mib = [](std::size_t b) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(b) / (1 << 20));
     return std::string(buf);
   };
-  throw StoreFull("the store holds " + mib(used) + " of its " + mib(quota_) + " quota (--store-quota-bytes) and this needs " +
+  throw StoreFull("the store holds " + mib(used) + " of its " + mib(quota) + " quota (--store-quota-bytes) and this needs " +
                   mib(incoming) + " more; delete cams that are no longer needed (DELETE /v1/cams/{id})");
 }
 
-void PgStore::insert_cam(const CamRecord& c) {
-  db_.exec("INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf, label, notes) "
+void PgStore::insert_cam(pg::Connection& db, const CamRecord& c) {
+  db.exec("INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf, label, notes) "
            "VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
            {c.id, c.created_at, api::json_text(c.request), api::json_text(c.manifest), pg::Param::binary(c.stl),
             pg::Param::binary(c.dxf), pg::Param::binary(c.svg), pg::Param::binary(c.departure_svg),
@@ -310,8 +344,8 @@ void PgStore::put_cams(const std::vector<CamRecord>& cams) {
     std::size_t bytes = 0;
     for (const auto& c : cams) bytes += cam_bytes(c);
     pg::Transaction tx(db);
-    check_quota(bytes);
-    for (const auto& c : cams) insert_cam(c);
+    check_quota(db, bytes);
+    for (const auto& c : cams) insert_cam(db, c);
     tx.commit();
   });
 }
@@ -323,10 +357,10 @@ void PgStore::put_campaign_cams(const std::string& campaign_id, const std::vecto
     for (const auto& c : cams) bytes += cam_bytes(c);
     for (const auto& l : links) bytes += api::json_text(l.detail).size() + 64;
     pg::Transaction tx(db);
-    check_quota(bytes);
+    check_quota(db, bytes);
     // The campaign's row, locked: two replicas appending to one campaign number their entries one after the other.
     db.exec("SELECT id FROM campaigns WHERE id = $1 FOR UPDATE", {campaign_id});
-    for (const auto& c : cams) insert_cam(c);
+    for (const auto& c : cams) insert_cam(db, c);
     long long position =
         db.exec("SELECT COALESCE(MAX(position) + 1, 0) FROM campaign_cams WHERE campaign_id = $1", {campaign_id}).int64(0, 0);
     for (const auto& l : links) {
@@ -380,7 +414,7 @@ bool PgStore::set_cam_label(const std::string& id, const std::optional<std::stri
                             const std::optional<std::string>& notes) {
   return run([&](pg::Connection& db) {
     pg::Transaction tx(db);
-    check_quota((label ? label->size() : 0) + (notes ? notes->size() : 0));
+    check_quota(db, (label ? label->size() : 0) + (notes ? notes->size() : 0));
     // $2/$3 flag which of the two are set; an empty text is stored as NULL (none).
     const bool found = db.exec("UPDATE cams SET label = CASE WHEN $2::boolean THEN NULLIF($4, '') ELSE label END, "
                                "notes = CASE WHEN $3::boolean THEN NULLIF($5, '') ELSE notes END WHERE id = $1",
@@ -425,7 +459,7 @@ void PgStore::put_job(const JobRecord& j) {
   run([&](pg::Connection& db) {
     pg::Transaction tx(db);
     const std::string request = api::json_text(j.request);
-    check_quota(request.size());
+    check_quota(db, request.size());
     db.exec("INSERT INTO jobs (id, kind, state, progress, created_at, updated_at, request) VALUES ($1, $2, $3, $4, $5, $6, $7)",
             {j.id, j.kind, j.state, j.progress, j.created_at, j.updated_at, request});
     tx.commit();
@@ -437,7 +471,7 @@ void PgStore::update_job(const std::string& id, const std::string& state, double
   run([&](pg::Connection& db) {
     const std::string result_text = json_or_empty(result);
     pg::Transaction tx(db);
-    if (!result_text.empty()) check_quota(result_text.size());
+    if (!result_text.empty()) check_quota(db, result_text.size());
     db.exec("UPDATE jobs SET state = $2, progress = $3, updated_at = $4, result = $5, error = $6 WHERE id = $1",
             {id, state, progress, now_rfc3339(), pg::Param::text_or_null(result_text),
              pg::Param::text_or_null(json_or_empty(error))});
@@ -483,7 +517,7 @@ std::vector<std::pair<std::string, long long>> PgStore::job_counts() {
 void PgStore::put_campaign(const CampaignRecord& c) {
   run([&](pg::Connection& db) {
     pg::Transaction tx(db);
-    check_quota(api::json_text(c.request).size() + c.name.size());
+    check_quota(db, api::json_text(c.request).size() + c.name.size());
     db.exec("INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller) "
             "VALUES ($1, $2, $3, $4, $5, $6, $7)",
             {c.id, c.created_at, c.name, api::json_text(c.request), api::json_text(c.harmonics), c.calibration,
@@ -496,7 +530,7 @@ bool PgStore::set_campaign_controller(const std::string& id, const json& control
   return run([&](pg::Connection& db) {
     pg::Transaction tx(db);
     const std::string text = json_or_empty(controller);
-    if (!text.empty()) check_quota(text.size());
+    if (!text.empty()) check_quota(db, text.size());
     const bool found =
         db.exec("UPDATE campaigns SET controller = $2 WHERE id = $1", {id, pg::Param::text_or_null(text)}).affected() > 0;
     tx.commit();
@@ -521,7 +555,7 @@ void PgStore::put_run(const RunRecord& r) {
     const std::string hhc = api::json_text(r.hhc), vibration = api::json_text(r.vibration),
                       reduction = json_or_empty(r.reduction), model = json_or_empty(r.model);
     pg::Transaction tx(db);
-    check_quota(hhc.size() + vibration.size() + reduction.size() + model.size());
+    check_quota(db, hhc.size() + vibration.size() + reduction.size() + model.size());
     // The run's cam held while the run is written, so that delete_cam sees this run or waits for it.
     if (r.cam_id) db.exec("SELECT id FROM cams WHERE id = $1 FOR SHARE", {*r.cam_id});
     db.exec("INSERT INTO runs (id, campaign_id, created_at, kind, hhc, cam_id, vibration, reduction, model) "
@@ -594,7 +628,7 @@ void PgStore::put_calibration(const CalibrationRecord& c) {
   run([&](pg::Connection& db) {
     const std::string request = api::json_text(c.request), axes = api::json_text(c.axes);
     pg::Transaction tx(db);
-    check_quota(request.size() + axes.size());
+    check_quota(db, request.size() + axes.size());
     db.exec("INSERT INTO calibrations (id, name, created_at, description, request, axes) VALUES ($1, $2, $3, $4, $5, $6)",
             {c.id, c.name, c.created_at, c.description, request, axes});
     tx.commit();
@@ -630,7 +664,7 @@ void PgStore::put_aerofoil(const AerofoilRecord& a) {
   run([&](pg::Connection& db) {
     const std::string request = api::json_text(a.request), summary = api::json_text(a.summary);
     pg::Transaction tx(db);
-    check_quota(request.size() + a.aerodyn.size() + summary.size() + a.description.size());
+    check_quota(db, request.size() + a.aerodyn.size() + summary.size() + a.description.size());
     db.exec("INSERT INTO aerofoils (id, name, created_at, description, request, aerodyn, summary) "
             "VALUES ($1, $2, $3, $4, $5, $6, $7)",
             {a.id, a.name, a.created_at, a.description, request, a.aerodyn, summary});

@@ -441,14 +441,15 @@ TEST_P(StoreContract, JobsLeftRunningOnReopen) {
   }
 }
 
-// Several threads writing at once (on PostgreSQL each with its own store, as replicas would): every write is
-// stored once, whole, and the entries appended to one campaign are numbered without gaps or repeats.
+// Several threads writing at once (on PostgreSQL two share one store, whose pool gives each a connection,
+// and two have stores of their own, as other replicas would): every write is stored once, whole, and the
+// entries appended to one campaign are numbered without gaps or repeats.
 TEST_P(StoreContract, ConcurrentWritersLoseNothing) {
   constexpr int kThreads = 4, kEach = 8;
   const CampaignRecord campaign = make_campaign();
   store_->put_campaign(campaign);
   std::vector<std::unique_ptr<Store>> replicas;
-  for (int t = 0; t < kThreads; ++t) replicas.push_back(postgres() ? open() : nullptr);
+  for (int t = 0; t < kThreads; ++t) replicas.push_back(postgres() && t >= 2 ? open() : nullptr);
   std::atomic<int> failures{0};
   std::vector<std::thread> threads;
   std::vector<std::vector<std::string>> written(kThreads);
@@ -552,6 +553,33 @@ TEST(PgStore, SchemaHasTheSqliteStoresTablesAndColumns) {
   EXPECT_GT(lite_cols.size(), 50u);
   EXPECT_EQ(pg_cols, lite_cols);
   std::filesystem::remove_all(dir);
+}
+
+// The store's pool: a call waiting on a lock (here the quota's, held by another session) does not hold up the
+// store's other calls, which run on other connections.
+TEST(PgStore, ACallWaitingOnALockDoesNotHoldUpTheOthers) {
+  const std::string uri = test::pg::fresh_database("pool");
+  PgStore s(uri);
+  s.set_quota(1u << 30);
+  pg::Connection other(uri);
+  pg::advisory_lock(other, PgStore::kQuotaLock);
+  const CamRecord c = make_cam();
+  std::thread writer([&] { s.put_cam(c); });  // waits for the quota's lock
+  bool waiting = false;
+  for (int i = 0; i < 1000 && !waiting; ++i) {
+    waiting = other.exec("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND NOT granted").int64(0, 0) > 0;
+    if (!waiting) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(waiting) << "the writer never waited for the lock";
+  EXPECT_EQ(s.cam_count(), 0);  // answered while the writer waits
+  EXPECT_FALSE(s.cam(c.id));
+  pg::advisory_unlock(other, PgStore::kQuotaLock);
+  writer.join();
+  EXPECT_EQ(s.cam_count(), 1);
+  EXPECT_LE(other.exec("SELECT count(*) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid() "
+                       "AND backend_type = 'client backend'")
+                .int64(0, 0),
+            PgStore::kConnections);
 }
 
 // A session the server ends (a restart, an administrator) is opened again at the next call.

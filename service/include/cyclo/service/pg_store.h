@@ -26,11 +26,16 @@
 // refused (api::OperationError, 422 invalid_value) and nothing is stored; SQLite stores it. (The JSON columns
 // hold JSON text, where U+0000 is written \u0000.)
 //
-// Thread-safe: one connection behind a mutex.
+// Thread-safe: a pool of up to kConnections connections, opened as calls need them; each call (whole
+// transactions) has one to itself.
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "cyclo/service/pg.h"
 #include "cyclo/service/store.h"
@@ -42,6 +47,8 @@ class PgStore final : public Store {
   /// Advisory lock keys the store takes (the job queue uses others).
   static constexpr long long kMigrationLock = 0x6379636c6f0001;  // "cyclo" 1
   static constexpr long long kQuotaLock = 0x6379636c6f0002;      // "cyclo" 2
+  /// Connections a store opens at most (on demand): calls beyond that many at once wait for one.
+  static constexpr int kConnections = 4;
 
   /// Connects and migrates; throws StoreError (the password never in its message).
   explicit PgStore(const std::string& uri);
@@ -94,21 +101,25 @@ class PgStore final : public Store {
   std::vector<std::pair<std::string, long long>> job_counts() override;
 
  private:
-  /// Runs body(connection) under the lock, on a live connection, with PostgreSQL's errors as the store's.
+  /// Runs body(connection) on a live connection of the pool, with PostgreSQL's errors as the store's.
   template <class F>
   auto run(F&& body);
-  void migrate();
-  void prepare_usage_query();
-  std::size_t used_bytes_locked();
+  std::unique_ptr<pg::Connection> acquire();
+  void release(std::unique_ptr<pg::Connection> c);
+  void migrate(pg::Connection& db);
+  void prepare_usage_query(pg::Connection& db);
+  std::size_t measure(pg::Connection& db);
   /// In a transaction: takes kQuotaLock and throws StoreFull when `incoming` more bytes would pass the quota.
-  void check_quota(std::size_t incoming);
-  void insert_cam(const CamRecord& cam);
+  void check_quota(pg::Connection& db, std::size_t incoming);
+  void insert_cam(pg::Connection& db, const CamRecord& cam);
 
   std::string uri_, redacted_;
-  pg::Connection db_;
-  std::mutex mu_;
-  std::size_t quota_ = 0;
   std::string usage_sql_;  ///< the sum of the rows' bytes, built from the schema after migrating
+  std::atomic<std::size_t> quota_{0};
+  std::mutex mu_;
+  std::condition_variable free_;
+  std::vector<std::unique_ptr<pg::Connection>> idle_;  ///< the pool's connections not in use
+  int open_ = 0;                                       ///< connections open, in use or idle
 };
 
 }  // namespace cyclo::service
