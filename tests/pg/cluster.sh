@@ -2,7 +2,7 @@
 # A throw-away PostgreSQL cluster for the tests, made with Debian's initdb and pg_ctl.
 #   tests/pg/cluster.sh start DIR   initdb in DIR/data, start it on a free loopback port (its unix socket in
 #                                   DIR/run), write the connection URI to DIR/uri
-#   tests/pg/cluster.sh stop DIR    stop it (fast shutdown) and remove DIR
+#   tests/pg/cluster.sh stop DIR    stop it (immediate shutdown) and remove DIR
 # Under root, when the server's user cannot reach DIR (a checkout under /root, mode 700), the cluster lives in a
 # directory of its own under /tmp instead, named in DIR/home; DIR/uri is written all the same.
 # Trust authentication, for loopback and the socket only (listen_addresses is 127.0.0.1). Durability is off
@@ -44,8 +44,8 @@ stop() {
   local home
   home=$(home_of)
   if [ -f "$home/data/postmaster.pid" ] && [ -n "$bindir" ]; then
-    as_owner "$bindir/pg_ctl" stop -D "$home/data" -m fast -w -t 60 >/dev/null 2>&1 ||
-      as_owner "$bindir/pg_ctl" stop -D "$home/data" -m immediate -w -t 30 >/dev/null 2>&1 || true
+    # Immediate: no shutdown checkpoint, the files are removed next anyway.
+    as_owner "$bindir/pg_ctl" stop -D "$home/data" -m immediate -w -t 60 >/dev/null 2>&1 || true
   fi
   if [ "$home" != "$dir" ]; then
     case "$home" in /tmp/cyclo-pg.*) rm -rf "$home" ;; esac
