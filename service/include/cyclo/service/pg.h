@@ -16,7 +16,7 @@
 // escaping, no size growth). Results come back as text, bytea columns decoded by bytes(). A text parameter
 // holding U+0000 is refused (pg::Error 22021): PostgreSQL text cannot hold it, and libpq would cut it there.
 //
-// A Connection is one libpq connection: not for two threads at once (the store keeps its own behind a mutex).
+// A Connection is one libpq connection: not for two threads at once (the store gives each call its own, from a pool).
 #pragma once
 
 #include <cstdint>

@@ -26,8 +26,9 @@
 // changes nothing; what used_bytes() measures is each backend's (its header). Small bookkeeping writes (job
 // states, errors) are not counted, so a job can always be recorded as failed.
 //
-// A uniqueness constraint (a calibration or aerofoil name, an id) refusing a write throws StoreConflict; any
-// other refusal (a foreign key, a check) StoreError; nothing is written either way.
+// A name already taken (calibrations, aerofoils) throws StoreConflict; any other refusal (a foreign key, a check,
+// an id already stored) a StoreError (PostgreSQL: StoreConflict, a StoreError, for the id too); nothing is
+// written either way.
 //
 // All methods are thread-safe.
 #pragma once
