@@ -97,6 +97,8 @@ fsync = off
 synchronous_commit = off
 full_page_writes = off
 shared_buffers = 32MB
+max_wal_size = 64MB
+min_wal_size = 32MB
 log_min_messages = warning
 EOF
     [ -z "$owner" ] || chown "$owner" "$home/data/postgresql.auto.conf" "$home/data/pg_hba.conf"
