@@ -47,6 +47,13 @@ add_custom_command(
   VERBATIM
 )
 
+# PostgreSQL client layer (libpq): the PostgreSQL store and job queue link it.
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+add_library(cyclo_pg src/pg.cc)
+add_library(cyclo::pg ALIAS cyclo_pg)
+target_include_directories(cyclo_pg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cyclo_pg PRIVATE PkgConfig::LIBPQ)
+
 add_library(cyclo_service
   ${CMAKE_CURRENT_BINARY_DIR}/assets.cc
   src/auth.cc
@@ -56,6 +63,8 @@ add_library(cyclo_service
   src/ids.cc
   src/jobs.cc
   src/metrics.cc
+  src/open_store.cc
+  src/pg_store.cc
   src/router.cc
   src/routes/aerofoils.cc
   src/routes/calibrations.cc
@@ -64,12 +73,12 @@ add_library(cyclo_service
   src/routes/jobs.cc
   src/routes/model.cc
   src/server.cc
-  src/store.cc
+  src/sqlite_store.cc
 )
 add_library(cyclo::service ALIAS cyclo_service)
 target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cyclo_service
-  PUBLIC cyclo::api
+  PUBLIC cyclo::api cyclo::pg
   PRIVATE PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
 )
 

@@ -11,6 +11,7 @@
 #include "cyclo/service/config.h"
 #include "cyclo/service/ids.h"
 #include "cyclo/service/problem.h"
+#include "cyclo/service/sqlite_store.h"
 #include "cyclo/service/store.h"
 #include "cyclo/hhc/response.h"
 
@@ -72,6 +73,34 @@ TEST(Config, HelpNamesEveryFlagAndVariable) {
                         "--job-deadline-s", "--header-timeout-s", "--read-timeout-s", "--max-connections-per-address",
                         "--store-quota-bytes", "CYCLO_STORE_QUOTA_BYTES", "--max-cam-triangles", "--max-cam-bytes"})
     EXPECT_NE(help.find(f), std::string::npos) << f;
+}
+
+// Issue 16: --database / CYCLO_DATABASE. Unset is SQLite in the data directory (as before); sqlite:PATH and
+// PostgreSQL URIs are taken; anything else stops the start with the reason, and a password in it never shows.
+TEST(Config, DatabaseIsSqliteByDefaultOrASqlitePathOrAPostgresUri) {
+  Config c;
+  std::string why;
+  ASSERT_TRUE(parse_config({}, env_of({}), c, &why)) << why;
+  EXPECT_EQ(c.database, "");
+  ASSERT_TRUE(parse_config({}, env_of({{"CYCLO_DATABASE", "postgresql://cyclo:pw@db:5432/cyclo"}}), c, &why)) << why;
+  EXPECT_EQ(c.database, "postgresql://cyclo:pw@db:5432/cyclo");
+  ASSERT_TRUE(parse_config({"--database", "sqlite:/var/lib/cyclo/cyclo.db"},
+                           env_of({{"CYCLO_DATABASE", "postgresql://db/cyclo"}}), c, &why))
+      << why;
+  EXPECT_EQ(c.database, "sqlite:/var/lib/cyclo/cyclo.db");  // the flag over the variable
+  ASSERT_TRUE(parse_config({"--database=postgres://db/cyclo?sslmode=require"}, env_of({}), c, &why)) << why;
+  const std::string secret = "s3cr3t";
+  const std::vector<std::string> bads = {"mysql://cyclo:" + secret + "@db/cyclo",
+                                         "postgresql://cyclo:" + secret + "@db/cyclo?sslmod=on", "sqlite:", "cyclo.db"};
+  for (const std::string& bad : bads) {
+    EXPECT_FALSE(parse_config({"--database", bad}, env_of({}), c, &why)) << bad;
+    EXPECT_NE(why.find("--database"), std::string::npos) << why;
+    EXPECT_EQ(why.find(secret), std::string::npos) << why;
+  }
+  EXPECT_FALSE(parse_config({}, env_of({{"CYCLO_DATABASE", "postgresql://u:" + secret + "@h/d?x=1"}}), c, &why));
+  EXPECT_EQ(why.find(secret), std::string::npos) << why;
+  EXPECT_NE(usage_text().find("--database"), std::string::npos);
+  EXPECT_NE(usage_text().find("CYCLO_DATABASE"), std::string::npos);
 }
 
 // The limits of issue 10: documented defaults, each settable by flag and environment, nonsense refused.
@@ -194,7 +223,7 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
   const auto dir = temp_dir("store");
   std::string cam_id;
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
     CamRecord c{new_ulid(), now_rfc3339(), json{{"cam", json::object()}}, json{{"passed", true}}, std::string(84, '\0'),
                 "0\nSECTION", "<svg/>", "<svg/>"};
@@ -205,7 +234,7 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
     s.put_job(j);
     EXPECT_EQ(s.job(j.id)->state, "running");
   }
-  Store again(dir);  // a restart
+  SqliteStore again(dir);  // a restart
   EXPECT_EQ(again.interrupted_jobs(), 1);
   EXPECT_EQ(again.cam_count(), 1);
   EXPECT_EQ(again.cam_file(cam_id, CamFile::kStl)->size(), 84u);
@@ -250,7 +279,7 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
     ASSERT_EQ(sqlite3_exec(db, v1, nullptr, nullptr, nullptr), SQLITE_OK);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(s.cam_count(), 1);
   EXPECT_EQ(*s.cam_file("01M9S5EW45V5B7M7RQ88JDR50T", CamFile::kStl), "stl");
@@ -290,7 +319,7 @@ INSERT INTO cams VALUES ('01M9S5EW45V5B7M7RQ88JDR50T', '2026-12-01T00:00:00.000Z
 // when a cam is deleted; a set is stored whole or not at all.
 TEST(Store, CampaignCamsKeepTheirOrderAndOutliveTheirCams) {
   const auto dir = temp_dir("store-campaign-cams");
-  Store s(dir);
+  SqliteStore s(dir);
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   s.put_campaign(c);
   CamRecord a{new_ulid(), now_rfc3339(), json::object(), json::object(), "a", "a", "a", "a"};
@@ -324,7 +353,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
   const auto dir = temp_dir("store-v2");
   const std::string campaign_id = new_ulid();
   {
-    Store s(dir);  // today's binary, then the database is put back to version 2 as a v2 binary left it
+    SqliteStore s(dir);  // today's binary, then the database is put back to version 2 as a v2 binary left it
     CampaignRecord c{campaign_id, now_rfc3339(), "old rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
     s.put_campaign(c);
   }
@@ -338,7 +367,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   ASSERT_TRUE(s.campaign(campaign_id));
   EXPECT_EQ(s.campaign(campaign_id)->name, "old rig");
@@ -374,7 +403,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   RunRecord old_run{new_ulid(), c.id, now_rfc3339(), "baseline", json::array(), std::nullopt, json{{"z", {0.1}}}, nullptr, false};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_campaign(c);
     s.put_run(old_run);
   }
@@ -387,7 +416,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   const auto missing = s.runs_without_model();
   ASSERT_EQ(missing.size(), 1u);
@@ -414,7 +443,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   const auto dir = temp_dir("store-v5");
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_campaign(c);
   }
   {
@@ -427,7 +456,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   }
   const json settings = {{"identification", "kalman"}, {"measurement_sd", 1e-4}};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
     ASSERT_TRUE(s.campaign(c.id));
     EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
@@ -435,7 +464,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
     EXPECT_FALSE(s.set_campaign_controller(new_ulid(), settings));
   }
   {
-    Store s(dir);
+    SqliteStore s(dir);
     EXPECT_EQ(s.campaign(c.id)->controller, settings);
     EXPECT_TRUE(s.set_campaign_controller(c.id, nullptr));
     EXPECT_TRUE(s.campaign(c.id)->controller.is_null());
@@ -450,7 +479,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
   CamRecord old_cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>"};
   CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(old_cam);
     s.put_campaign(c);
   }
@@ -461,7 +490,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
   EXPECT_FALSE(s.cam_file(old_cam.id, CamFile::kThreeMf));
@@ -507,7 +536,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
   const auto dir = temp_dir("store-aerofoils");
   CamRecord cam{new_ulid(), now_rfc3339(), json::object(), json{{"passed", true}}, "stl", "dxf", "<svg/>", "<svg/>", "3mf"};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(cam);
   }
   {
@@ -517,7 +546,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(cam.id, CamFile::kThreeMf), "3mf");
   const json summary = {{"tables", json::array({json{{"reynolds", 40000}}})}};
@@ -550,7 +579,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
   CamRecord old_cam{new_ulid(), now_rfc3339(), json{{"hhc", json::array()}}, json{{"passed", true}}, "stl", "dxf",
                     "<svg/>", "<svg/>", "3mf"};
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam(old_cam);
   }
   {
@@ -561,7 +590,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
-  Store s(dir);
+  SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), 9);
   ASSERT_TRUE(s.cam(old_cam.id));
   EXPECT_EQ(s.cam(old_cam.id)->label, "");
@@ -600,7 +629,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
 // deleted cam's pages are used again. A cam a run names cannot be deleted.
 TEST(Store, QuotaAndDeletingCams) {
   const auto dir = temp_dir("store-quota");
-  Store s(dir);
+  SqliteStore s(dir);
   const std::size_t empty = s.used_bytes();
   EXPECT_GT(empty, 0u);
   s.set_quota(empty + (600u << 10));

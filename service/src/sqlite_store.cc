@@ -1,4 +1,4 @@
-#include "cyclo/service/store.h"
+#include "cyclo/service/sqlite_store.h"
 
 #include <sqlite3.h>
 
@@ -192,9 +192,15 @@ auto list_page(sqlite3* db, const std::string& select, const char* id, int limit
 
 }  // namespace
 
-Store::Store(const std::filesystem::path& data_dir) {
-  std::filesystem::create_directories(data_dir);
-  const std::string path = (data_dir / "cyclo.db").string();
+SqliteStore::SqliteStore(const std::filesystem::path& data_dir) : SqliteStore(data_dir / "cyclo.db", FileTag{}) {}
+
+std::unique_ptr<SqliteStore> SqliteStore::open_file(const std::filesystem::path& file) {
+  return std::unique_ptr<SqliteStore>(new SqliteStore(file, FileTag{}));
+}
+
+SqliteStore::SqliteStore(const std::filesystem::path& file, FileTag) : path_(file.string()) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  const std::string& path = path_;
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
                       nullptr) != SQLITE_OK) {
     std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -215,11 +221,11 @@ Store::Store(const std::filesystem::path& data_dir) {
   interrupted_ = sqlite3_changes(db_);
 }
 
-Store::~Store() {
+SqliteStore::~SqliteStore() {
   if (db_) sqlite3_close_v2(db_);  // the last connection closing checkpoints the WAL
 }
 
-void Store::exec(const char* sql) {
+void SqliteStore::exec(const char* sql) {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
     std::string why = err ? err : "unknown";
@@ -229,23 +235,23 @@ void Store::exec(const char* sql) {
   }
 }
 
-int Store::schema_version() {
+int SqliteStore::schema_version() {
   std::lock_guard lock(mu_);
   Stmt s(db_, "SELECT version FROM schema_version");
   return s.step() ? static_cast<int>(s.col_int(0)) : 0;
 }
 
-void Store::set_quota(std::size_t bytes) {
+void SqliteStore::set_quota(std::size_t bytes) {
   std::lock_guard lock(mu_);
   quota_ = bytes;
 }
 
-std::size_t Store::used_bytes() {
+std::size_t SqliteStore::used_bytes() {
   std::lock_guard lock(mu_);
   return used_bytes_locked();
 }
 
-std::size_t Store::used_bytes_locked() {
+std::size_t SqliteStore::used_bytes_locked() {
   const auto pragma = [&](const char* sql) {
     Stmt s(db_, sql);
     return s.step() ? static_cast<std::size_t>(s.col_int(0)) : std::size_t(0);
@@ -254,7 +260,7 @@ std::size_t Store::used_bytes_locked() {
   return pragma("PRAGMA page_size") * (pages > free_pages ? pages - free_pages : 0);
 }
 
-void Store::check_quota(std::size_t incoming) {
+void SqliteStore::check_quota(std::size_t incoming) {
   if (quota_ == 0) return;
   const std::size_t used = used_bytes_locked();
   if (used + incoming <= quota_) return;
@@ -267,7 +273,7 @@ void Store::check_quota(std::size_t incoming) {
                   mib(incoming) + " more; delete cams that are no longer needed (DELETE /v1/cams/{id})");
 }
 
-void Store::migrate() {
+void SqliteStore::migrate() {
   exec("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
   int version = 0;
   {
@@ -297,7 +303,7 @@ void Store::migrate() {
   }
 }
 
-void Store::insert_cam(const CamRecord& c) {
+void SqliteStore::insert_cam(const CamRecord& c) {
   Stmt s(db_,
        "INSERT INTO cams (id, created_at, request, manifest, stl, dxf, svg, departure_svg, threemf, label, notes) "
        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
@@ -315,7 +321,7 @@ void Store::insert_cam(const CamRecord& c) {
   s.step();
 }
 
-void Store::transaction(const std::function<void()>& body) {
+void SqliteStore::transaction(const std::function<void()>& body) {
   exec("BEGIN IMMEDIATE");
   try {
     body();
@@ -333,13 +339,13 @@ std::size_t cam_bytes(const CamRecord& c) {
 }
 }  // namespace
 
-void Store::put_cam(const CamRecord& c) {
+void SqliteStore::put_cam(const CamRecord& c) {
   std::lock_guard lock(mu_);
   check_quota(cam_bytes(c));
   transaction([&] { insert_cam(c); });
 }
 
-void Store::put_cams(const std::vector<CamRecord>& cams) {
+void SqliteStore::put_cams(const std::vector<CamRecord>& cams) {
   std::lock_guard lock(mu_);
   std::size_t bytes = 0;
   for (const auto& c : cams) bytes += cam_bytes(c);
@@ -349,7 +355,7 @@ void Store::put_cams(const std::vector<CamRecord>& cams) {
   });
 }
 
-void Store::put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
+void SqliteStore::put_campaign_cams(const std::string& campaign_id, const std::vector<CamRecord>& cams,
                               const std::vector<CampaignCamRecord>& links) {
   std::lock_guard lock(mu_);
   std::size_t bytes = 0;
@@ -373,7 +379,7 @@ void Store::put_campaign_cams(const std::string& campaign_id, const std::vector<
   });
 }
 
-std::vector<CampaignCamRecord> Store::campaign_cams(const std::string& campaign_id) {
+std::vector<CampaignCamRecord> SqliteStore::campaign_cams(const std::string& campaign_id) {
   std::lock_guard lock(mu_);
   Stmt s(db_, "SELECT l.position, l.cam_id, l.kind, l.detail, l.created_at, c.id IS NOT NULL, c.threemf IS NOT NULL "
               "FROM campaign_cams l "
@@ -394,7 +400,7 @@ std::vector<CampaignCamRecord> Store::campaign_cams(const std::string& campaign_
   return out;
 }
 
-CamDeletion Store::delete_cam(const std::string& id, std::string* user) {
+CamDeletion SqliteStore::delete_cam(const std::string& id, std::string* user) {
   std::lock_guard lock(mu_);
   CamDeletion result = CamDeletion::kNotFound;
   transaction([&] {
@@ -418,7 +424,7 @@ CamSummary cam_row(const Stmt& s) {
 }
 }  // namespace
 
-bool Store::set_cam_label(const std::string& id, const std::optional<std::string>& label,
+bool SqliteStore::set_cam_label(const std::string& id, const std::optional<std::string>& label,
                           const std::optional<std::string>& notes) {
   std::lock_guard lock(mu_);
   check_quota((label ? label->size() : 0) + (notes ? notes->size() : 0));
@@ -434,7 +440,7 @@ bool Store::set_cam_label(const std::string& id, const std::optional<std::string
   return found;
 }
 
-std::optional<CamSummary> Store::cam(const std::string& id) {
+std::optional<CamSummary> SqliteStore::cam(const std::string& id) {
   std::lock_guard lock(mu_);
   Stmt s(db_, (std::string(kCamColumns) + " WHERE id = ?1").c_str());
   s.text(1, id);
@@ -442,7 +448,7 @@ std::optional<CamSummary> Store::cam(const std::string& id) {
   return cam_row(s);
 }
 
-std::optional<std::string> Store::cam_file(const std::string& id, CamFile which) {
+std::optional<std::string> SqliteStore::cam_file(const std::string& id, CamFile which) {
   static const char* const kSql[] = {
       "SELECT stl FROM cams WHERE id = ?1", "SELECT dxf FROM cams WHERE id = ?1",
       "SELECT svg FROM cams WHERE id = ?1", "SELECT departure_svg FROM cams WHERE id = ?1",
@@ -454,18 +460,18 @@ std::optional<std::string> Store::cam_file(const std::string& id, CamFile which)
   return s.col_text(0);
 }
 
-std::vector<CamSummary> Store::list_cams(int limit, const std::optional<std::string>& before) {
+std::vector<CamSummary> SqliteStore::list_cams(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
   return list_page(db_, kCamColumns, "id", limit, before, cam_row);
 }
 
-long long Store::cam_count() {
+long long SqliteStore::cam_count() {
   std::lock_guard lock(mu_);
   Stmt s(db_, "SELECT count(*) FROM cams");
   return s.step() ? s.col_int(0) : 0;
 }
 
-void Store::put_job(const JobRecord& j) {
+void SqliteStore::put_job(const JobRecord& j) {
   std::lock_guard lock(mu_);
   check_quota(api::json_text(j.request).size());
   Stmt(db_,
@@ -481,7 +487,7 @@ void Store::put_job(const JobRecord& j) {
       .step();
 }
 
-void Store::update_job(const std::string& id, const std::string& state, double progress, const json& result,
+void SqliteStore::update_job(const std::string& id, const std::string& state, double progress, const json& result,
                        const json& error) {
   std::lock_guard lock(mu_);
   const std::string result_text = result.is_null() ? std::string() : api::json_text(result);
@@ -493,7 +499,7 @@ void Store::update_job(const std::string& id, const std::string& state, double p
   s.step();
 }
 
-std::optional<JobRecord> Store::job(const std::string& id) {
+std::optional<JobRecord> SqliteStore::job(const std::string& id) {
   std::lock_guard lock(mu_);
   Stmt s(db_,
          "SELECT id, kind, state, progress, created_at, updated_at, request, result, error FROM jobs WHERE id = ?1");
@@ -512,7 +518,7 @@ std::optional<JobRecord> Store::job(const std::string& id) {
   return j;
 }
 
-std::vector<std::pair<std::string, long long>> Store::job_counts() {
+std::vector<std::pair<std::string, long long>> SqliteStore::job_counts() {
   std::lock_guard lock(mu_);
   std::vector<std::pair<std::string, long long>> out;
   for (const char* st : {"queued", "running", "succeeded", "failed", "cancelled"}) {
@@ -539,7 +545,7 @@ CampaignRecord campaign_row(const Stmt& s) {
 }
 }  // namespace
 
-void Store::put_campaign(const CampaignRecord& c) {
+void SqliteStore::put_campaign(const CampaignRecord& c) {
   std::lock_guard lock(mu_);
   check_quota(api::json_text(c.request).size() + c.name.size());
   transaction([&] {
@@ -552,7 +558,7 @@ void Store::put_campaign(const CampaignRecord& c) {
   });
 }
 
-bool Store::set_campaign_controller(const std::string& id, const json& controller) {
+bool SqliteStore::set_campaign_controller(const std::string& id, const json& controller) {
   std::lock_guard lock(mu_);
   if (!controller.is_null()) check_quota(api::json_text(controller).size());
   bool found = false;
@@ -566,7 +572,7 @@ bool Store::set_campaign_controller(const std::string& id, const json& controlle
   return found;
 }
 
-std::optional<CampaignRecord> Store::campaign(const std::string& id) {
+std::optional<CampaignRecord> SqliteStore::campaign(const std::string& id) {
   std::lock_guard lock(mu_);
   Stmt s(db_, (std::string(kCampaignColumns) + "WHERE c.id = ?1").c_str());
   s.text(1, id);
@@ -574,12 +580,12 @@ std::optional<CampaignRecord> Store::campaign(const std::string& id) {
   return campaign_row(s);
 }
 
-std::vector<CampaignRecord> Store::list_campaigns(int limit, const std::optional<std::string>& before) {
+std::vector<CampaignRecord> SqliteStore::list_campaigns(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
   return list_page(db_, kCampaignColumns, "c.id", limit, before, campaign_row);
 }
 
-void Store::put_run(const RunRecord& r) {
+void SqliteStore::put_run(const RunRecord& r) {
   std::lock_guard lock(mu_);
   const std::string hhc = api::json_text(r.hhc), vibration = api::json_text(r.vibration),
                     reduction = r.reduction.is_null() ? std::string() : api::json_text(r.reduction),
@@ -598,7 +604,7 @@ void Store::put_run(const RunRecord& r) {
   });
 }
 
-std::vector<RunRecord> Store::runs_without_model() {
+std::vector<RunRecord> SqliteStore::runs_without_model() {
   std::lock_guard lock(mu_);
   Stmt s(db_, "SELECT id, campaign_id, hhc FROM runs WHERE model IS NULL ORDER BY id");
   std::vector<RunRecord> out;
@@ -612,12 +618,12 @@ std::vector<RunRecord> Store::runs_without_model() {
   return out;
 }
 
-void Store::set_run_model(const std::string& run_id, const json& model) {
+void SqliteStore::set_run_model(const std::string& run_id, const json& model) {
   std::lock_guard lock(mu_);
   Stmt(db_, "UPDATE runs SET model = ?2 WHERE id = ?1").text(1, run_id).text(2, api::json_text(model)).step();
 }
 
-bool Store::delete_run(const std::string& campaign_id, const std::string& run_id) {
+bool SqliteStore::delete_run(const std::string& campaign_id, const std::string& run_id) {
   std::lock_guard lock(mu_);
   bool removed = false;
   transaction([&] {
@@ -627,7 +633,7 @@ bool Store::delete_run(const std::string& campaign_id, const std::string& run_id
   return removed;
 }
 
-std::vector<RunRecord> Store::runs(const std::string& campaign_id, bool with_reduction) {
+std::vector<RunRecord> SqliteStore::runs(const std::string& campaign_id, bool with_reduction) {
   std::lock_guard lock(mu_);
   Stmt s(db_, with_reduction
                   ? "SELECT id, campaign_id, created_at, kind, hhc, cam_id, vibration, reduction, model FROM runs "
@@ -659,7 +665,7 @@ std::vector<RunRecord> Store::runs(const std::string& campaign_id, bool with_red
 
 // ---- calibrations ----
 
-void Store::put_calibration(const CalibrationRecord& c) {
+void SqliteStore::put_calibration(const CalibrationRecord& c) {
   std::lock_guard lock(mu_);
   check_quota(api::json_text(c.request).size() + api::json_text(c.axes).size());
   transaction([&] {
@@ -674,7 +680,7 @@ void Store::put_calibration(const CalibrationRecord& c) {
   });
 }
 
-std::optional<CalibrationRecord> Store::calibration(const std::string& name, bool with_request) {
+std::optional<CalibrationRecord> SqliteStore::calibration(const std::string& name, bool with_request) {
   std::lock_guard lock(mu_);
   Stmt s(db_, with_request ? "SELECT id, name, created_at, description, axes, request FROM calibrations WHERE name = ?1"
                            : "SELECT id, name, created_at, description, axes, NULL FROM calibrations WHERE name = ?1");
@@ -685,7 +691,7 @@ std::optional<CalibrationRecord> Store::calibration(const std::string& name, boo
   return c;
 }
 
-std::vector<CalibrationRecord> Store::list_calibrations(int limit, const std::optional<std::string>& before) {
+std::vector<CalibrationRecord> SqliteStore::list_calibrations(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
   return list_page(db_, "SELECT id, name, created_at, description, axes FROM calibrations", "id", limit, before, [](const Stmt& s) {
     return CalibrationRecord{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), parse_stored(s.col_text(4))};
@@ -694,7 +700,7 @@ std::vector<CalibrationRecord> Store::list_calibrations(int limit, const std::op
 
 // ---- aerofoils ----
 
-void Store::put_aerofoil(const AerofoilRecord& a) {
+void SqliteStore::put_aerofoil(const AerofoilRecord& a) {
   std::lock_guard lock(mu_);
   const std::string request = api::json_text(a.request), summary = api::json_text(a.summary);
   check_quota(request.size() + a.aerodyn.size() + summary.size() + a.description.size());
@@ -706,7 +712,7 @@ void Store::put_aerofoil(const AerofoilRecord& a) {
   });
 }
 
-std::optional<AerofoilRecord> Store::aerofoil(const std::string& name, bool with_request) {
+std::optional<AerofoilRecord> SqliteStore::aerofoil(const std::string& name, bool with_request) {
   std::lock_guard lock(mu_);
   Stmt s(db_, with_request ? "SELECT id, name, created_at, description, aerodyn, summary, request FROM aerofoils WHERE name = ?1"
                            : "SELECT id, name, created_at, description, aerodyn, summary, NULL FROM aerofoils WHERE name = ?1");
@@ -717,7 +723,7 @@ std::optional<AerofoilRecord> Store::aerofoil(const std::string& name, bool with
   return a;
 }
 
-std::vector<AerofoilRecord> Store::list_aerofoils(int limit, const std::optional<std::string>& before) {
+std::vector<AerofoilRecord> SqliteStore::list_aerofoils(int limit, const std::optional<std::string>& before) {
   std::lock_guard lock(mu_);
   return list_page(db_, "SELECT id, name, created_at, description, summary FROM aerofoils", "id", limit, before, [](const Stmt& s) {
     return AerofoilRecord{s.col_text(0), s.col_text(1), s.col_text(2), s.col_text(3), json(), std::string(), parse_stored(s.col_text(4))};
