@@ -2962,6 +2962,12 @@ components:
         order_cam: {type: boolean, default: false, description: 'Cut, check and store the cam of the single-step inputs.'}
         cam: {$ref: '#/components/schemas/CamOptions'}
         reference_z: {type: array, items: {type: number}, description: The target vibration (default zero).}
+        label:
+          allOf: [{$ref: '#/components/schemas/CamLabel'}]
+          description: |
+            The single-step cam's label, checked as POST /v1/cams checks it (only with "order_cam": true, else 422
+            conflicting_fields); with none, the cam is labelled "single step 3/Rev 2.15 deg at 9.12 deg (campaign ID)".
+        notes: {$ref: '#/components/schemas/CamNotes'}
     CampaignIdentification:
       type: object
       additionalProperties: false
@@ -3056,6 +3062,12 @@ components:
         harmonic: {type: integer, minimum: 1, maximum: 64, description: One of the campaign's harmonics.}
         amplitudes_deg: {type: array, minItems: 1, maxItems: 8, items: {type: number, exclusiveMinimum: 0, maximum: 30}}
         cam: {$ref: '#/components/schemas/CamOptions'}
+        label:
+          allOf: [{$ref: '#/components/schemas/CamLabel'}]
+          description: |
+            Every cam of the set is stored with this label (and the notes), checked as POST /v1/cams checks them;
+            with none, each gets its own: "perturbation 3/Rev sine 2 deg (campaign ID)".
+        notes: {$ref: '#/components/schemas/CamNotes'}
     PerturbationCams:
       type: object
       additionalProperties: false
@@ -3083,6 +3095,12 @@ components:
         phase_deg: {type: number, minimum: -3600, maximum: 3600, description: 'The constant phase, theta_n = A sin(n (psi + phase)).'}
         amplitudes_deg: {type: array, minItems: 1, maxItems: 8, items: {type: number, exclusiveMinimum: 0, maximum: 30}}
         cam: {$ref: '#/components/schemas/CamOptions'}
+        label:
+          allOf: [{$ref: '#/components/schemas/CamLabel'}]
+          description: |
+            Every cam of the set is stored with this label (and the notes), checked as POST /v1/cams checks them;
+            with none, each gets its own: "confirmation 3/Rev 2.2 deg at 9.12 deg (campaign ID)".
+        notes: {$ref: '#/components/schemas/CamNotes'}
     ConfirmationCams:
       type: object
       additionalProperties: false

@@ -217,6 +217,92 @@ test('a campaign: perturbation cams, baseline and four perturbation runs, identi
   assert.equal((model.match(/<triangle\s/g) || []).length, setStl.readUInt32LE(80));
 });
 
+// Issue 11: a campaign's cam orders (perturbation and confirmation sets, the single step) take a label and notes,
+// checked as POST /v1/cams checks them (<= 120 code points, <= 4000), stored with every cam of the order; an
+// order without a label labels each cam with what it is. A refused label stores nothing.
+test('campaign cam orders carry a label and notes; without one each cam says what it is', async () => {
+  const c = await newCampaign('labels');
+  const pc = `/v1/campaigns/${c.id}/perturbation-cams`;
+  const camOf = async (id) => {
+    const r = await call('GET', `/v1/cams/${id}`);
+    assert.equal(r.status, 200, r.text);
+    assertContract('GET', '/v1/cams/{id}', r);
+    return r.json;
+  };
+  const p = await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [2], cam: {bearing_od_mm: 10}, label: 'rig A, set 1 ✓', notes: 'printed 2 Dec\nshim 0.1 mm'}});
+  assert.equal(p.status, 201, p.text);
+  assertContract('POST', '/v1/campaigns/{id}/perturbation-cams', p);
+  assert.equal(p.json.items.length, 2);
+  for (const item of p.json.items) {
+    assert.equal(item.cam.label, 'rig A, set 1 ✓');
+    assert.equal(item.cam.notes, 'printed 2 Dec\nshim 0.1 mm');
+    const stored = await camOf(item.cam.id);
+    assert.equal(stored.label, 'rig A, set 1 ✓');
+    assert.equal(stored.notes, 'printed 2 Dec\nshim 0.1 mm');
+    // The label is not part of the cut request (as for POST /v1/cams).
+    assert.equal(stored.manifest.inputs.request.label, undefined);
+  }
+  const d = await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [2.5]}});
+  assert.equal(d.status, 201, d.text);
+  assert.deepEqual(d.json.items.map((i) => i.cam.label),
+                   [`perturbation 3/Rev sine 2.5 deg (campaign ${c.id})`, `perturbation 3/Rev cosine 2.5 deg (campaign ${c.id})`]);
+  assert.deepEqual(d.json.items.map((i) => i.cam.notes), [null, null]);
+
+  // The limits of POST /v1/cams: 120 code points (4-byte characters count once), 4000 for the notes.
+  const stored = async () => Number((await call('GET', '/metrics')).text.match(/^cyclo_cams_stored (\d+)$/m)[1]);
+  const camsListed = async () => (await call('GET', '/v1/campaigns/' + c.id)).json.cams.length;
+  const before = [await stored(), await camsListed()];
+  for (const [body, pointer] of [[{label: '𝜃'.repeat(121)}, '/label'], [{notes: 'n'.repeat(4001)}, '/notes'],
+                                 [{label: 'bell\u0007'}, '/label'], [{label: 7}, '/label']]) {
+    const r = await call('POST', pc, {body: {harmonic: 3, amplitudes_deg: [2], ...body}});
+    assert.equal(r.status, 422, r.text);
+    assertContract('POST', '/v1/campaigns/{id}/perturbation-cams', r);
+    assert.equal(r.json.pointer, pointer, r.text);
+    const cam = await call('POST', '/v1/cams', {body: {...CASE, cam: {bearing_od_mm: 10}, ...body}});
+    assert.equal(cam.status, 422, 'POST /v1/cams refuses the same: ' + cam.text);
+    assert.equal(cam.json.pointer, pointer);
+  }
+  assert.deepEqual([await stored(), await camsListed()], before, 'a refused label stores no cam');
+  const longest = await call('POST', `/v1/campaigns/${c.id}/confirmation-cams`,
+                             {body: {harmonic: 3, phase_deg: 10, amplitudes_deg: [1, 2], label: '𝜃'.repeat(120), notes: 'n'.repeat(4000)}});
+  assert.equal(longest.status, 201, longest.text);
+  assertContract('POST', '/v1/campaigns/{id}/confirmation-cams', longest);
+  for (const item of longest.json.items) {
+    const cam = await camOf(item.cam.id);
+    assert.equal(cam.label, '𝜃'.repeat(120));
+    assert.equal(cam.notes.length, 4000);
+  }
+  const conf = await call('POST', `/v1/campaigns/${c.id}/confirmation-cams`, {body: {harmonic: 3, phase_deg: 9.12, amplitudes_deg: [2.2]}});
+  assert.equal(conf.status, 201, conf.text);
+  assert.equal(conf.json.items[0].cam.label, `confirmation 3/Rev 2.2 deg at 9.12 deg (campaign ${c.id})`);
+
+  // The single step: a label only with order_cam; the cam carries it.
+  await addRun(c.id, {kind: 'baseline', hhc: [], vibration: await modelZ([])});
+  for (const hhc of [[{harmonic: 3, sine_deg: 2}], [{harmonic: 3, cosine_deg: 2}]]) await addRun(c.id, {kind: 'perturbation', hhc, vibration: await modelZ(hhc)});
+  const idn = `/v1/campaigns/${c.id}/identification`;
+  const noOrder = await call('POST', idn, {body: {label: 'step 1'}});
+  assert.equal(noOrder.status, 422, noOrder.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', noOrder);
+  assert.equal(noOrder.json.pointer, '/label');
+  assert.equal(noOrder.json.code, 'conflicting_fields');
+  const badStep = await call('POST', idn, {body: {order_cam: true, notes: 'n'.repeat(4001)}});
+  assert.equal(badStep.status, 422, badStep.text);
+  assert.equal(badStep.json.pointer, '/notes');
+  const step = await call('POST', idn, {body: {order_cam: true, cam: {bearing_od_mm: 10}, label: 'step 1, rig A', notes: 'from two perturbation runs'}});
+  assert.equal(step.status, 200, step.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', step);
+  assert.equal(step.json.cam.label, 'step 1, rig A');
+  assert.equal((await camOf(step.json.cam.id)).notes, 'from two perturbation runs');
+  const plain = await call('POST', idn, {body: {order_cam: true}});
+  assert.equal(plain.status, 200, plain.text);
+  const [s] = plain.json.identification.single_step.inputs;
+  assert.match(plain.json.cam.label, new RegExp(`^single step 3/Rev ${Number(s.amplitude_deg.toPrecision(3))} deg at ${Number(s.phase_deg.toPrecision(3))} deg \\(campaign ${c.id}\\)$`));
+  // Listed with the campaign as before: kinds in order.
+  const listed = await call('GET', '/v1/campaigns/' + c.id);
+  assert.deepEqual(listed.json.cams.map((k) => k.kind), ['perturbation', 'perturbation', 'perturbation', 'perturbation', 'confirmation',
+                                                         'confirmation', 'confirmation', 'single_step', 'single_step']);
+});
+
 test('a campaign driven by the Kalman controller: each run updates the estimate; the next input with its confidence', async () => {
   const c = await newCampaign('kalman loop');
   const put = (body) => call('PUT', `/v1/campaigns/${c.id}/controller`, {body});

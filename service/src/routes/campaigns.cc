@@ -1,8 +1,12 @@
 // Stored campaigns (the experimental loop, thesis 8.4.4): campaigns, their runs, identification and the
 // campaign's cam sets. The workflow is api/campaign.h's; these routes read and write the store.
+#include "cyclo/api/cam.h"
 #include "cyclo/api/campaign.h"
 #include "cyclo/api/campaign_controller.h"
 #include "../service_impl.h"
+
+#include <cmath>
+#include <cstdio>
 
 namespace cyclo::service {
 
@@ -10,6 +14,34 @@ namespace {
 
 using api::FieldError;
 namespace code = api::code;
+
+// The label of a campaign cam ordered without one: what the cam is, e.g. "perturbation 3/Rev sine 2 deg",
+// "confirmation 3/Rev 2.2 deg at 9.12 deg" or "single step 3/Rev 2.15 deg at 9.1 deg, 4/Rev ...", then
+// "(campaign ID)". ASCII, well under the 120-character limit of a label (at most 8 harmonics of the case).
+std::string default_campaign_cam_label(const std::string& kind, const json& detail, const std::string& campaign_id) {
+  const auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", std::abs(v) < 5e-4 ? 0.0 : v);
+    return std::string(buf);
+  };
+  std::string out = kind == "single_step" ? "single step" : kind;
+  if (detail.contains("component") && !detail.at("component").get<std::string>().empty()) {
+    const json& h = detail.at("hhc").at(0);
+    out += " " + std::to_string(h.at("harmonic").get<int>()) + "/Rev " + detail.at("component").get<std::string>() + " " +
+           num(detail.at("amplitude_deg").get<double>()) + " deg";
+  } else {
+    const json& hhc = detail.at("hhc");
+    std::size_t shown = 0;
+    for (const auto& h : hhc) {
+      if (shown == 3) { out += ", ..."; break; }
+      out += std::string(shown ? ", " : " ") + std::to_string(h.at("harmonic").get<int>()) + "/Rev " +
+             num(h.at("amplitude_deg").get<double>()) + " deg at " + num(h.at("phase_deg").get<double>()) + " deg";
+      ++shown;
+    }
+    if (hhc.empty()) out += " without HHC inputs";
+  }
+  return out + " (campaign " + campaign_id + ")";
+}
 
 }  // namespace
 
@@ -151,8 +183,10 @@ void Service::Impl::add_campaign_routes() {
   // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction; the set
   // shares one budget (the request's deadline).
   // Each cam is listed with the campaign (kind and detail per cam, store.campaign_cams) in the same transaction.
+  // `given` is the order's label and notes (api::take_cam_label: checked as POST /v1/cams checks them), the
+  // same for every cam of the order; a cam ordered without a label gets default_campaign_cam_label's.
   const auto order_cams = [this](const std::string& campaign_id, const std::vector<json>& requests, const std::string& kind,
-                                 const std::vector<json>& details) {
+                                 const std::vector<json>& details, const api::CamLabel& given) {
     std::vector<CamRecord> recs;
     hhc::Budget budget;
     budget.deadline = Clock::now() + std::chrono::seconds(config.request_deadline_s);
@@ -171,14 +205,18 @@ void Service::Impl::add_campaign_routes() {
         }
       }();
       metrics.count_evaluations("cam");
+      const std::size_t i = recs.size();
+      std::string label = given.label.value_or("");
+      if (label.empty()) label = default_campaign_cam_label(kind, details[i], campaign_id);
       recs.push_back({stamp.request_id, stamp.created_at, body, std::move(art.manifest), std::move(art.stl),
-                      std::move(art.dxf), std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf)});
+                      std::move(art.dxf), std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf),
+                      std::move(label), given.notes.value_or("")});
     }
     std::vector<CampaignCamRecord> links;
     for (std::size_t i = 0; i < recs.size(); ++i) links.push_back({0, recs[i].id, kind, details[i], recs[i].created_at, true});
     store.put_campaign_cams(campaign_id, recs, links);
     std::vector<CamSummary> out;
-    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest, !r.threemf.empty()});
+    for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest, !r.threemf.empty(), r.label, r.notes});
     return out;
   };
 
@@ -202,8 +240,13 @@ void Service::Impl::add_campaign_routes() {
   add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
       [this, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
         const CampaignRecord c = find_campaign(m);
-        const api::IdentificationParams params =
-            api::decode_identification_params(req.body.empty() ? json::object() : body_of(req));
+        json body = req.body.empty() ? json::object() : body_of(req);
+        // The single-step cam's label and notes, as for a cam set (only with "order_cam": true).
+        const api::CamLabel label = api::take_cam_label(body);
+        const api::IdentificationParams params = api::decode_identification_params(body);
+        if ((label.label || label.notes) && !params.order_cam)
+          throw FieldError(code::kConflict, label.label ? "/label" : "/notes", "a label and notes only with \"order_cam\": true",
+                           "order_cam false");
         std::vector<api::CampaignRunRef> runs;
         for (const auto& r : store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
         // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
@@ -213,7 +256,7 @@ void Service::Impl::add_campaign_routes() {
         const auto cut = [&](const json& cam_request) {
           ticket.reset();
           const json detail = {{"hhc", api::decode_case_hhc(cam_request, config.limits)}};
-          return cam_doc(order_cams(c.id, {cam_request}, "single_step", {detail}).front());
+          return cam_doc(order_cams(c.id, {cam_request}, "single_step", {detail}, label).front());
         };
         json out = {{"campaign_id", c.id}};
         out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
@@ -232,7 +275,8 @@ void Service::Impl::add_campaign_routes() {
   const auto add_cam_set = [this, &limits, find_campaign, order_cams](const std::string& path, SetReader read, bool components) {
     add("POST", path, Access::kWrite, [this, &limits, find_campaign, order_cams, read, components](const auto& req, auto& res, const auto& m) {
       const CampaignRecord c = find_campaign(m);
-      const json body = body_of(req);
+      json body = body_of(req);
+      const api::CamLabel label = api::take_cam_label(body);  // every cam of the set gets it (else its own default)
       const auto set = read(c.request, c.harmonics, body, limits);
       std::vector<json> requests, details;
       for (const auto& p : set) {
@@ -242,7 +286,7 @@ void Service::Impl::add_campaign_routes() {
         else d["phase_deg"] = body.at("phase_deg");
         details.push_back(d);
       }
-      const auto ordered = order_cams(c.id, requests, components ? "perturbation" : "confirmation", details);
+      const auto ordered = order_cams(c.id, requests, components ? "perturbation" : "confirmation", details, label);
       json items = json::array();
       for (std::size_t i = 0; i < ordered.size(); ++i) {
         json item = json::object();
