@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import net from 'node:net';
 import path from 'node:path';
-import {startService, request, rawHttp, slowClient, cpuSeconds, rssMB, sleep, assertContract, waitJob, tempDir,
+import {startService, request, requestOnce, rawHttp, slowClient, cpuSeconds, rssMB, sleep, assertContract, waitJob, tempDir,
         smallCam} from './lib/harness.mjs';
 
 // The issue's expensive request: a global optimiser on eight harmonics at the finest allowed grid.
@@ -291,8 +291,9 @@ test('finding 8: resident memory under mixed load stays bounded (malloc arenas c
     ];
     let peak = rss0;
     for (let round = 0; round < 6; ++round) {
-      await Promise.all(Array.from({length: 40}, (_, i) => request(svc.base, kinds[i % kinds.length][0], kinds[i % kinds.length][1],
-                                                                     kinds[i % kinds.length][2])));
+      const answers = await Promise.all(Array.from({length: 40}, (_, i) => requestOnce(svc.base, kinds[i % kinds.length][0],
+                                                                                       kinds[i % kinds.length][1], kinds[i % kinds.length][2])));
+      for (const a of answers) assert.ok(a.status === 200 || a.status === 503, `${a.status}: ${a.text.slice(0, 200)}`);
       peak = Math.max(peak, rssMB(svc.proc.pid));
     }
     await sleep(500);

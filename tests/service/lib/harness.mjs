@@ -5,13 +5,16 @@ import fs from 'node:fs';
 import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
+import http from 'node:http';
+import {fileURLToPath} from 'node:url';
 import zlib from 'node:zlib';
 import assert from 'node:assert/strict';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
 import YAML from 'yaml';
 
-export const SOURCE = process.env.CYCLO_SOURCE || path.resolve(import.meta.dirname, '../../..');
+// (import.meta.dirname is Node 20.11's; the suites run on Debian 12's Node 18 too.)
+export const SOURCE = process.env.CYCLO_SOURCE || fileURLToPath(new URL('../../..', import.meta.url));
 export const BIN = process.env.CYCLO_BIN || path.join(SOURCE, 'build/bin');
 export const SERVICE = path.join(BIN, 'cyclo-service');
 
@@ -76,6 +79,28 @@ export async function request(base, method, url, {body, raw, headers = {}, token
   const ct = res.headers.get('content-type') || '';
   if (ct.includes('json')) json = JSON.parse(text);
   return {status: res.status, headers: res.headers, text, json, bytes};
+}
+
+/// One request on a connection of its own (node:http, no keep-alive), answering {status, text}. For load made
+/// of many requests at once: with fetch's keep-alive pool, a request the pool sends on a connection whose
+/// response just ended can meet the service closing that idle connection for a newer one (the service
+/// gives idle keep-alive connections up to new ones, connections.h), and the client sees ECONNRESET; Node
+/// 18's fetch does so where Node 20's happened not to.
+export function requestOnce(base, method, url, {body} = {}) {
+  return new Promise((resolve, reject) => {
+    const payload = body === undefined ? undefined : JSON.stringify(body);
+    const headers = {Connection: 'close'};
+    if (payload !== undefined) { headers['Content-Type'] = 'application/json'; headers['Content-Length'] = Buffer.byteLength(payload); }
+    const req = http.request(base + url, {method, headers, agent: false, timeout: 120000}, (res) => {
+      const chunks = [];
+      res.on('data', (c) => chunks.push(c));
+      res.on('end', () => resolve({status: res.statusCode, text: Buffer.concat(chunks).toString('utf8')}));
+      res.on('error', reject);
+    });
+    req.on('timeout', () => req.destroy(new Error(`${method} ${url}: no answer in 120 s`)));
+    req.on('error', reject);
+    req.end(payload);
+  });
 }
 
 // ---------- the contract ----------
