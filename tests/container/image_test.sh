@@ -6,6 +6,9 @@
 # service then runs from the image with its own entrypoint, user and volume (buildah run, chroot isolation,
 # the host's network) on a free loopback port, and answers /healthz, a performance request and a cam order
 # whose STL is downloaded and checked. With CYCLO_BIN set, the image's answer is compared with the host build's.
+# Then the service contract suites (tests/service/contract.test.mjs and errors.test.mjs) run inside a container
+# made from the image, with Debian 12's own Node.js (its nodejs package, 18.x, installed into the container by
+# apt) against the image's binaries: the proof that the Node suites work with the Node a bare Debian 12 has.
 #
 # Cache, kept between runs under CYCLO_CONTAINER_CACHE (default /var/cache/cyclo-container):
 #   base-KEY.tar   the debootstrapped root file system; KEY hashes the debootstrap version, the mirror and this
@@ -15,6 +18,8 @@
 #                  stage's package layer, a new Dockerfile instruction its own layer and those after it, any
 #                  source change the build layers)
 #   ccache/        the compiler cache handed to the build stage, so a source change recompiles only what changed
+#   apt/           apt's package lists and downloaded packages for the Node.js install in the test container
+#                  (apt-get update then only asks whether the lists changed, and nodejs is not downloaded again)
 # Removing the directory empties the cache; the next run makes everything again.
 #
 # Exit status 0 passed, 77 skipped (buildah missing and not installable, or not root and no sudo), else failed.
@@ -56,11 +61,12 @@ bah() { buildah "${store[@]}" "$@"; }
 bah rm --all >/dev/null 2>&1 || true
 
 work=$(mktemp -d)
-ctr="" svc_pid="" run_pid=""
+ctr="" node_ctr="" svc_pid="" run_pid=""
 cleanup() {
   if [ -n "$svc_pid" ] && kill -0 "$svc_pid" 2>/dev/null; then kill -KILL "$svc_pid" 2>/dev/null || true; fi
   if [ -n "$run_pid" ] && kill -0 "$run_pid" 2>/dev/null; then kill -KILL "$run_pid" 2>/dev/null || true; wait "$run_pid" 2>/dev/null || true; fi
   [ -z "$ctr" ] || bah rm "$ctr" >/dev/null 2>&1 || true
+  [ -z "$node_ctr" ] || bah rm "$node_ctr" >/dev/null 2>&1 || true
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -213,4 +219,31 @@ svc_pid=""
 [ "$status" -eq 0 ] || fail "cyclo-service exited $status on SIGTERM"
 grep -q '"stopped"' "$work/service.log" || fail "cyclo-service did not log its stop"
 log "run: stopped cleanly on SIGTERM"
+
+# ---- the service contract suites with Debian 12's Node.js, in a container from the image ----
+t0=$(now)
+# The suites' npm packages (plain JavaScript) come from the source tree, installed as for `make test`.
+"$src/tests/service/setup.sh" > "$work/npm.log" 2>&1 || { cat "$work/npm.log"; log "FAILED: tests/service/setup.sh"; exit 1; }
+mkdir -p "$cache/apt/lists/partial" "$cache/apt/archives/partial"
+node_ctr=$(bah from --pull-never --name "cyclo-container-node-$$" "$image")
+apt_mounts=(-v "$cache/apt/lists:/var/lib/apt/lists" -v "$cache/apt/archives:/var/cache/apt/archives")
+if ! bah run --isolation chroot --network host --user root "${apt_mounts[@]}" "$node_ctr" -- sh -c \
+     'export DEBIAN_FRONTEND=noninteractive; apt-get update -qq && apt-get install -y -qq --no-install-recommends nodejs' \
+     > "$work/node-install.log" 2>&1; then
+  tail -20 "$work/node-install.log"; log "FAILED: installing Debian 12's nodejs in the test container"; exit 1
+fi
+node_version=$(bah run --isolation chroot "$node_ctr" -- node --version)
+case "$node_version" in v18.*) ;; *) log "FAILED: the container's Debian nodejs is $node_version, expected Debian 12's 18.x"; exit 1 ;; esac
+# As the image's user (cyclo), the source read-only; the suites start cyclo-service from /usr/local/bin.
+if ! bah run --isolation chroot --network host --user cyclo -v "$src:/src:ro" "$node_ctr" -- \
+     env CYCLO_BIN=/usr/local/bin CYCLO_SOURCE=/src HOME=/tmp \
+     node --test --test-reporter=spec /src/tests/service/contract.test.mjs /src/tests/service/errors.test.mjs \
+     > "$work/node-suites.log" 2>&1; then
+  tail -60 "$work/node-suites.log"; log "FAILED: the contract suites with Debian 12's Node.js $node_version in the container"; exit 1
+fi
+passed=$(grep -E '^ℹ pass [0-9]+' "$work/node-suites.log" | awk '{print $3}')
+failed=$(grep -E '^ℹ fail [0-9]+' "$work/node-suites.log" | awk '{print $3}')
+[ -n "$passed" ] && [ "$passed" -gt 0 ] && [ "$failed" = 0 ] ||
+  { tail -40 "$work/node-suites.log"; log "FAILED: the contract suites reported pass '$passed' fail '$failed'"; exit 1; }
+log "node: contract and errors suites with Debian 12's Node.js $node_version against the image's binaries: $passed passed, 0 failed in $(( $(now) - t0 )) s"
 log "PASSED in $(( $(now) - t_start )) s (image build $t_build s)"
