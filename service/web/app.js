@@ -654,7 +654,7 @@ function labelCell(c) {
   return td;
 }
 
-// Form fields filled from a cam's request; what the form cannot show is kept (and said) so the request stays
+// Form fields filled from a cam's request (and its label and notes); what the form cannot show is kept (and said) so the request stays
 // the stored one. The HHC inputs are the schedule that was cut (an optimisation's inputs included).
 async function reopenCam(c) {
   const m = c.manifest;
@@ -677,6 +677,11 @@ async function reopenCam(c) {
     const v = take(req, path);
     $(id).value = v === undefined ? '' : String(v);
   }
+  // Its label and notes too (as last saved: an edit under Past cams updates state.cams), to order a variant
+  // under the same name or edit it first.
+  const stored = state.cams.get(c.id) || c;
+  $('cam_label').value = stored.label || '';
+  $('cam_notes').value = stored.notes || '';
   const fromOptimisation = req.optimisation !== undefined;
   delete req.hhc;
   delete req.optimisation;

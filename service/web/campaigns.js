@@ -617,6 +617,15 @@ function amplitudes(input, what) {
   return r.value;
 }
 
+// The label and notes of a cam order (each only when typed in): the service checks them as POST /v1/cams does.
+function labelOf(prefix) {
+  const out = {};
+  const label = $(prefix + '_label').value, notes = $(prefix + '_notes').value;
+  if (label.trim()) out.label = label;
+  if (notes.trim()) out.notes = notes;
+  return out;
+}
+
 function numberOf(input) {
   const r = readNumber(input);
   if (r.error) throw new FieldError(input, r.error);
@@ -635,7 +644,9 @@ function fillHarmonicSelect(sel, harmonics) {
 // and a button that fills the add-run form with the cam and its inputs as a run of `kind`.
 function camCells(tr, item, kind) {
   tr.dataset.cam = item.cam.id;
-  cell(tr, item.cam.id, 'mono').dataset.label = 'cam';
+  const id = cell(tr, item.cam.id, 'mono');
+  id.dataset.label = 'cam';
+  if (item.cam.label) id.append(el('br'), el('span', {class: 'cam-label-text', text: item.cam.label}));
   const files = cell(tr, '', 'downloads');
   files.dataset.label = 'files';
   files.append(link(item.cam.links.stl, 'STL', {download: true, cls: 'stl'}), ' ');
@@ -654,6 +665,7 @@ async function orderPerturbation() {
     harmonic: Number($('pert_harmonic').value),
     amplitudes_deg: amplitudes($('pert_amplitudes'), 'perturbation'),
     cam: {bearing_od_mm: numberOf($('pert_od'))},
+    ...labelOf('pert'),
   };
   const campaignId = current.id;
   const doc = await call('POST', current.links.perturbation_cams, body);
@@ -738,6 +750,7 @@ async function orderConfirmation() {
     phase_deg: phase.value,
     amplitudes_deg: amplitudes($('conf_amplitudes'), 'confirmation'),
     cam: {bearing_od_mm: numberOf($('conf_od'))},
+    ...labelOf('conf'),
   };
   const campaignId = current.id;
   const doc = await call('POST', current.links.confirmation_cams, body);
@@ -940,7 +953,7 @@ function showIdentification(doc) {
 
 async function identify(order) {
   if (!current) return;
-  const body = order ? {order_cam: true, cam: {bearing_od_mm: numberOf($('bearing_od_mm'))}} : {};
+  const body = order ? {order_cam: true, cam: {bearing_od_mm: numberOf($('bearing_od_mm'))}, ...labelOf('next')} : {};
   const doc = await call('POST', current.links.identification, body);
   if (doc.controller) {
     loopStep = {campaign: current.id, doc};
@@ -951,7 +964,7 @@ async function identify(order) {
   }
   if (doc.cam) {
     $('next_cam').hidden = false;
-    $('next_cam_id').textContent = 'Cam ' + doc.cam.id + ' stored.';
+    $('next_cam_id').textContent = `Cam ${doc.cam.id} stored, labelled “${doc.cam.label}”.`;
     $('next_stl').href = doc.cam.links.stl;
     $('next_3mf').hidden = !doc.cam.links['3mf'];
     if (doc.cam.links['3mf']) $('next_3mf').href = doc.cam.links['3mf'];

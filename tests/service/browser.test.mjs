@@ -1041,7 +1041,9 @@ for (const width of WIDTHS) {
     assert.match(text, /3\/Rev 1\.41° at 15\.0°/);
     assert.match(text, new RegExp(cam.manifest.performance.vibration.j.toExponential(3).replace('+', '\\+')));
     await assertNoHorizontalScroll(page, 'the list of past cams');
+    await page.fill('#cam_label', 'typed before reopening');
     await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), '', 'the reopened cam has no label: the field is emptied');
     assert.equal(await page.inputValue('#rpm'), '750');
     assert.equal(await page.inputValue('#amplitude_deg'), '35');
     assert.equal(await page.inputValue('#phase_deg'), '', 'not in the request: empty, the default shown');
@@ -1091,6 +1093,12 @@ for (const width of WIDTHS) {
     assert.equal(await page.textContent(`${row} .notes-text`), 'printed 2 Dec\nshimmed 0.1 mm');
     await assertNoHorizontalScroll(page, 'the past cams with a label');
     const ordered = (await request(svc.base, 'GET', `/v1/cams/${id}`)).json;
+    // Reopening the cam copies its label and notes into the form with its inputs.
+    await page.fill('#cam_label', '');
+    await page.fill('#cam_notes', '');
+    await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), label);
+    assert.equal(await page.inputValue('#cam_notes'), 'printed 2 Dec\nshimmed 0.1 mm');
     // Edit: the label changes, the notes are cleared; the cam's manifest is the one it was ordered with.
     await page.click(`${row} button.edit-label`);
     await page.fill(`${row} .edit-label-input`, 'rig A, reprinted');
@@ -1103,6 +1111,11 @@ for (const width of WIDTHS) {
     assert.equal(edited.label, 'rig A, reprinted');
     assert.equal(edited.notes, null);
     assert.deepEqual(edited.manifest, ordered.manifest);
+    // Reopened after the edit: the edited label, no notes.
+    await page.fill('#cam_notes', 'left over');
+    await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), 'rig A, reprinted');
+    assert.equal(await page.inputValue('#cam_notes'), '');
     assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
@@ -1271,7 +1284,10 @@ for (const width of WIDTHS) {
 }
 
 test('the field limits are the contract\'s: no copy in the pages, the page\'s YAML reader reads the contract as the yaml package does', async () => {
-  const {parseYaml} = await import('../../service/web/lib/yaml.js');
+  // As an ES module whatever the Node version: a .js file outside a "type": "module" package is CommonJS to
+  // Node 18 (Node 20.19 and later detect the module syntax). yaml.js imports nothing.
+  const yamlSource = fs.readFileSync(path.join(SOURCE, 'service/web/lib/yaml.js'), 'utf8');
+  const {parseYaml} = await import('data:text/javascript;base64,' + Buffer.from(yamlSource).toString('base64'));
   assert.deepEqual(parseYaml(fs.readFileSync(path.join(SOURCE, 'api/openapi.yaml'), 'utf8')), contract);
   for (const p of ['/', '/campaigns']) {
     const html = (await request(svc.base, 'GET', p)).text;
@@ -1391,6 +1407,59 @@ for (const width of WIDTHS) {
     await page.waitForSelector('#campaign_cams tbody tr');
     assert.deepEqual(await page.$$eval('#campaign_cams tbody tr', (trs) => trs.map((tr) => tr.dataset.cam)), set.items.map((i) => i.cam.id));
     await assertNoHorizontalScroll(page, 'the campaign after a reload');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
+  // Issue 11: the campaign page's cam orders take a label and notes; a label over the limit is refused beside
+  // its field and stores nothing; the stored cams carry what was typed (or, with none, what each cam is).
+  test(`campaign page at ${width} px: cam orders with a label and notes`, async () => {
+    const c = await post('/v1/campaigns', {name: `labels ${width}`, case: CASE, harmonics: [3]});
+    for (const hhc of [[], [{harmonic: 3, sine_deg: 3}], [{harmonic: 3, cosine_deg: 3}]]) {
+      await post(`/v1/campaigns/${c.id}/runs`, {kind: hhc.length ? 'perturbation' : 'baseline', hhc, vibration: {z: (await post('/v1/performance', {...CASE, hhc})).vibration.z}});
+    }
+    const camsOf = async () => (await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json.cams;
+    const {context, page, log} = await open('/campaigns#' + c.id, width);
+    await page.waitForSelector('#detail:not([hidden])');
+    await page.fill('#pert_amplitudes', '2');
+    await page.fill('#pert_label', 'é'.repeat(121));
+    await page.click('#order_perturbation');
+    await page.waitForSelector('#pert_label.invalid');
+    const gap = await messageGap(page, '#pert_label');
+    assertBeside(gap, 'the perturbation label');
+    assert.match(gap.text, /120 characters/);
+    assert.deepEqual(await camsOf(), [], 'a refused label stores nothing');
+    await assertNoHorizontalScroll(page, 'the perturbation order with an error');
+    await page.fill('#pert_label', `rig A, set 1 (${width} px)`);
+    await page.fill('#pert_notes', 'printed 2 Dec\nshim 0.1 mm');
+    await page.click('#order_perturbation');
+    await page.waitForSelector('#perturbation_items:not([hidden])', {timeout: 120000});
+    const sent = postsTo(log, `/v1/campaigns/${c.id}/perturbation-cams`).at(-1).postDataJSON();
+    assert.equal(sent.label, `rig A, set 1 (${width} px)`);
+    assert.equal(sent.notes, 'printed 2 Dec\nshim 0.1 mm');
+    assert.deepEqual(await page.$$eval('#perturbation_items .cam-label-text', (e) => e.map((x) => x.textContent)),
+                     [`rig A, set 1 (${width} px)`, `rig A, set 1 (${width} px)`]);
+    for (const k of await camsOf()) {
+      const cam = (await request(svc.base, 'GET', '/v1/cams/' + k.cam_id)).json;
+      assert.equal(cam.label, `rig A, set 1 (${width} px)`);
+      assert.equal(cam.notes, 'printed 2 Dec\nshim 0.1 mm');
+    }
+    // The next cam: identified, then ordered with its own label; with none typed, the sent body has none.
+    await page.click('#identify');
+    await page.waitForSelector('#identification:not([hidden])');
+    await page.fill('#next_label', 'step 1');
+    await page.click('#order_next');
+    await page.waitForSelector('#next_cam:not([hidden])', {timeout: 60000});
+    assert.match(await page.textContent('#next_cam_id'), /labelled “step 1”/);
+    assert.equal(postsTo(log, `/v1/campaigns/${c.id}/identification`).at(-1).postDataJSON().label, 'step 1');
+    // A confirmation set without a label: each cam says what it is.
+    await page.fill('#conf_amplitudes', '1');
+    await page.click('#order_confirmation');
+    await page.waitForSelector('#confirmation_items:not([hidden])', {timeout: 120000});
+    assert.equal(postsTo(log, `/v1/campaigns/${c.id}/confirmation-cams`).at(-1).postDataJSON().label, undefined);
+    assert.match(await page.textContent('#confirmation_items .cam-label-text'), new RegExp(`^confirmation 3/Rev 1 deg at .* deg \\(campaign ${c.id}\\)$`));
+    await assertNoHorizontalScroll(page, 'the campaign cams with labels');
     assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
