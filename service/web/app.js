@@ -3,6 +3,8 @@
 // groove, finds HHC inputs by an optimisation (its status, message, linear prediction, constraints and
 // weights shown), orders the cam, and keeps the cam panel to the cam of the inputs on screen. Past cams can
 // be reopened in the form, viewed in 3D, and compared with each other and with this page's predictions.
+// The aerodynamics choice (attached, or an aerofoil table quasi-steady or with dynamic stall) goes into the
+// request's model and rotor.aerofoil; a table model's prediction adds blade 1's C_L loop on the static table.
 import {$, el, cell, headCell, link, useTokenField, status, act} from './common.js';
 import {call, fetchBytes, problemText} from './lib/api.js';
 import {bindLimits, bindOne, readNumber, readList, readField, setError, clearErrors, specOf, rangeText} from './lib/forms.js';
@@ -27,6 +29,15 @@ const state = {
   part: null,         // the PartView
   partCam: null,
 };
+
+// The aerodynamics the form offers (MODEL 4, 11.1, 11.2), each only where the contract's enum of
+// model.aerodynamics has it. "attached" sends no model member: the service's default, the attached-flow model.
+const AERO_CHOICES = [['attached', 'attached flow, no table'], ['quasi_steady_table', 'table, quasi-steady'],
+                      ['dynamic_stall', 'table with dynamic stall']];
+const DS_FORMULATIONS = [['hgm', 'HGM (UnsteadyAero UAMod 4)'], ['hgm_vortex', 'HGM with vortex lift (UAMod 5)'], ['oye', 'Øye (UAMod 6)']];
+const DS_FST = [['monotone', 'monotone: stays 0 once it reaches 0'], ['openfast', 'as OpenFAST v4.0.5 builds it']];
+const DS_FIELDS = [['ds_T_f0', 'T_f0'], ['ds_T_p', 'T_p'], ['ds_T_V0', 'T_V0'], ['ds_T_VL', 'T_VL']];
+const LIFT_STEP_DEG = 0.5;  // the static curve's angle step
 
 const FIELD_IDS = ['rpm', 'amplitude_deg', 'phase_deg', 'radius_m', 'span_m', 'chord_m', 'blade_count', 'air_pressure_pa', 'air_temperature_k',
                    'bearing_od_mm', 'clearance_mm', 'groove_depth_mm', 'plate_thickness_mm', 'bolt_count'];
@@ -67,6 +78,15 @@ function buildRequest({mark = false} = {}) {
     cam: {bearing_od_mm: f('bearing_od_mm'), clearance_mm: f('clearance_mm'), groove_depth_mm: f('groove_depth_mm'),
           plate_thickness_mm: f('plate_thickness_mm'), bolts: {count: f('bolt_count')}},
   };
+  const aero = $('aero_model').value;
+  if (aero && aero !== 'attached') {
+    form.model = {aerodynamics: aero};
+    if ($('aerofoil').value) form.rotor.aerofoil = $('aerofoil').value;
+    if (aero === 'dynamic_stall') {
+      form.model.dynamic_stall = {formulation: $('ds_formulation').value, f_st: $('ds_f_st').value};
+      for (const [id, member] of DS_FIELDS) form.model.dynamic_stall[member] = f(id);
+    }
+  }
   const request = JSON.parse(JSON.stringify(state.extras ? merge(structuredClone(state.extras), form) : form));
   return {ok, request};
 }
@@ -208,11 +228,17 @@ async function predict() {
       call('POST', '/v1/performance', withHistory({...rc, hhc: []})),
       call('POST', '/v1/performance', withHistory({...rc, hhc: request.hhc})),
     ]);
+    // A table model: the static table's C_L over the angles the revolution reaches, for the lift loop.
+    let lift = null;
+    if (hhc.time_history && hhc.time_history.blade && hhc.time_history.blade.alpha_table_deg) {
+      status($('status'), 'Reading the aerofoil table…', 'busy');
+      lift = await staticLift(request, [base, hhc]);
+    }
     status($('status'), 'Cutting the groove preview…', 'busy');
     const preview = await call('POST', '/v1/cam-previews', request);
     const checks = preview.manifest.checks || [];
     const failed = checks.filter((c) => c.passed === false);
-    state.predicted = {key, request, base, hhc, preview, failed};
+    state.predicted = {key, request, base, hhc, preview, failed, lift};
     addPrediction(request, base, hhc);
     renderPrediction();
     status($('status'), failed.length
@@ -226,11 +252,16 @@ async function predict() {
 }
 
 function renderPrediction() {
-  const {base, hhc, preview} = state.predicted;
+  const {base, hhc, preview, lift} = state.predicted;
   $('prediction').hidden = false;
   drawSummary(base, hhc);
   draw($('bars'), (host) => drawHarmonicBars(host, [['baseline', 'bar-base', base], ['with HHC', 'bar-hhc', hhc]]));
   draw($('pitch_plot'), (host) => drawPitch(host, [['baseline', 'line-base', base], ['with HHC', 'line-hhc', hhc]]));
+  $('lift_box').hidden = !lift;
+  if (lift) {
+    draw($('lift_plot'), (host) => drawLift(host, lift, [['baseline', 'line-base', base], ['with HHC', 'line-hhc', hhc]]));
+    $('lift_note').textContent = liftNote(lift, hhc);
+  }
   draw($('groove'), (host) => showGroove(host, preview.preview_svg));
   showDeparture(preview.departure_svg);
   renderChecks(preview.manifest.checks || []);
@@ -286,6 +317,54 @@ function drawPitch(host, series, {delta = false, title} = {}) {
   series.forEach(([label, cls, r], k) => tip(p.line(r.time_history.azimuth_deg, ys[k], cls, {'data-series': label}), label));
   c.xLabel('azimuth ψ (deg)');
 }
+
+// The static C_L(alpha) of the request's aerofoil table (a stored one by name, an inline one, or the default)
+// over the table angles the revolutions reach, 5 deg either side: the service's own table lookup
+// (POST /v1/aerofoil-responses, quasi-steady, pitch rate 0) at one Reynolds number: rotor.aerofoil_reynolds
+// when the request fixes it, else the mean of blade 1's Re over the revolution with HHC.
+async function staticLift(request, docs) {
+  const alphas = docs.flatMap((d) => d.time_history.blade.alpha_table_deg);
+  const lo = Math.max(-180, 5 * Math.floor(Math.min(...alphas) / 5) - 5);
+  const hi = Math.min(180, 5 * Math.ceil(Math.max(...alphas) / 5) + 5);
+  const res = docs[docs.length - 1].time_history.blade.reynolds;
+  const fixed = request.rotor && isNum(request.rotor.aerofoil_reynolds);
+  const reynolds = fixed ? request.rotor.aerofoil_reynolds : res.reduce((a, b) => a + b, 0) / res.length;
+  const n = Math.round((hi - lo) / LIFT_STEP_DEG) + 1;
+  const alpha = Array.from({length: n}, (_, i) => lo + i * LIFT_STEP_DEG);
+  const body = {aerodynamics: 'quasi_steady_table', reynolds,
+                time_series: {time_s: alpha.map((_, i) => i), alpha_deg: alpha, speed_m_s: alpha.map(() => 1), pitch_rate_deg_s: alpha.map(() => 0)}};
+  if (request.rotor && request.rotor.aerofoil !== undefined) body.aerofoil = request.rotor.aerofoil;
+  const r = await call('POST', '/v1/aerofoil-responses', body);
+  return {alpha: r.series.alpha_deg, cl: r.series.cl, reynolds, fixed, aerofoil: r.aerofoil,
+          reMin: Math.min(...res), reMax: Math.max(...res)};
+}
+
+// C_L of blade 1 against the angle the table is read at, over the revolution (the loop closed), per series
+// [label, cls, performance document], on the static table's curve.
+function drawLift(host, lift, series) {
+  const legend = [[`static table (${lift.aerofoil}, Re ${sig(lift.reynolds, 3)})`, 'line-static', 'line'], ...series.map(([l, cls]) => [l, cls, 'line'])];
+  const c = new Chart(host, {title: 'Lift coefficient against the table angle over the revolution, on the static table', legend, height: 300});
+  const ys = series.flatMap(([, , r]) => r.time_history.blade.cl).concat(lift.cl);
+  const p = c.panel().x(lift.alpha[0], lift.alpha[lift.alpha.length - 1]).y(...extent(ys, {withZero: true}));
+  p.axisX();
+  p.axisY('C_L');
+  tip(p.line(lift.alpha, lift.cl, 'line-static', {'data-series': 'static', 'data-points': lift.alpha.length}), legend[0][0]);
+  const closed = (a) => a.concat(a.slice(0, 1));
+  for (const [label, cls, r] of series) {
+    const b = r.time_history.blade;
+    tip(p.line(closed(b.alpha_table_deg), closed(b.cl), cls, {'data-series': label, 'data-points': b.cl.length}), `${label}: one revolution`);
+  }
+  c.xLabel('angle the table is read at α (deg)');
+}
+
+function liftNote(lift, hhc) {
+  const re = lift.fixed ? `at rotor.aerofoil_reynolds, Re ${sig(lift.reynolds, 3)}`
+    : `at Re ${sig(lift.reynolds, 3)}, the mean over the revolution (blade 1's Re runs from ${sig(lift.reMin, 3)} to ${sig(lift.reMax, 3)})`;
+  const st = hhc.stall;
+  const stall = st && isNum(st.separated_fraction) ? ` With HHC the flow is separated (f < ${st.separated_below_f}) over ${pct0(st.separated_fraction)} of the revolution; peak |α| ${fixed(st.peak_alpha_deg, 1)}° at ${fixed(st.peak_alpha_azimuth_deg, 0)}°.` : '';
+  return `The static curve is the table ${re}.${stall}`;
+}
+const pct0 = (f) => `${(100 * f).toFixed(0)} %`;
 
 // The service's plan view with its text moved into the legend under it (a drawing in mm shrinks its text
 // to a few pixels on a phone), and a scale bar.
@@ -677,6 +756,7 @@ async function reopenCam(c) {
     const v = take(req, path);
     $(id).value = v === undefined ? '' : String(v);
   }
+  reopenAerodynamics(req, take);
   // Its label and notes too (as last saved: an edit under Past cams updates state.cams), to order a variant
   // under the same name or edit it first.
   const stored = state.cams.get(c.id) || c;
@@ -704,6 +784,73 @@ async function reopenCam(c) {
   refresh();
   $('form').scrollIntoView({block: 'start'});
   $('rpm').focus({preventScroll: true});
+}
+
+// The aerodynamics fields from a cam's request; what they cannot show (another model, an inline table) stays
+// in the request's extras.
+function reopenAerodynamics(req, take) {
+  const m = req.model || {};
+  const model = m.aerodynamics === undefined || m.aerodynamics === 'indicial' ? 'attached' : m.aerodynamics;
+  const offered = [...$('aero_model').options].some((o) => o.value === model);
+  $('aero_model').value = offered ? model : 'attached';
+  if (offered) delete m.aerodynamics;
+  const foil = req.rotor && req.rotor.aerofoil;
+  $('aerofoil').value = '';
+  if (typeof foil === 'string') {
+    if (![...$('aerofoil').options].some((o) => o.value === foil)) $('aerofoil').appendChild(el('option', {value: foil, text: foil}));
+    $('aerofoil').value = take(req, ['rotor', 'aerofoil']);
+  }
+  const ds = m.dynamic_stall || {};
+  for (const [sel, member, choices] of [['ds_formulation', 'formulation', DS_FORMULATIONS], ['ds_f_st', 'f_st', DS_FST]]) {
+    const v = ds[member];
+    if (v === undefined) $(sel).value = $(sel).dataset.default || choices[0][0];
+    else if ([...$(sel).options].some((o) => o.value === v)) { $(sel).value = v; delete ds[member]; }
+  }
+  for (const [id, member] of DS_FIELDS) {
+    const v = take(req, ['model', 'dynamic_stall', member]);
+    $(id).value = v === undefined ? '' : String(v);
+  }
+  showAeroFields();
+}
+
+function showAeroFields() {
+  const aero = $('aero_model').value;
+  for (const e of document.querySelectorAll('#aero_box .table-only')) e.hidden = aero === 'attached';
+  for (const e of document.querySelectorAll('#aero_box .ds-only')) e.hidden = aero !== 'dynamic_stall';
+}
+
+// The choices of a select: those of `choices` the contract's enum at `pointer` has, its default chosen.
+function fillChoices(sel, choices, pointer) {
+  const s = state.contract ? schemaAt(state.contract, 'CamRequest', pointer) : null;
+  const kept = sel.value;
+  sel.textContent = '';
+  for (const [v, label] of choices) if (!s || !s.enum || s.enum.includes(v)) sel.appendChild(el('option', {value: v, text: label}));
+  const def = s && s.default !== undefined && [...sel.options].some((o) => o.value === s.default) ? s.default : sel.options[0].value;
+  sel.dataset.default = def;
+  sel.value = [...sel.options].some((o) => o.value === kept) && kept ? kept : def;
+}
+
+// The stored aerofoils' names (GET /v1/aerofoils, newest first), after the default table.
+async function loadAerofoils() {
+  const sel = $('aerofoil');
+  const kept = sel.value;
+  try {
+    const names = [];
+    let url = '/v1/aerofoils?limit=100';
+    for (let page = 0; url && page < 10; ++page) {
+      const doc = await call('GET', url);
+      names.push(...doc.items.map((a) => a.name));
+      url = doc.next;
+    }
+    for (const o of [...sel.options]) if (o.value) o.remove();
+    for (const n of names) sel.appendChild(el('option', {value: n, text: n}));
+    if (kept && !names.includes(kept)) sel.appendChild(el('option', {value: kept, text: kept}));
+    sel.value = kept;
+    $('aerofoils_status').hidden = true;
+  } catch (e) {
+    $('aerofoils_status').hidden = false;
+    $('aerofoils_status').textContent = `The stored aerofoils did not load (${e.problem ? problemText(e.problem) : e.message}); the default table is offered.`;
+  }
 }
 
 function flatMembers(o, prefix = '') {
@@ -826,6 +973,12 @@ async function compare() {
 async function init() {
   useTokenField($('token'));
   for (const [v, label] of OPT_METHODS) $('opt_method').appendChild(el('option', {value: v, text: label}));
+  fillChoices($('aero_model'), AERO_CHOICES, '/model/aerodynamics');
+  $('aero_model').value = 'attached';
+  fillChoices($('ds_formulation'), DS_FORMULATIONS, '/model/dynamic_stall/formulation');
+  fillChoices($('ds_f_st'), DS_FST, '/model/dynamic_stall/f_st');
+  $('aero_model').addEventListener('change', () => { showAeroFields(); changed(); });
+  showAeroFields();
   await addHhcRow({harmonic: 3, amplitude_deg: 2, phase_deg: 10});
   document.querySelectorAll('input[name=hhc_mode]').forEach((r) => r.addEventListener('change', () => {
     $('optimise_box').hidden = document.querySelector('input[name=hhc_mode]:checked').value !== 'optimise';
@@ -850,12 +1003,13 @@ async function init() {
   });
   $('extras_drop').addEventListener('click', () => { state.extras = null; showExtras(); changed(); });
   $('more').addEventListener('click', () => loadCams(false));
-  $('token').addEventListener('change', () => loadCams(true));
+  $('token').addEventListener('change', () => { loadCams(true); loadAerofoils(); });
   $('compare_go').addEventListener('click', compare);
   for (const b of document.querySelectorAll('#part [data-view]')) b.addEventListener('click', () => state.part && state.part.setView(b.dataset.view));
   exportButtons($('summary_head'), {csv: $('summary'), name: 'prediction-summary'});
   exportButtons($('bars_head'), {svg: $('bars'), name: 'hub-force-harmonics'});
   exportButtons($('pitch_head'), {svg: $('pitch_plot'), name: 'pitch-schedule'});
+  exportButtons($('lift_head'), {svg: $('lift_plot'), name: 'lift-loop'});
   exportButtons($('checks_head'), {csv: $('checks'), name: 'cam-checks'});
   exportButtons($('cmp_table_head'), {csv: $('cmp_table'), name: 'comparison'});
   exportButtons($('cmp_pitch_head'), {svg: $('cmp_pitch'), name: 'pitch-schedules-compared'});
@@ -865,6 +1019,11 @@ async function init() {
   try {
     const n = await bindLimits($('form'));
     state.contract = await loadContract();
+    // The choices the contract has, its defaults chosen (the form opens on the attached model).
+    fillChoices($('aero_model'), AERO_CHOICES, '/model/aerodynamics');
+    $('aero_model').value = 'attached';
+    fillChoices($('ds_formulation'), DS_FORMULATIONS, '/model/dynamic_stall/formulation');
+    fillChoices($('ds_f_st'), DS_FST, '/model/dynamic_stall/f_st');
     $('form').dataset.bound = String(n);
   } catch (e) {
     status($('status'), `The service's field limits did not load (${e.message}); the service checks every value itself.`, 'bad');
@@ -873,6 +1032,7 @@ async function init() {
   document.body.dataset.ready = 'true';
   refresh();
   loadCams(true);
+  loadAerofoils();
 }
 
 init();

@@ -1526,6 +1526,95 @@ for (const width of WIDTHS) {
     await context.close();
   });
 
+  // Issue 14 item 8: the aerodynamics choice (its choices and limits the contract's), an aerofoil stored by
+  // name, and blade 1's C_L against the table angle over the revolution on the static table's curve; a cam of
+  // a table model reopens with its aerodynamics in the fields.
+  test(`form at ${width} px: the aerodynamics choice and the lift loop on the static table`, async () => {
+    const DS = S.DynamicStallOptions.properties;
+    const name = `foil-${width}`;
+    // One symmetric half table (Re 40 000, every 10 deg), linear in alpha between rows: C_L(5 deg) = 0.35,
+    // C_L(15 deg) = 0.65, C_L(-5 deg) = -0.35 (mirrored).
+    const cls = [0, 0.7, 0.6, 0.75, 0.9, 0.8, 0.6, 0.4, 0.2, 0, -0.2, -0.4, -0.6, -0.7, -0.7, -0.7, -0.7, -0.6, 0];
+    const rows = cls.map((cl, i) => `${10 * i},${cl},${(0.02 + 1.8 * Math.sin(Math.PI * i / 18) ** 2).toFixed(4)}`);
+    await post('/v1/aerofoils', {name, format: 'csv', reynolds: 40000, text: 'alpha_deg,cl,cd\n' + rows.join('\n') + '\n'});
+    const {context, page, log} = await open('/', width);
+    const options = (sel) => page.$$eval(`${sel} option`, (o) => o.map((x) => x.value));
+    const aeroEnum = S.ModelOptions.properties.aerodynamics.enum;
+    assert.deepEqual(await options('#aero_model'), ['attached', 'quasi_steady_table', 'dynamic_stall'].filter((v) => aeroEnum.includes(v)));
+    assert.deepEqual(await options('#ds_formulation'), DS.formulation.enum);
+    assert.deepEqual(await options('#ds_f_st'), DS.f_st.enum);
+    assert.equal(await page.inputValue('#ds_f_st'), DS.f_st.default);
+    assert.equal(await page.isVisible('#aerofoil'), false, 'the attached model reads no table');
+    await page.waitForSelector(`#aerofoil option[value="${name}"]`, {state: 'attached'});
+    await page.selectOption('#aero_model', 'dynamic_stall');
+    assert.equal(await page.isVisible('#ds_T_f0'), true);
+    assert.equal(await page.getAttribute('#ds_T_f0', 'placeholder'), `${DS.T_f0.default} (default)`);
+    assert.match(await page.textContent('#ds_T_f0-hint'), new RegExp(`0 < x ≤ ${DS.T_f0.maximum}`));
+    await assertNoHorizontalScroll(page, 'the aerodynamics fields');
+    // Not a number, and over the contract's maximum: each an error beside its field, nothing evaluated.
+    await page.fill('#ds_T_f0', 'three');
+    await page.fill('#ds_T_p', String(DS.T_p.maximum * 2));
+    await page.click('#predict');
+    await page.waitForSelector('#ds_T_f0.invalid');
+    assertBeside(await messageGap(page, '#ds_T_f0'), 'T_f0');
+    assertBeside(await messageGap(page, '#ds_T_p'), 'T_p');
+    assert.equal(postsTo(log, '/v1/performance').length, 0);
+    await page.fill('#ds_T_f0', '4');
+    await page.fill('#ds_T_p', '');
+    await page.selectOption('#ds_formulation', 'oye');
+    await page.selectOption('#aerofoil', name);
+    await predictOnPage(page);
+    const perf = postsTo(log, '/v1/performance');
+    const sent = perf.at(-1).postDataJSON();
+    assert.equal(sent.model.aerodynamics, 'dynamic_stall');
+    assert.deepEqual(sent.model.dynamic_stall, {formulation: 'oye', f_st: DS.f_st.default, T_f0: 4, T_p: DS.T_p.default, T_V0: DS.T_V0.default, T_VL: DS.T_VL.default});
+    assert.equal(sent.rotor.aerofoil, name);
+    const withHhc = await (await perf.at(-1).response()).json();
+    const blade = withHhc.time_history.blade;
+    // The static curve: the service's table lookup of the same aerofoil at the revolution's mean Re.
+    const lookup = postsTo(log, '/v1/aerofoil-responses').at(-1);
+    const asked = lookup.postDataJSON();
+    assert.equal(asked.aerofoil, name);
+    assert.equal(asked.aerodynamics, 'quasi_steady_table');
+    const meanRe = blade.reynolds.reduce((a, b) => a + b, 0) / blade.reynolds.length;
+    assert.ok(Math.abs(asked.reynolds - meanRe) <= 1e-9 * meanRe, `${asked.reynolds} vs ${meanRe}`);
+    assert.ok(asked.time_series.alpha_deg[0] <= Math.min(...blade.alpha_table_deg) &&
+              asked.time_series.alpha_deg.at(-1) >= Math.max(...blade.alpha_table_deg), 'the curve spans the loop');
+    const staticCurve = (await (await lookup.response()).json()).series;
+    let checked = 0;
+    for (const [a, cl] of [[5, 0.35], [15, 0.65], [-5, -0.35]]) {
+      const k = staticCurve.alpha_deg.findIndex((x) => Math.abs(x - a) < 1e-9);
+      if (k < 0) continue;
+      assert.ok(Math.abs(staticCurve.cl[k] - cl) < 1e-9, `static C_L(${a}) = ${staticCurve.cl[k]}, the table gives ${cl}`);
+      ++checked;
+    }
+    assert.ok(checked >= 2, `${checked} of the table's known points lie on the curve's span`);
+    // The plot: the static curve and one closed loop per series, every sample drawn.
+    assert.equal(await page.isVisible('#lift_plot'), true);
+    const lines = await page.$$eval('#lift_plot polyline', (ps) => ps.map((p) => [p.dataset.series, Number(p.dataset.points), p.getAttribute('points').split(' ').length]));
+    assert.deepEqual(lines, [['static', staticCurve.cl.length, staticCurve.cl.length], ['baseline', blade.cl.length, blade.cl.length + 1],
+                             ['with HHC', blade.cl.length, blade.cl.length + 1]]);
+    assert.match(await page.textContent('#lift_note'), /the mean over the revolution/);
+    assert.match(await page.textContent('#lift_note'), /separated \(f < 0\.7\) over \d+ %/);
+    await assertNoHorizontalScroll(page, 'the lift loop');
+    // Ordered and reopened: the aerodynamics are back in their fields, nothing left over as extras.
+    await page.click('#order');
+    await page.waitForFunction(() => document.querySelector('#ordered').dataset.cam, null, {timeout: 60000});
+    const id = await page.getAttribute('#ordered', 'data-cam');
+    await page.selectOption('#aero_model', 'attached');
+    await page.waitForSelector(`#cam_list tr[data-id="${id}"]`);
+    await page.click(`#cam_list tr[data-id="${id}"] button.reopen`);
+    assert.equal(await page.inputValue('#aero_model'), 'dynamic_stall');
+    assert.equal(await page.inputValue('#ds_formulation'), 'oye');
+    assert.equal(await page.inputValue('#aerofoil'), name);
+    assert.equal(await page.inputValue('#ds_T_f0'), '4');
+    assert.equal(await page.isHidden('#extras'), true, await page.textContent('#extras_text'));
+    assert.equal(await page.getAttribute('#ordered', 'data-cam'), id, 'the form holds the cam\'s inputs');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
   test(`form at ${width} px: air pressure and temperature are inputs of the request`, async () => {
     const {context, page, log} = await open('/', width);
     const air = S.Air.properties;
