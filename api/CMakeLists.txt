@@ -11,6 +11,7 @@ add_library(cyclo_api
   src/reader.cc
   src/rig.cc
   src/simulation.cc
+  src/stall_parameters.cc
   src/campaign_controller.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)

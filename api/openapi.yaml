@@ -1472,6 +1472,58 @@ components:
         T_V0: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 6}
         T_VL: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 11}
         max_revolutions: {type: integer, minimum: 2, maximum: 1000, default: 200}
+    DynamicStallParameters:
+      type: object
+      additionalProperties: false
+      required: [formulation, f_st, separation_on, T_f0, T_p, T_V0, T_VL, tables]
+      description: |
+        dynamic_stall only: the parameters the model derived from each table of the aerofoil (as OpenFAST v4.0.5's
+        AirfoilInfo derives them: C_d0 the least C_D within 20 deg; the attached range [alpha_lower, alpha_upper]
+        where the smoothed C_n slope stays within 90 % of its largest; least-squares lines through the table
+        points in the middle 60 % of that range: the C_L line's slope is lift_slope_per_rad (C_L,alpha), the C_n
+        line's zero alpha_0) and the time constants used. Between two tables the model interpolates them in log Re.
+        separation: the static separation function f_st and the fully separated coefficient at the table's
+        angles (C_L,fs for hgm and oye, C_n,fs for hgm_vortex: separation_on).
+      properties:
+        formulation: {type: string, enum: [hgm, hgm_vortex, oye]}
+        f_st: {type: string, enum: [monotone, openfast]}
+        separation_on: {type: string, enum: [cl, cn]}
+        T_f0: {type: number}
+        T_p: {type: number}
+        T_V0: {type: number}
+        T_VL: {type: number}
+        tables:
+          type: array
+          description: One per table of the aerofoil, by increasing Reynolds number; a table without an attached range or with a lift slope that is not positive is not used (usable false, reason).
+          items:
+            type: object
+            additionalProperties: false
+            required: [reynolds, usable]
+            properties:
+              reynolds: {type: number}
+              usable: {type: boolean}
+              reason: {type: string}
+              alpha_0_deg: {type: number}
+              lift_slope_per_rad: {type: number, description: 'C_L,alpha'}
+              normal_force_slope_per_rad: {type: number, description: 'C_n,alpha'}
+              cd0: {type: number}
+              cm0: {type: number}
+              alpha_1_deg: {type: number, description: 'Where f_st = 0.7 above alpha_0.'}
+              alpha_2_deg: {type: number, description: 'Where f_st = 0.7 below alpha_0.'}
+              cn1: {type: number, description: 'Static C_n at alpha_1 (the vortex threshold of hgm_vortex).'}
+              cn2: {type: number}
+              alpha_upper_deg: {type: number}
+              alpha_lower_deg: {type: number}
+              f_st_zero_upper_deg: {type: number, description: 'monotone: f_st = 0 from this angle up.'}
+              f_st_zero_lower_deg: {type: number, description: 'monotone: f_st = 0 from this angle down.'}
+              separation:
+                type: object
+                additionalProperties: false
+                required: [alpha_deg, f_st, c_fs]
+                properties:
+                  alpha_deg: {type: array, items: {type: number}}
+                  f_st: {type: array, items: {type: number, minimum: 0, maximum: 1}}
+                  c_fs: {type: array, items: {type: number}}
     StallSummary:
       type: object
       additionalProperties: false
@@ -1675,6 +1727,7 @@ components:
           properties:
             model: {type: string}
             reynolds_clamped_samples: {type: integer, description: 'Samples whose Re lay outside the tables'' range (nearest table used).'}
+            dynamic_stall_parameters: {$ref: '#/components/schemas/DynamicStallParameters'}
         stall: {$ref: '#/components/schemas/StallSummary'}
         time_history:
           type: object
@@ -3343,6 +3396,7 @@ components:
         reynolds_clamped_samples: {type: integer, description: Samples whose Re lay outside the tables' range.}
         units: {type: object}
         dynamic_stall: {type: object, description: The settings used (dynamic_stall only).}
+        dynamic_stall_parameters: {$ref: '#/components/schemas/DynamicStallParameters'}
         series:
           type: object
           required: [time_s, alpha_deg, alpha_ac_deg, speed_m_s, pitch_rate_deg_s, reynolds, cl, cd, cm]

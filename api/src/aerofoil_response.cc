@@ -1,4 +1,5 @@
 #include "cyclo/api/aerofoil_response.h"
+#include "cyclo/api/stall_parameters.h"
 
 #include <cmath>
 #include <memory>
@@ -303,6 +304,7 @@ json run_aerofoil_response(const json& body, const Limits& limits) {
                             {"integrator", rotor::to_string(q.options.integrator)},
                             {"T_f0", q.options.T_f0}, {"T_p", q.options.T_p}, {"T_V0", q.options.T_V0}, {"T_VL", q.options.T_VL},
                             {"openfast_tu_limits", q.options.openfast_tu_limits}, {"substeps", q.substeps}};
+    out["dynamic_stall_parameters"] = encode_dynamic_stall_parameters(q.aerofoil, q.options);
   }
   require_finite(out);
   return out;

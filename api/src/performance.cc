@@ -1,6 +1,7 @@
 #include "cyclo/api/performance.h"
 
 #include "cyclo/api/aerofoil.h"
+#include "cyclo/api/stall_parameters.h"
 
 #include "cyclo/hhc/response.h"
 #include "cyclo/rotor/aerofoil_io.h"
@@ -384,6 +385,15 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
     out["aerodynamics"] = {{"model", c.model.aerodynamics},
                            {"reynolds_clamped_samples", r.aerodynamics.reynolds_clamped_samples}};
     if (r.aerodynamics.stall.available) out["stall"] = encode_stall(r.aerodynamics.stall);
+    if (c.model.aerodynamics == "dynamic_stall") {  // the parameters derived from the table, and the time constants
+      const auto& ds = c.model.dynamic_stall;
+      rotor::DynamicStallOptions used;
+      used.formulation = ds.formulation;
+      used.construction = ds.f_st;
+      used.T_f0 = ds.t_f0, used.T_p = ds.t_p, used.T_V0 = ds.t_v0, used.T_VL = ds.t_vl;
+      out["aerodynamics"]["dynamic_stall_parameters"] =
+          encode_dynamic_stall_parameters(c.rotor.aerofoil ? *c.rotor.aerofoil : rotor::default_aerofoil(), used);
+    }
   }
   if (c.model.time_history) {
     const auto& h = r.history;

@@ -517,6 +517,99 @@ test('POST /v1/aerofoil-responses: the sinusoidal shorthand and a CSV time serie
   assert.equal(bad.json.pointer, '/time_series/time_s/2');
 });
 
+// Issue 14 item 3: the dynamic-stall parameters the model used, against OpenFAST's for the same table
+// (tests/data/ua/README.md, printed to 5 decimals) and a least-squares line computed here over the table's rows.
+const lsq = (xs, ys) => {
+  const n = xs.length, mx = xs.reduce((a, b) => a + b, 0) / n, my = ys.reduce((a, b) => a + b, 0) / n;
+  let sxy = 0, sxx = 0;
+  xs.forEach((x, i) => { sxy += (x - mx) * (ys[i] - my); sxx += (x - mx) ** 2; });
+  const slope = sxy / sxx;
+  return {slope, intercept: my - slope * mx};
+};
+const RAD = Math.PI / 180;
+// The middle 60 % of [alpha_lower, alpha_upper] (table rows, deg), C_d0 the least C_D within 20 deg: the C_L
+// line's slope and the C_n line's zero (C_n = C_L cos alpha + (C_D - C_d0) sin alpha).
+function attachedLines(rows, lower, upper) {
+  const cd0 = Math.min(...rows.filter((r) => Math.abs(r[0]) <= 20).map((r) => r[2]));
+  const lo = lower + 0.2 * (upper - lower), hi = upper - 0.2 * (upper - lower);
+  const fit = rows.filter((r) => r[0] >= lo - 1e-9 && r[0] <= hi + 1e-9);
+  const a = fit.map((r) => r[0] * RAD);
+  const cl = lsq(a, fit.map((r) => r[1]));
+  const cn = lsq(a, fit.map((r) => r[1] * Math.cos(r[0] * RAD) + (r[2] - cd0) * Math.sin(r[0] * RAD)));
+  return {points: fit.length, cd0, liftSlope: cl.slope, alpha0Deg: -cn.intercept / cn.slope / RAD};
+}
+
+test('dynamic stall: the parameters derived from the table are reported, as OpenFAST derives them and as a least-squares line over the table gives them', async () => {
+  const r = await call('POST', '/v1/performance', {body: {model: {aerodynamics: 'dynamic_stall', dynamic_stall: {T_f0: 2.5}}}});
+  assert.equal(r.status, 200, r.text);
+  assertContract('POST', '/v1/performance', r);
+  const p = r.json.aerodynamics.dynamic_stall_parameters;
+  assert.deepEqual([p.formulation, p.f_st, p.separation_on, p.T_f0, p.T_p, p.T_V0, p.T_VL], ['hgm', 'monotone', 'cl', 2.5, 1.7, 6, 11]);
+  assert.deepEqual(p.tables.map((t) => t.reynolds), [10000, 20000, 40000, 80000, 160000]);
+  // The README's caveat: the 10,000 table's lift slope is not positive, so dynamic stall leaves it out.
+  assert.equal(p.tables[0].usable, false);
+  assert.match(p.tables[0].reason, /lift slope/);
+  const t40 = p.tables[2];
+  // OpenFAST v4.0.5 (UAMod 4) on the same table: alpha0 0, C_lalpha 5.36288, C_nalpha 5.36217, alpha1 5.56164,
+  // Cn1 0.43563, alphaUpper 2.5 deg, Cd0 0.0214 (5 decimals printed: within 5e-6).
+  const PRINTED = 5e-6;
+  for (const [k, v] of [['alpha_0_deg', 0], ['lift_slope_per_rad', 5.36288], ['normal_force_slope_per_rad', 5.36217], ['alpha_1_deg', 5.56164],
+                        ['alpha_2_deg', -5.56164], ['cn1', 0.43563], ['cn2', -0.43563], ['alpha_upper_deg', 2.5], ['alpha_lower_deg', -2.5], ['cd0', 0.0214]]) {
+    assert.ok(Math.abs(t40[k] - v) <= PRINTED, `${k}: ${t40[k]} vs OpenFAST's ${v}`);
+  }
+  // The same two from the table file itself (a symmetric half, mirrored), fitted here.
+  const half = fs.readFileSync(path.join(SOURCE, 'optimiser/rotor/data/naca0018_re040000.csv'), 'utf8').split('\n')
+    .filter((l) => /^[-\d.]/.test(l)).map((l) => l.split(',').map(Number));
+  const rows = [...half.filter((x) => x[0] > 0).map(([a, cl, cd]) => [-a, -cl, cd]).reverse(), ...half];
+  const mine = attachedLines(rows, t40.alpha_lower_deg, t40.alpha_upper_deg);
+  assert.ok(mine.points >= 2);
+  assert.ok(Math.abs(mine.liftSlope - t40.lift_slope_per_rad) <= 1e-9 * mine.liftSlope, `${mine.liftSlope} vs ${t40.lift_slope_per_rad}`);
+  assert.ok(Math.abs(mine.alpha0Deg - t40.alpha_0_deg) <= 1e-9, `${mine.alpha0Deg} vs ${t40.alpha_0_deg}`);
+  assert.equal(mine.cd0, t40.cd0);
+  // f_st at the table's angles: Kirchhoff's inversion of the table there (hgm: f_st = (2 sqrt(r) - 1)^2,
+  // r = C_L / (C_L,alpha (alpha - alpha_0)), r clamped at 1/4, at most 1), 0 from the monotone zero on.
+  const sep = t40.separation;
+  assert.equal(sep.alpha_deg.length, sep.f_st.length);
+  let inverted = 0;
+  sep.alpha_deg.forEach((a, i) => {
+    assert.ok(sep.f_st[i] >= 0 && sep.f_st[i] <= 1, `f_st(${a}) = ${sep.f_st[i]}`);
+    if (a >= t40.f_st_zero_upper_deg || a <= t40.f_st_zero_lower_deg) { assert.equal(sep.f_st[i], 0, `f_st(${a})`); return; }
+    const row = rows.find((x) => Math.abs(x[0] - a) < 1e-9);
+    if (!row || Math.abs(a - t40.alpha_0_deg) < 0.5) return;
+    const ratio = Math.min(1, Math.max(0.25, row[1] / (t40.lift_slope_per_rad * (a - t40.alpha_0_deg) * RAD)));
+    assert.ok(Math.abs(sep.f_st[i] - (2 * Math.sqrt(ratio) - 1) ** 2) <= 1e-12, `f_st(${a}) = ${sep.f_st[i]}, Kirchhoff ${(2 * Math.sqrt(ratio) - 1) ** 2}`);
+    ++inverted;
+  });
+  assert.ok(inverted >= 10, `${inverted} table angles checked`);
+
+  // A cambered table exactly linear near its zero lift (C_L = 2 pi (alpha - alpha_0), alpha_0 = -2 deg, over
+  // -12..8 deg), through the aerofoil-response: the C_L line's slope is 2 pi, the C_n line's zero -2 deg
+  // within what the cos(alpha) factor of C_n moves it (under 0.01 deg over the fit's few degrees), and both
+  // equal the least-squares lines computed here.
+  const A0 = -2, table = [];
+  for (let a = -180; a <= 180; a += (Math.abs(a) < 30 ? 1 : 5)) {
+    const d = a - A0;
+    const cl = Math.abs(d) <= 10 ? 2 * Math.PI * d * RAD : Math.sign(d) * 0.9 * Math.sin(2 * a * RAD) + (Math.abs(a) < 90 ? Math.sign(d) * 0.3 : 0);
+    const cd = Math.abs(d) <= 10 ? 0.01 + 1e-5 * d * d : 0.05 + 1.7 * Math.sin(a * RAD) ** 2;
+    table.push([a, cl, cd]);
+  }
+  const csv = 'alpha_deg,cl,cd\n' + table.map((x) => x.join(',')).join('\n') + '\n';
+  const q = await call('POST', '/v1/aerofoil-responses', {body: {aerofoil: {format: 'csv', reynolds: 50000, name: 'linear', text: csv},
+                                                                 sinusoidal: {mean_deg: 0, amplitude_deg: 5, cycles: 1, steps_per_cycle: 72}}});
+  assert.equal(q.status, 200, q.text);
+  assertContract('POST', '/v1/aerofoil-responses', q);
+  const [lin] = q.json.dynamic_stall_parameters.tables;
+  assert.ok(lin.usable);
+  assert.ok(Math.abs(lin.lift_slope_per_rad - 2 * Math.PI) <= 1e-9, String(lin.lift_slope_per_rad));
+  assert.ok(Math.abs(lin.alpha_0_deg - A0) < 0.01, String(lin.alpha_0_deg));
+  const ours = attachedLines(table, lin.alpha_lower_deg, lin.alpha_upper_deg);
+  assert.ok(Math.abs(ours.alpha0Deg - lin.alpha_0_deg) <= 1e-9, `${ours.alpha0Deg} vs ${lin.alpha_0_deg}`);
+  assert.ok(Math.abs(ours.liftSlope - lin.lift_slope_per_rad) <= 1e-9);
+  // Only dynamic stall reports them.
+  const qs = await call('POST', '/v1/performance', {body: {model: {aerodynamics: 'quasi_steady_table'}}});
+  assert.equal(qs.json.aerodynamics.dynamic_stall_parameters, undefined);
+});
+
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
   const r = await call('GET', '/metrics');
   assert.equal(r.status, 200);
