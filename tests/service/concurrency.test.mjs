@@ -2,7 +2,7 @@
 // 503 with Retry-After at once instead of queueing without bound.
 import {test} from 'node:test';
 import assert from 'node:assert/strict';
-import {startService, request, assertContract, smallCam, waitJob} from './lib/harness.mjs';
+import {startService, request, requestOnce, assertContract, smallCam, waitJob} from './lib/harness.mjs';
 
 test('60 simultaneous mixed requests all answered correctly', async () => {
   // All 60 come from one address: the per-address connection cap (16 by default) is raised for them.
@@ -21,7 +21,9 @@ test('60 simultaneous mixed requests all answered correctly', async () => {
     const work = [];
     for (let i = 0; i < 60; ++i) {
       const [m, u, tpl, o, status] = kinds[i % kinds.length];
-      work.push(request(svc.base, m, u, o).then((r) => ({r, m, tpl, status})));
+      // Each on a connection of its own (requestOnce says why: fetch's pool meets the service reclaiming idle
+      // keep-alive connections under load).
+      work.push(requestOnce(svc.base, m, u, o).then((r) => ({r, m, tpl, status})));
     }
     const results = await Promise.all(work);
     for (const {r, m, tpl, status} of results) {
@@ -44,7 +46,7 @@ test('saturated: --threads 1 --max-queue 1 turns the excess away with 503 overlo
   const svc = await startService({args: ['--threads', '1', '--max-queue', '1']});
   try {
     const slow = {operating_point: {rpm: 600}, model: {steps_per_revolution: 3600, harmonics: 64}};
-    const results = await Promise.all(Array.from({length: 8}, () => request(svc.base, 'POST', '/v1/cams', {body: smallCam})));
+    const results = await Promise.all(Array.from({length: 8}, () => requestOnce(svc.base, 'POST', '/v1/cams', {body: smallCam})));
     const statuses = results.map((r) => r.status);
     assert.ok(statuses.filter((s) => s === 201).length >= 2, statuses.join(','));
     const rejected = results.filter((r) => r.status === 503);

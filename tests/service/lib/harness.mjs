@@ -81,20 +81,25 @@ export async function request(base, method, url, {body, raw, headers = {}, token
   return {status: res.status, headers: res.headers, text, json, bytes};
 }
 
-/// One request on a connection of its own (node:http, no keep-alive), answering {status, text}. For load made
-/// of many requests at once: with fetch's keep-alive pool, a request the pool sends on a connection whose
-/// response just ended can meet the service closing that idle connection for a newer one (the service
-/// gives idle keep-alive connections up to new ones, connections.h), and the client sees ECONNRESET; Node
-/// 18's fetch does so where Node 20's happened not to.
-export function requestOnce(base, method, url, {body} = {}) {
+/// One request on a connection of its own (node:http, no keep-alive), answering {status, headers, text, json}
+/// as request() does (so assertContract takes it). For load made of many requests at once: with fetch's
+/// keep-alive pool, a request the pool sends on a connection whose response just ended can meet the service
+/// closing that idle connection for a newer one (the service gives idle keep-alive connections up to new
+/// ones, connections.h), and the client sees ECONNRESET; Node 18's fetch does so where Node 20's happened not to.
+export function requestOnce(base, method, url, {body, raw} = {}) {
   return new Promise((resolve, reject) => {
-    const payload = body === undefined ? undefined : JSON.stringify(body);
+    const payload = raw !== undefined ? raw : body === undefined ? undefined : JSON.stringify(body);
     const headers = {Connection: 'close'};
     if (payload !== undefined) { headers['Content-Type'] = 'application/json'; headers['Content-Length'] = Buffer.byteLength(payload); }
     const req = http.request(base + url, {method, headers, agent: false, timeout: 120000}, (res) => {
       const chunks = [];
       res.on('data', (c) => chunks.push(c));
-      res.on('end', () => resolve({status: res.statusCode, text: Buffer.concat(chunks).toString('utf8')}));
+      res.on('end', () => {
+        const bytes = Buffer.concat(chunks), text = bytes.toString('utf8');
+        const headers = {get: (k) => res.headers[k.toLowerCase()] ?? null, raw: res.headers};
+        const json = (res.headers['content-type'] || '').includes('json') ? JSON.parse(text) : undefined;
+        resolve({status: res.statusCode, headers, text, json, bytes});
+      });
       res.on('error', reject);
     });
     req.on('timeout', () => req.destroy(new Error(`${method} ${url}: no answer in 120 s`)));
