@@ -1041,7 +1041,9 @@ for (const width of WIDTHS) {
     assert.match(text, /3\/Rev 1\.41° at 15\.0°/);
     assert.match(text, new RegExp(cam.manifest.performance.vibration.j.toExponential(3).replace('+', '\\+')));
     await assertNoHorizontalScroll(page, 'the list of past cams');
+    await page.fill('#cam_label', 'typed before reopening');
     await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), '', 'the reopened cam has no label: the field is emptied');
     assert.equal(await page.inputValue('#rpm'), '750');
     assert.equal(await page.inputValue('#amplitude_deg'), '35');
     assert.equal(await page.inputValue('#phase_deg'), '', 'not in the request: empty, the default shown');
@@ -1091,6 +1093,12 @@ for (const width of WIDTHS) {
     assert.equal(await page.textContent(`${row} .notes-text`), 'printed 2 Dec\nshimmed 0.1 mm');
     await assertNoHorizontalScroll(page, 'the past cams with a label');
     const ordered = (await request(svc.base, 'GET', `/v1/cams/${id}`)).json;
+    // Reopening the cam copies its label and notes into the form with its inputs.
+    await page.fill('#cam_label', '');
+    await page.fill('#cam_notes', '');
+    await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), label);
+    assert.equal(await page.inputValue('#cam_notes'), 'printed 2 Dec\nshimmed 0.1 mm');
     // Edit: the label changes, the notes are cleared; the cam's manifest is the one it was ordered with.
     await page.click(`${row} button.edit-label`);
     await page.fill(`${row} .edit-label-input`, 'rig A, reprinted');
@@ -1103,6 +1111,11 @@ for (const width of WIDTHS) {
     assert.equal(edited.label, 'rig A, reprinted');
     assert.equal(edited.notes, null);
     assert.deepEqual(edited.manifest, ordered.manifest);
+    // Reopened after the edit: the edited label, no notes.
+    await page.fill('#cam_notes', 'left over');
+    await page.click(`${row} button.reopen`);
+    assert.equal(await page.inputValue('#cam_label'), 'rig A, reprinted');
+    assert.equal(await page.inputValue('#cam_notes'), '');
     assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
@@ -1271,7 +1284,10 @@ for (const width of WIDTHS) {
 }
 
 test('the field limits are the contract\'s: no copy in the pages, the page\'s YAML reader reads the contract as the yaml package does', async () => {
-  const {parseYaml} = await import('../../service/web/lib/yaml.js');
+  // As an ES module whatever the Node version: a .js file outside a "type": "module" package is CommonJS to
+  // Node 18 (Node 20.19 and later detect the module syntax). yaml.js imports nothing.
+  const yamlSource = fs.readFileSync(path.join(SOURCE, 'service/web/lib/yaml.js'), 'utf8');
+  const {parseYaml} = await import('data:text/javascript;base64,' + Buffer.from(yamlSource).toString('base64'));
   assert.deepEqual(parseYaml(fs.readFileSync(path.join(SOURCE, 'api/openapi.yaml'), 'utf8')), contract);
   for (const p of ['/', '/campaigns']) {
     const html = (await request(svc.base, 'GET', p)).text;
@@ -1396,6 +1412,59 @@ for (const width of WIDTHS) {
     await context.close();
   });
 
+  // Issue 11: the campaign page's cam orders take a label and notes; a label over the limit is refused beside
+  // its field and stores nothing; the stored cams carry what was typed (or, with none, what each cam is).
+  test(`campaign page at ${width} px: cam orders with a label and notes`, async () => {
+    const c = await post('/v1/campaigns', {name: `labels ${width}`, case: CASE, harmonics: [3]});
+    for (const hhc of [[], [{harmonic: 3, sine_deg: 3}], [{harmonic: 3, cosine_deg: 3}]]) {
+      await post(`/v1/campaigns/${c.id}/runs`, {kind: hhc.length ? 'perturbation' : 'baseline', hhc, vibration: {z: (await post('/v1/performance', {...CASE, hhc})).vibration.z}});
+    }
+    const camsOf = async () => (await request(svc.base, 'GET', '/v1/campaigns/' + c.id)).json.cams;
+    const {context, page, log} = await open('/campaigns#' + c.id, width);
+    await page.waitForSelector('#detail:not([hidden])');
+    await page.fill('#pert_amplitudes', '2');
+    await page.fill('#pert_label', 'é'.repeat(121));
+    await page.click('#order_perturbation');
+    await page.waitForSelector('#pert_label.invalid');
+    const gap = await messageGap(page, '#pert_label');
+    assertBeside(gap, 'the perturbation label');
+    assert.match(gap.text, /120 characters/);
+    assert.deepEqual(await camsOf(), [], 'a refused label stores nothing');
+    await assertNoHorizontalScroll(page, 'the perturbation order with an error');
+    await page.fill('#pert_label', `rig A, set 1 (${width} px)`);
+    await page.fill('#pert_notes', 'printed 2 Dec\nshim 0.1 mm');
+    await page.click('#order_perturbation');
+    await page.waitForSelector('#perturbation_items:not([hidden])', {timeout: 120000});
+    const sent = postsTo(log, `/v1/campaigns/${c.id}/perturbation-cams`).at(-1).postDataJSON();
+    assert.equal(sent.label, `rig A, set 1 (${width} px)`);
+    assert.equal(sent.notes, 'printed 2 Dec\nshim 0.1 mm');
+    assert.deepEqual(await page.$$eval('#perturbation_items .cam-label-text', (e) => e.map((x) => x.textContent)),
+                     [`rig A, set 1 (${width} px)`, `rig A, set 1 (${width} px)`]);
+    for (const k of await camsOf()) {
+      const cam = (await request(svc.base, 'GET', '/v1/cams/' + k.cam_id)).json;
+      assert.equal(cam.label, `rig A, set 1 (${width} px)`);
+      assert.equal(cam.notes, 'printed 2 Dec\nshim 0.1 mm');
+    }
+    // The next cam: identified, then ordered with its own label; with none typed, the sent body has none.
+    await page.click('#identify');
+    await page.waitForSelector('#identification:not([hidden])');
+    await page.fill('#next_label', 'step 1');
+    await page.click('#order_next');
+    await page.waitForSelector('#next_cam:not([hidden])', {timeout: 60000});
+    assert.match(await page.textContent('#next_cam_id'), /labelled “step 1”/);
+    assert.equal(postsTo(log, `/v1/campaigns/${c.id}/identification`).at(-1).postDataJSON().label, 'step 1');
+    // A confirmation set without a label: each cam says what it is.
+    await page.fill('#conf_amplitudes', '1');
+    await page.click('#order_confirmation');
+    await page.waitForSelector('#confirmation_items:not([hidden])', {timeout: 120000});
+    assert.equal(postsTo(log, `/v1/campaigns/${c.id}/confirmation-cams`).at(-1).postDataJSON().label, undefined);
+    assert.match(await page.textContent('#confirmation_items .cam-label-text'), new RegExp(`^confirmation 3/Rev 1 deg at .* deg \\(campaign ${c.id}\\)$`));
+    await assertNoHorizontalScroll(page, 'the campaign cams with labels');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
   // Issue 15 at both widths: a campaign set to the Kalman controller from the page, its convergence chart with
   // the predicted next run and its band (the service's own answer for the same runs), and simulated campaigns of
   // three strategies side by side (each row the service's job result for the body the page sent).
@@ -1452,6 +1521,95 @@ for (const width of WIDTHS) {
     assert.equal(row[3], `${m.reached['90']} of ${m.finished}`);
     assert.equal(await page.$$eval('#sim_plot polyline[data-strategy]', (e) => e.length), 3);
     await assertNoHorizontalScroll(page, 'the simulated campaigns');
+    assert.deepEqual(await unnamedControls(page), []);
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+
+  // Issue 14 item 8: the aerodynamics choice (its choices and limits the contract's), an aerofoil stored by
+  // name, and blade 1's C_L against the table angle over the revolution on the static table's curve; a cam of
+  // a table model reopens with its aerodynamics in the fields.
+  test(`form at ${width} px: the aerodynamics choice and the lift loop on the static table`, async () => {
+    const DS = S.DynamicStallOptions.properties;
+    const name = `foil-${width}`;
+    // One symmetric half table (Re 40 000, every 10 deg), linear in alpha between rows: C_L(5 deg) = 0.35,
+    // C_L(15 deg) = 0.65, C_L(-5 deg) = -0.35 (mirrored).
+    const cls = [0, 0.7, 0.6, 0.75, 0.9, 0.8, 0.6, 0.4, 0.2, 0, -0.2, -0.4, -0.6, -0.7, -0.7, -0.7, -0.7, -0.6, 0];
+    const rows = cls.map((cl, i) => `${10 * i},${cl},${(0.02 + 1.8 * Math.sin(Math.PI * i / 18) ** 2).toFixed(4)}`);
+    await post('/v1/aerofoils', {name, format: 'csv', reynolds: 40000, text: 'alpha_deg,cl,cd\n' + rows.join('\n') + '\n'});
+    const {context, page, log} = await open('/', width);
+    const options = (sel) => page.$$eval(`${sel} option`, (o) => o.map((x) => x.value));
+    const aeroEnum = S.ModelOptions.properties.aerodynamics.enum;
+    assert.deepEqual(await options('#aero_model'), ['attached', 'quasi_steady_table', 'dynamic_stall'].filter((v) => aeroEnum.includes(v)));
+    assert.deepEqual(await options('#ds_formulation'), DS.formulation.enum);
+    assert.deepEqual(await options('#ds_f_st'), DS.f_st.enum);
+    assert.equal(await page.inputValue('#ds_f_st'), DS.f_st.default);
+    assert.equal(await page.isVisible('#aerofoil'), false, 'the attached model reads no table');
+    await page.waitForSelector(`#aerofoil option[value="${name}"]`, {state: 'attached'});
+    await page.selectOption('#aero_model', 'dynamic_stall');
+    assert.equal(await page.isVisible('#ds_T_f0'), true);
+    assert.equal(await page.getAttribute('#ds_T_f0', 'placeholder'), `${DS.T_f0.default} (default)`);
+    assert.match(await page.textContent('#ds_T_f0-hint'), new RegExp(`0 < x ≤ ${DS.T_f0.maximum}`));
+    await assertNoHorizontalScroll(page, 'the aerodynamics fields');
+    // Not a number, and over the contract's maximum: each an error beside its field, nothing evaluated.
+    await page.fill('#ds_T_f0', 'three');
+    await page.fill('#ds_T_p', String(DS.T_p.maximum * 2));
+    await page.click('#predict');
+    await page.waitForSelector('#ds_T_f0.invalid');
+    assertBeside(await messageGap(page, '#ds_T_f0'), 'T_f0');
+    assertBeside(await messageGap(page, '#ds_T_p'), 'T_p');
+    assert.equal(postsTo(log, '/v1/performance').length, 0);
+    await page.fill('#ds_T_f0', '4');
+    await page.fill('#ds_T_p', '');
+    await page.selectOption('#ds_formulation', 'oye');
+    await page.selectOption('#aerofoil', name);
+    await predictOnPage(page);
+    const perf = postsTo(log, '/v1/performance');
+    const sent = perf.at(-1).postDataJSON();
+    assert.equal(sent.model.aerodynamics, 'dynamic_stall');
+    assert.deepEqual(sent.model.dynamic_stall, {formulation: 'oye', f_st: DS.f_st.default, T_f0: 4, T_p: DS.T_p.default, T_V0: DS.T_V0.default, T_VL: DS.T_VL.default});
+    assert.equal(sent.rotor.aerofoil, name);
+    const withHhc = await (await perf.at(-1).response()).json();
+    const blade = withHhc.time_history.blade;
+    // The static curve: the service's table lookup of the same aerofoil at the revolution's mean Re.
+    const lookup = postsTo(log, '/v1/aerofoil-responses').at(-1);
+    const asked = lookup.postDataJSON();
+    assert.equal(asked.aerofoil, name);
+    assert.equal(asked.aerodynamics, 'quasi_steady_table');
+    const meanRe = blade.reynolds.reduce((a, b) => a + b, 0) / blade.reynolds.length;
+    assert.ok(Math.abs(asked.reynolds - meanRe) <= 1e-9 * meanRe, `${asked.reynolds} vs ${meanRe}`);
+    assert.ok(asked.time_series.alpha_deg[0] <= Math.min(...blade.alpha_table_deg) &&
+              asked.time_series.alpha_deg.at(-1) >= Math.max(...blade.alpha_table_deg), 'the curve spans the loop');
+    const staticCurve = (await (await lookup.response()).json()).series;
+    let checked = 0;
+    for (const [a, cl] of [[5, 0.35], [15, 0.65], [-5, -0.35]]) {
+      const k = staticCurve.alpha_deg.findIndex((x) => Math.abs(x - a) < 1e-9);
+      if (k < 0) continue;
+      assert.ok(Math.abs(staticCurve.cl[k] - cl) < 1e-9, `static C_L(${a}) = ${staticCurve.cl[k]}, the table gives ${cl}`);
+      ++checked;
+    }
+    assert.ok(checked >= 2, `${checked} of the table's known points lie on the curve's span`);
+    // The plot: the static curve and one closed loop per series, every sample drawn.
+    assert.equal(await page.isVisible('#lift_plot'), true);
+    const lines = await page.$$eval('#lift_plot polyline', (ps) => ps.map((p) => [p.dataset.series, Number(p.dataset.points), p.getAttribute('points').split(' ').length]));
+    assert.deepEqual(lines, [['static', staticCurve.cl.length, staticCurve.cl.length], ['baseline', blade.cl.length, blade.cl.length + 1],
+                             ['with HHC', blade.cl.length, blade.cl.length + 1]]);
+    assert.match(await page.textContent('#lift_note'), /the mean over the revolution/);
+    assert.match(await page.textContent('#lift_note'), /separated \(f < 0\.7\) over \d+ %/);
+    await assertNoHorizontalScroll(page, 'the lift loop');
+    // Ordered and reopened: the aerodynamics are back in their fields, nothing left over as extras.
+    await page.click('#order');
+    await page.waitForFunction(() => document.querySelector('#ordered').dataset.cam, null, {timeout: 60000});
+    const id = await page.getAttribute('#ordered', 'data-cam');
+    await page.selectOption('#aero_model', 'attached');
+    await page.waitForSelector(`#cam_list tr[data-id="${id}"]`);
+    await page.click(`#cam_list tr[data-id="${id}"] button.reopen`);
+    assert.equal(await page.inputValue('#aero_model'), 'dynamic_stall');
+    assert.equal(await page.inputValue('#ds_formulation'), 'oye');
+    assert.equal(await page.inputValue('#aerofoil'), name);
+    assert.equal(await page.inputValue('#ds_T_f0'), '4');
+    assert.equal(await page.isHidden('#extras'), true, await page.textContent('#extras_text'));
+    assert.equal(await page.getAttribute('#ordered', 'data-cam'), id, 'the form holds the cam\'s inputs');
     assert.deepEqual(await unnamedControls(page), []);
     assert.deepEqual(log.errors, []);
     await context.close();
