@@ -12,6 +12,7 @@ add_library(cyclo_api
   src/rig.cc
   src/simulation.cc
   src/campaign_controller.cc
+  src/chunked.cc
 )
 add_library(cyclo::api ALIAS cyclo_api)
 target_include_directories(cyclo_api PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

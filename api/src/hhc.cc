@@ -338,6 +338,12 @@ json run_sweep(const json& body, const Limits& limits, const std::function<void(
   hhc::SweepOptions options = req.options;
   options.budget = limits.budget;
   const hhc::SweepSummary s = hhc::run_sweep(model, options, progress, cancel);
+  return encode_sweep_result(req, model, s, limits);
+}
+
+json encode_sweep_result(const SweepRequest& req, const rotor::RotorModel& model, const hhc::SweepSummary& s,
+                         const Limits& limits) {
+  const auto& c = req.performance.rotor_case;
   charge(limits);
   const rotor::PerformanceResult base = model.evaluate();
 

@@ -52,5 +52,9 @@ json run_optimisation(const json& body, const Limits& limits = {});
 /// stops at the next point and the result has "status": "cancelled" with the finished points.
 json run_sweep(const json& body, const Limits& limits, const std::function<void(double fraction)>& progress,
                const std::atomic<bool>* cancel);
+/// The SweepResult document of a sweep's summary (run_sweep's, or a chunked sweep's assembly); evaluates the
+/// baseline for its "baseline" member under limits' budget.
+json encode_sweep_result(const SweepRequest& req, const rotor::RotorModel& model, const hhc::SweepSummary& s,
+                         const Limits& limits);
 
 }  // namespace cyclo::api

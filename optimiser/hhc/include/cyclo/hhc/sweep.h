@@ -69,4 +69,32 @@ struct SweepSummary {
 SweepSummary run_sweep(const rotor::RotorModel& model, const SweepOptions& options,
                        const std::function<void(double fraction)>& progress, const std::atomic<bool>* cancel);
 
+/// The grid laid out, nothing evaluated: every harmonic's amplitudes, phases and points (coordinates set,
+/// done = false) as run_sweep reports them. The flat index of a point runs over the harmonics in order,
+/// then points[a * phases + p] within each.
+std::vector<SweepHarmonic> sweep_grid(const SweepOptions& options);
+
+/// A sweep in chunks any process can run on its own: chunk [first, first + count) of the flat index.
+/// The points of amplitude 0 (the baseline) are not run; the assembly fills them in.
+struct SweepChunk {
+  long first = 0;
+  std::vector<double> j;          ///< J = z^T z of each point of the range (meaningful where done)
+  std::vector<char> converged;    ///< inflow fixed point
+  std::vector<char> done;         ///< evaluated (not: a baseline point, or cancelled before it)
+  Counters work;
+};
+
+/// Runs one chunk single-threaded: one RotorResponse per harmonic the range touches, each warm-started from
+/// the same baseline inflow as run_sweep's, so every point is the same function of its inputs (the same bits).
+/// *cancel stops it at the next point (the rest stay not done); the budget's Interrupted propagates.
+SweepChunk run_sweep_chunk(const rotor::RotorModel& model, const SweepOptions& options, long first, long count,
+                           const std::atomic<bool>* cancel);
+
+/// The summary of a chunked sweep: the baseline evaluated as run_sweep does, each chunk's points filled in by
+/// run_sweep's formulas, the best point per harmonic. Throws std::invalid_argument when a point is in two
+/// chunks, or (unless `cancelled`) when a point is in none. The work adds the chunks' counters (each chunk
+/// solves its harmonics' baselines again, so the counts exceed run_sweep's); threads is options.threads.
+SweepSummary assemble_sweep(const rotor::RotorModel& model, const SweepOptions& options,
+                            const std::vector<SweepChunk>& chunks, bool cancelled);
+
 }  // namespace cyclo::hhc
