@@ -116,6 +116,28 @@ CREATE TABLE aerofoils (
 ALTER TABLE cams ADD COLUMN label TEXT;
 ALTER TABLE cams ADD COLUMN notes TEXT;
 )sql",
+    // 10: jobs in chunks (the job queue several replicas share; README "Scaling"): a job's chunk count, the
+    // replica that finished it and each replica's share; one row per chunk with its lease (owner, expiry),
+    // attempts and result. In-process jobs (this SQLite store) keep chunk_count 1 and write no chunks.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN chunk_count INTEGER NOT NULL DEFAULT 1;
+ALTER TABLE jobs ADD COLUMN owner TEXT;
+ALTER TABLE jobs ADD COLUMN replicas TEXT;
+CREATE TABLE job_chunks (
+  job_id           TEXT NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  idx              INTEGER NOT NULL,
+  state            TEXT NOT NULL DEFAULT 'queued' CHECK (state IN ('queued', 'running', 'done', 'failed')),
+  lease_owner      TEXT,
+  lease_expires_at TEXT,
+  attempts         INTEGER NOT NULL DEFAULT 0,
+  points           INTEGER,
+  done_by          TEXT,
+  result           TEXT,
+  error            TEXT,
+  PRIMARY KEY (job_id, idx)
+);
+CREATE INDEX job_chunks_by_state ON job_chunks (state, lease_expires_at);
+)sql",
 };
 
 class Stmt {

@@ -15,7 +15,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 9);
+  assert.equal(h.json.schema_version, 10);
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 
   const o = await call('GET', '/openapi.yaml');

@@ -332,6 +332,9 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
     const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+        
         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
         "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
         "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
@@ -381,7 +384,10 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
                        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
                        "UPDATE schema_version SET version = 3;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
@@ -420,7 +426,10 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
                        "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
@@ -457,7 +466,10 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -513,7 +525,10 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
@@ -545,6 +560,47 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
 
 // Version 9: a cam's label and notes. A version-8 database's cams come back with none and unchanged otherwise; a
 // label is set, edited and cleared without touching the cam's request, manifest or files.
+// A version-9 database (before job chunks) migrates to 10: its jobs keep their states and results, count one
+// chunk each, and the chunk table is there, empty.
+TEST(Store, MigratesAVersion9DatabaseToJobChunks) {
+  const auto dir = temp_dir("store-v9");
+  JobRecord job{new_ulid(), "sweep", "queued", 0, now_rfc3339(), now_rfc3339(), json{{"sweep", json::object()}}};
+  {
+    Store s(dir);
+    s.put_job(job);
+    s.update_job(job.id, "succeeded", 1.0, json{{"status", "completed"}}, nullptr);
+  }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; UPDATE schema_version SET version = 9;";
+    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    sqlite3_close(db);
+  }
+  {
+    Store s(dir);
+    EXPECT_EQ(s.schema_version(), 10);
+    const auto j = s.job(job.id);
+    ASSERT_TRUE(j);
+    EXPECT_EQ(j->state, "succeeded");
+    EXPECT_EQ(j->result, (json{{"status", "completed"}}));
+    EXPECT_TRUE(j->replicas.is_null());
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT chunk_count, (SELECT count(*) FROM job_chunks) FROM jobs", -1, &st, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 1);
+  EXPECT_EQ(sqlite3_column_int(st, 1), 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
   const auto dir = temp_dir("store-v8");
   CamRecord old_cam{new_ulid(), now_rfc3339(), json{{"hhc", json::array()}}, json{{"passed", true}}, "stl", "dxf",
@@ -556,13 +612,16 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down = "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; "
+    const char* down =
+        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+        "ALTER TABLE jobs DROP COLUMN replicas; "
+         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; "
                        "UPDATE schema_version SET version = 8;";
     ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
     sqlite3_close(db);
   }
   Store s(dir);
-  EXPECT_EQ(s.schema_version(), 9);
+  EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   ASSERT_TRUE(s.cam(old_cam.id));
   EXPECT_EQ(s.cam(old_cam.id)->label, "");
   EXPECT_EQ(s.cam(old_cam.id)->notes, "");

@@ -21,7 +21,9 @@
 
 namespace cyclo::service {
 
-class JobRunner {
+/// Where jobs run: in this process (JobRunner, the SQLite store) or in chunks on every replica sharing a
+/// PostgreSQL database (PgQueue, pg_queue.h).
+class Jobs {
  public:
   using Work = std::function<json(const json& request, const std::function<void(double)>& progress,
                                   const std::atomic<bool>* cancel)>;
@@ -30,19 +32,30 @@ class JobRunner {
   /// Called once per finished job with its final state (for metrics).
   using Observer = std::function<void(const JobRecord&)>;
 
-  JobRunner(Store& store, int max_queue, ErrorMapper map_error, Observer on_finish = {});
-  ~JobRunner();
-
+  virtual ~Jobs() = default;
   /// Queues a job; throws api::OperationError too_many_jobs (Refusal::kTooMany) when the queue is full,
-  /// shutting_down (kUnavailable) while stopping.
-  JobRecord submit(const std::string& kind, const json& request, Work work);
+  /// shutting_down (kUnavailable) while stopping. `work` runs it in process (a queue of chunks runs the
+  /// job's operation by its kind instead).
+  virtual JobRecord submit(const std::string& kind, const json& request, Work work) = 0;
   /// The job as stored, with live progress for a running one.
-  std::optional<JobRecord> get(const std::string& id);
+  virtual std::optional<JobRecord> get(const std::string& id) = 0;
   /// Requests cancellation; throws api::OperationError not_found (kNotFound) or job_finished (kConflict).
-  JobRecord cancel(const std::string& id);
-  /// Jobs waiting plus running.
-  int pending();
-  void stop();
+  virtual JobRecord cancel(const std::string& id) = 0;
+  /// Jobs waiting plus running (in process), or chunks this replica runs now (a shared queue).
+  virtual int pending() = 0;
+  virtual void stop() = 0;
+};
+
+class JobRunner : public Jobs {
+ public:
+  JobRunner(Store& store, int max_queue, ErrorMapper map_error, Observer on_finish = {});
+  ~JobRunner() override;
+
+  JobRecord submit(const std::string& kind, const json& request, Work work) override;
+  std::optional<JobRecord> get(const std::string& id) override;
+  JobRecord cancel(const std::string& id) override;
+  int pending() override;
+  void stop() override;
 
  private:
   struct Live {

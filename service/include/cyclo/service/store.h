@@ -19,7 +19,9 @@
   // cams ordered from a campaign, in order, with their kind and inputs (campaign_cams). Version 6 adds a
   // campaign's controller (campaigns.controller, JSON; null for the batch identification). Version 7 stores each
   // cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 8
-  // adds stored aerofoils (tables unique by name, never changed once stored). Jobs that were queued or running
+  // adds stored aerofoils (tables unique by name, never changed once stored). Version 9 adds a cam's label and
+  // notes. Version 10 adds job chunks with their leases (job_chunks; jobs.chunk_count, owner, replicas) for the
+  // queue several replicas share on PostgreSQL (service/pg_queue.h). Jobs that were queued or running
   // when the previous process died are marked failed with error code "interrupted" on open.
 //
 // Quota (set_quota): a write that would take the database's pages in use past the quota (free pages, those
@@ -75,6 +77,7 @@ struct JobRecord {
   json request;
   json result;  ///< null unless succeeded
   json error;   ///< null unless failed: {code, message}
+  json replicas;  ///< a chunked job's share per replica [{replica, chunks, points}] (schema 10); null: one process
 };
 
 /// A stored campaign: the case (a performance request without hhc) and the identified harmonics.
@@ -157,7 +160,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 9;
+  static constexpr int kSchemaVersion = 10;
 
   /// Creates the directory if needed, opens (or creates) the database and migrates it.
   explicit Store(const std::filesystem::path& data_dir);
