@@ -61,8 +61,10 @@ add_library(cyclo_service
   src/connections.cc
   src/http.cc
   src/ids.cc
+  src/job_plan.cc
   src/jobs.cc
   src/metrics.cc
+  src/pg_queue.cc
   src/router.cc
   src/routes/aerofoils.cc
   src/routes/calibrations.cc

@@ -58,8 +58,15 @@ const std::vector<Flag>& flags() {
       {"max-sweep-points", "CYCLO_MAX_SWEEP_POINTS", Kind::kInt,
        "largest sweep grid, harmonics x amplitudes x phases (default 100000)",
        [](Config& c, const std::string& v) { c.limits.max_sweep_points = std::stol(v); }},
-      {"sweep-threads", "CYCLO_SWEEP_THREADS", Kind::kInt, "threads one sweep job uses (default 2)",
+      {"sweep-threads", "CYCLO_SWEEP_THREADS", Kind::kInt, "threads one sweep job uses; with a PostgreSQL database, the job chunk workers this replica runs (default 2)",
        [](Config& c, const std::string& v) { c.limits.sweep_threads = std::stoi(v); }},
+      {"lease-s", "CYCLO_LEASE_S", Kind::kInt,
+       "with a PostgreSQL database: seconds a replica's claim on a job chunk lasts unless its heartbeat (every "
+       "third of it) renews it; a dead replica's chunks are claimed again after it (default 30)",
+       [](Config& c, const std::string& v) { c.lease_s = std::stoi(v); }},
+      {"replica-id", "CYCLO_REPLICA_ID", Kind::kString,
+       "with a PostgreSQL database: this replica's name in job chunk leases and shares (default host:pid:random)",
+       [](Config& c, const std::string& v) { c.replica_id = v; }},
       {"max-hhc-inputs", "CYCLO_MAX_HHC_INPUTS", Kind::kInt, "most HHC inputs in one request (default 16)",
        [](Config& c, const std::string& v) { c.limits.max_hhc_inputs = std::stoi(v); }},
       {"request-deadline-s", "CYCLO_REQUEST_DEADLINE_S", Kind::kInt,
@@ -126,6 +133,7 @@ bool Config::IsValid(std::string* why) const {
   if (limits.max_harmonic < 1) return *why = "--max-harmonic must be at least 1", false;
   if (limits.max_sweep_points < 1) return *why = "--max-sweep-points must be at least 1", false;
   if (limits.sweep_threads < 1 || limits.sweep_threads > 64) return *why = "--sweep-threads must be in [1, 64]", false;
+  if (lease_s < 1 || lease_s > 3600) return *why = "--lease-s must be in [1, 3600]", false;
   if (request_deadline_s < 1) return *why = "--request-deadline-s must be at least 1", false;
   if (request_max_evaluations < 1) return *why = "--request-max-evaluations must be at least 1", false;
   if (job_deadline_s < 1) return *why = "--job-deadline-s must be at least 1", false;

@@ -44,8 +44,6 @@ Service::Impl::Impl(Config c)
     : config(std::move(c)),
       store(config.data_dir),
       admission(config.threads, config.max_queue),
-      jobs(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
-           {}),
       http(ConnectionLimits{.header_timeout = std::chrono::seconds(config.header_timeout_s),
                             .read_timeout = std::chrono::seconds(config.read_timeout_s),
                             .max_per_address = config.max_connections_per_address}) {
@@ -60,6 +58,8 @@ Service::Impl::Impl(Config c)
     if (!a) return std::nullopt;
     return a->aerodyn;
   };
+  jobs = std::make_unique<JobRunner>(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
+                                     Jobs::Observer{});
   add_routes();
   configure_http();
 }
@@ -446,14 +446,14 @@ int Service::bind() {
 
 void Service::serve() {
   impl_->http.listen_after_bind();  // returns after stop(), once the connection threads have finished
-  impl_->jobs.stop();
+  impl_->jobs->stop();
   impl_->log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "stopped"}});
 }
 
 void Service::stop() {
   // Jobs first: the running sweep stops at its next point and is recorded as interrupted, and new
   // sweeps get 503 shutting_down while the connection threads finish their requests.
-  impl_->jobs.stop();
+  impl_->jobs->stop();
   impl_->http.stop();
 }
 

@@ -22,6 +22,7 @@
 #include "cyclo/service/config.h"
 #include "cyclo/service/ids.h"
 #include "cyclo/service/jobs.h"
+#include "cyclo/service/pg_queue.h"
 #include "cyclo/service/metrics.h"
 #include "cyclo/service/problem.h"
 #include "cyclo/service/server.h"
@@ -41,7 +42,7 @@ struct Service::Impl {
   TokenTable tokens;
   Metrics metrics;
   Admission admission;
-  JobRunner jobs;
+  std::unique_ptr<Jobs> jobs;  ///< in process (SQLite), or the queue the replicas share (PostgreSQL)
   GuardedServer http;
   Router router;
   std::mutex log_mu;
@@ -128,6 +129,9 @@ struct Service::Impl {
 
   /// The same work as a job: bounded by the job deadline, cancelled with the job.
   JobRunner::Work job_work(const api::Operation& op);
+  /// How the shared queue splits, runs and assembles a job of each kind (job_plan.cc): each chunk within the
+  /// job deadline, on one thread.
+  ChunkPlan chunk_plan();
 
   struct ModelOperation {
     const api::Operation* op = nullptr;                 ///< the api operation (its name labels the metrics)

@@ -7,3 +7,4 @@ set_tests_properties(pg.cluster.stop PROPERTIES FIXTURES_CLEANUP pg_cluster TIME
 
 # The libpq layer (service/src/pg.cc) against the cluster.
 cyclo_test(pg_tests PG SOURCES pg_test.cc LIBS cyclo::pg Threads::Threads)
+cyclo_test(pg_queue_tests PG SOURCES queue_test.cc LIBS cyclo::service Threads::Threads)

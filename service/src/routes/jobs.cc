@@ -20,13 +20,13 @@ void Service::Impl::add_job_routes() {
   // -- jobs --
   add("GET", "/v1/jobs/{id}", Access::kRead, [this](const auto&, auto& res, const auto& m) {
     const std::string id = id_param(m, "job");
-    auto job = jobs.get(id);
+    auto job = jobs->get(id);
     if (!job) throw HttpError(404, "not_found", "no job " + id);
     send_json(res, 200, job_doc(*job));
   });
   const auto cancel = [this](const httplib::Request&, httplib::Response& res, const std::smatch& m) {
     const std::string id = id_param(m, "job");
-    send_json(res, 202, job_doc(jobs.cancel(id)));
+    send_json(res, 202, job_doc(jobs->cancel(id)));
   };
   add("DELETE", "/v1/jobs/{id}", Access::kWrite, cancel);
   add("POST", "/v1/jobs/{id}/cancel", Access::kWrite, cancel);

@@ -16,7 +16,7 @@ void Service::Impl::add_model_operation(const std::string& path, ModelOperation 
     const json body = body_of(req);
     if (mo.job && prefers_async(req)) {
       if (op.validate) op.validate(body, config.limits);
-      const JobRecord job = jobs.submit(op.name, body, job_work(op));
+      const JobRecord job = jobs->submit(op.name, body, job_work(op));
       res.set_header("Location", "/v1/jobs/" + job.id);
       res.set_header("Preference-Applied", "respond-async");
       send_json(res, 202, job_doc(job));
@@ -71,7 +71,7 @@ void Service::Impl::add_model_routes() {
     const json body = body_of(req);
     const api::Operation& sweep = api::operation("sweep");
     sweep.validate(body, limits);
-    const JobRecord job = jobs.submit("sweep", body, [this, &sweep](const json& request, const auto& progress,
+    const JobRecord job = jobs->submit("sweep", body, [this, &sweep](const json& request, const auto& progress,
                                                                     const std::atomic<bool>* cancel) {
       hhc::Budget budget;
       budget.deadline = Clock::now() + std::chrono::seconds(config.job_deadline_s);
@@ -97,7 +97,7 @@ void Service::Impl::add_model_routes() {
     const json body = body_of(req);
     const api::Operation& op = api::operation("campaign_simulation");
     op.validate(body, limits);
-    const JobRecord job = jobs.submit(op.name, body, job_work(op));
+    const JobRecord job = jobs->submit(op.name, body, job_work(op));
     res.set_header("Location", "/v1/jobs/" + job.id);
     send_json(res, 202, job_doc(job));
   });

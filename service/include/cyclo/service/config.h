@@ -31,6 +31,9 @@ struct Config {
   int request_deadline_s = 30;             ///< past it: 422 too_much_work
   long request_max_evaluations = 5000;     ///< model evaluations one synchronous request may run
   int job_deadline_s = 3600;               ///< a job's model work (sweeps, and requests sent with Prefer: respond-async)
+  // The job queue on PostgreSQL (pg_queue.h): each replica runs limits.sweep_threads chunk workers.
+  int lease_s = 30;                        ///< a chunk's lease, renewed every lease_s / 3 by its replica's heartbeat
+  std::string replica_id;                  ///< empty: host:pid:random
   // Slow clients and connections.
   int header_timeout_s = 10;               ///< a request's line and headers, from its first byte (else 408)
   int read_timeout_s = 60;                 ///< the whole request, body included (else 408)
