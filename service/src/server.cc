@@ -42,7 +42,8 @@ std::string safe_request_id(const std::string& given) {
 
 Service::Impl::Impl(Config c)
     : config(std::move(c)),
-      store(config.data_dir),
+      store_owner(open_store(config.database, config.data_dir)),
+      store(*store_owner),
       admission(config.threads, config.max_queue),
       http(ConnectionLimits{.header_timeout = std::chrono::seconds(config.header_timeout_s),
                             .read_timeout = std::chrono::seconds(config.read_timeout_s),
@@ -58,8 +59,18 @@ Service::Impl::Impl(Config c)
     if (!a) return std::nullopt;
     return a->aerodyn;
   };
-  jobs = std::make_unique<JobRunner>(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
-                                     Jobs::Observer{});
+  if (store.backend() == "postgresql") {
+    // Replicas share the queue: jobs in chunks any replica claims, --sweep-threads workers here.
+    jobs = std::make_unique<PgQueue>(PgQueueOptions{.uri = config.database,
+                                                    .replica_id = config.replica_id,
+                                                    .workers = config.limits.sweep_threads,
+                                                    .lease_s = config.lease_s,
+                                                    .max_queue = config.max_queue},
+                                     chunk_plan(), [](std::exception_ptr ep) { return job_error(ep); });
+  } else {
+    jobs = std::make_unique<JobRunner>(store, config.max_queue, [](std::exception_ptr ep) { return job_error(ep); },
+                                       Jobs::Observer{});
+  }
   add_routes();
   configure_http();
 }
@@ -357,7 +368,9 @@ std::string Service::Impl::gauges() {
        "# TYPE cyclo_compute_queue_depth gauge\n"
     << "cyclo_compute_queue_depth " << admission.waiting() << "\n"
     << "# HELP cyclo_cams_stored Cams in the store.\n# TYPE cyclo_cams_stored gauge\n"
-    << "cyclo_cams_stored " << store.cam_count() << "\n";
+    << "cyclo_cams_stored " << store.cam_count() << "\n"
+    << "# HELP cyclo_store_info The store's backend (--database).\n# TYPE cyclo_store_info gauge\n"
+    << "cyclo_store_info{backend=\"" << store.backend() << "\"} 1\n";
   return o.str();
 }
 
@@ -370,7 +383,7 @@ void Service::Impl::add_routes() {
   }
   add("GET", "/healthz", Access::kOpen, [this](const auto&, auto& res, const auto&) {
     const double up = std::chrono::duration<double>(Clock::now() - started).count();
-    send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"uptime_s", up}});
+    send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"store", store.backend()}, {"uptime_s", up}});
   });
   add("GET", "/metrics", Access::kRead, [this](const auto&, auto& res, const auto&) {
     res.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");
@@ -440,6 +453,8 @@ int Service::bind() {
               {"port", port},
               {"threads", s.config.threads},
               {"data_dir", s.config.data_dir},
+              {"store", s.store.backend()},
+              {"database", s.store.location()},
               {"auth", s.tokens.enabled() ? (s.config.open_reads ? "writes" : "all") : "off"}});
   return port;
 }

@@ -10,7 +10,7 @@
 #include "cyclo/api/operations.h"
 #include "cyclo/service/pg.h"
 #include "cyclo/service/pg_queue.h"
-#include "queue_schema.h"
+#include "cyclo/service/pg_store.h"
 #include "test_cluster.h"
 
 namespace cyclo::service {
@@ -75,7 +75,7 @@ class PgQueueTest : public ::testing::Test {
  protected:
   void SetUp() override {
     uri_ = test::pg::fresh_database("queue");
-    test::create_queue_schema(uri_);
+    PgStore migrate(uri_);  // schema 10, as a replica opening the database does
   }
   std::string uri_;
 };
