@@ -2407,6 +2407,11 @@ components:
         partial result its work returned; a failed job has `error` (too_much_work when it passed
         --job-deadline-s). Jobs that were queued or running when the service stopped (or was killed) are failed
         with error code `interrupted` when it starts again.
+        With a PostgreSQL database (several replicas, README "Scaling") a job runs in chunks any replica claims (a
+        sweep: 50 grid points each; other kinds: one chunk), progress is chunks done / chunks, a cancel ends the job
+        at once (a sweep's result: the chunks finished), a replica that dies loses its chunks' leases and another
+        runs them (none is marked interrupted), a chunk that lost its lease 3 times fails the job with
+        `chunk_abandoned`, and a finished job says which replicas ran it (`replicas`).
       required: [id, kind, state, progress, created_at, updated_at, links]
       additionalProperties: false
       properties:
@@ -2437,6 +2442,17 @@ components:
             message: {type: string}
             pointer: {type: string}
             errors: {type: array, items: {$ref: '#/components/schemas/Error'}}
+        replicas:
+          type: array
+          description: "A job run in chunks on PostgreSQL (finished): each replica's share, by replica id."
+          items:
+            type: object
+            required: [replica, chunks, points]
+            additionalProperties: false
+            properties:
+              replica: {type: string, description: '--replica-id (default host:pid:random)'}
+              chunks: {type: integer, minimum: 1}
+              points: {type: integer, minimum: 0, description: A sweep's grid points it ran (0 for other kinds).}
     Cam:
       type: object
       description: A stored cam.

@@ -11,11 +11,12 @@ ChunkPlan Service::Impl::chunk_plan() {
     if (const api::ChunkedOperation* op = api::chunked_operation(kind)) return op->chunk_count(request, config.limits);
     return 1;
   };
-  plan.run = [this](const std::string& kind, const json& request, long index, const std::atomic<bool>* cancel) -> json {
+  plan.run = [this](const std::string& kind, const json& request, long index,
+                    const std::function<void(double)>& progress, const std::atomic<bool>* cancel) -> json {
     hhc::Budget budget;  // each chunk within the job deadline (a whole job: as in process)
     budget.deadline = Clock::now() + std::chrono::seconds(config.job_deadline_s);
     budget.cancelled = [cancel] { return cancel && cancel->load(); };
-    api::Context context{.limits = config.limits, .calibrations = {}, .progress = {}, .cancel = cancel};
+    api::Context context{.limits = config.limits, .calibrations = {}, .progress = progress, .cancel = cancel};
     context.limits.budget = &budget;
     context.limits.sweep_threads = 1;  // a chunk is one worker's; the replica runs --sweep-threads workers
     try {

@@ -239,7 +239,7 @@ void PgQueue::complete(pg::Connection& db, const Claim& c, const json& result) {
   const long done = db.exec("SELECT count(*) FROM job_chunks WHERE job_id = $1 AND state = 'done'", {c.job_id}).int64(0, 0);
   const std::string now = now_rfc3339();
   if (done < n) {
-    db.exec("UPDATE jobs SET progress = $2, updated_at = $3 WHERE id = $1",
+    db.exec("UPDATE jobs SET progress = greatest(progress, $2::float8), updated_at = $3 WHERE id = $1",
             {c.job_id, static_cast<double>(done) / static_cast<double>(n), now});
     tx.commit();
     return;
@@ -330,7 +330,9 @@ void PgQueue::worker_loop(int) {
     json result, error;
     bool ok = false;
     try {
-      result = plan_.run(c->kind, c->request, c->index, &run->cancel);
+      Running* live = run.get();
+      result = plan_.run(c->kind, c->request, c->index,
+                         [live](double f) { live->progress = std::clamp(f, 0.0, 1.0); }, &run->cancel);
       ok = true;
     } catch (...) {
       if (!run->cancel) error = map_error_(std::current_exception());
@@ -359,11 +361,16 @@ void PgQueue::worker_loop(int) {
 
 void PgQueue::heartbeat_loop() {
   std::unique_ptr<pg::Connection> db;
-  const auto period = std::chrono::milliseconds(std::max(200, options_.lease_s * 1000 / 3));
+  // Every tick: the running chunks' progress into their jobs, and the end of their jobs (cancel flags); every
+  // third of the lease: the leases.
+  const auto tick = std::chrono::milliseconds(200);
+  const auto renew = std::chrono::milliseconds(std::max(200, options_.lease_s * 1000 / 3));
+  auto renewed = std::chrono::steady_clock::now();
+  std::map<Running*, double> written;  // the progress last written per running chunk
   while (!stopping()) {
     {
       std::unique_lock lock(mu_);
-      cv_.wait_for(lock, period, [&] { return stopping(); });
+      cv_.wait_for(lock, tick, [&] { return stopping(); });
       if (stopping()) return;
     }
     std::vector<std::shared_ptr<Running>> now;
@@ -371,12 +378,18 @@ void PgQueue::heartbeat_loop() {
       std::lock_guard lock(mu_);
       now.assign(running_.begin(), running_.end());
     }
+    std::map<Running*, double> still;
+    for (const auto& run : now) still[run.get()] = written.count(run.get()) ? written[run.get()] : 0.0;
+    written.swap(still);
     if (now.empty()) continue;
     try {
       if (!db || !db->ok()) db = std::make_unique<pg::Connection>(options_.uri);
-      db->exec("UPDATE job_chunks SET lease_expires_at = now() + make_interval(secs => $2) "
-               "WHERE lease_owner = $1 AND state = 'running'",
-               {options_.replica_id, options_.lease_s});
+      if (std::chrono::steady_clock::now() - renewed >= renew) {
+        db->exec("UPDATE job_chunks SET lease_expires_at = now() + make_interval(secs => $2) "
+                 "WHERE lease_owner = $1 AND state = 'running'",
+                 {options_.replica_id, options_.lease_s});
+        renewed = std::chrono::steady_clock::now();
+      }
       std::string ids = "{";
       for (std::size_t i = 0; i < now.size(); ++i) ids += (i ? "," : "") + now[i]->job_id;
       ids += "}";
@@ -385,8 +398,16 @@ void PgQueue::heartbeat_loop() {
       for (int i = 0; i < ended.rows(); ++i)
         for (auto& run : now)
           if (run->job_id == ended.text(i, 0)) run->cancel = true;
+      for (auto& run : now) {
+        const double f = run->progress.load();
+        if (run->cancel || f < written[run.get()] + 0.005) continue;
+        db->exec("UPDATE jobs SET progress = greatest(progress, least(1.0, ((SELECT count(*) FROM job_chunks "
+                 "WHERE job_id = $1 AND state = 'done') + $2::float8) / chunk_count)) WHERE id = $1 AND state = 'running'",
+                 {run->job_id, f});
+        written[run.get()] = f;
+      }
     } catch (...) {
-      db.reset();  // the next beat tries again; a lease lost meanwhile is dropped at completion
+      db.reset();  // the next tick tries again; a lease lost meanwhile is dropped at completion
     }
   }
 }

@@ -32,7 +32,8 @@ ChunkPlan plan(long fail_chunk = -1, std::chrono::milliseconds slow = 0ms) {
   p.chunks = [](const std::string& kind, const json& request) {
     return api::chunked_operation(kind)->chunk_count(request, {});
   };
-  p.run = [fail_chunk, slow](const std::string& kind, const json& request, long index, const std::atomic<bool>* cancel) {
+  p.run = [fail_chunk, slow](const std::string& kind, const json& request, long index,
+                             const std::function<void(double)>&, const std::atomic<bool>* cancel) {
     if (index == fail_chunk) throw api::FieldError(api::code::kOutOfRange, "/sweep", "a chunk that fails", "chunk");
     std::this_thread::sleep_for(slow);
     api::Context c;

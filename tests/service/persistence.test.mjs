@@ -147,6 +147,13 @@ test('SIGTERM with a sweep running: the process stops promptly and records the j
   try {
     const g = await request(svc.base, 'GET', '/v1/jobs/' + j.json.id);
     assertContract('GET', '/v1/jobs/{id}', g);
+    if (STORE === 'postgresql') {
+      // The shared queue: the stopping replica gave its chunks back; the job goes on (here, or on any replica).
+      assert.ok(['queued', 'running'].includes(g.json.state), g.text);
+      assert.equal(g.json.error, undefined);
+      assert.equal((await request(svc.base, 'DELETE', '/v1/jobs/' + j.json.id)).status, 202);
+      return;
+    }
     assert.equal(g.json.state, 'failed');
     assert.equal(g.json.error.code, 'interrupted');
   } finally {

@@ -13,6 +13,7 @@ json Service::Impl::job_doc(const JobRecord& j) const {
             {"links", {{"self", "/v1/jobs/" + j.id}, {"cancel", "/v1/jobs/" + j.id + "/cancel"}}}};
   if (!j.result.is_null()) d["result"] = j.result;
   if (!j.error.is_null()) d["error"] = j.error;
+  if (!j.replicas.is_null()) d["replicas"] = j.replicas;
   return d;
 }
 

@@ -12,7 +12,8 @@
 //   COMMIT;
 //
 // Leases are the database's clock (now()), so the replicas' clocks do not matter. A heartbeat thread extends
-// the leases of the chunks this replica runs every lease/3 and raises the cancel flag of a running chunk whose
+// the leases of the chunks this replica runs every lease/3; every 200 ms it writes their progress into their
+// jobs' (chunks done plus the running chunk's fraction, over chunks; never backwards) and raises the cancel flag of a running chunk whose
 // job is no longer queued or running (cancelled from any replica, or failed). A replica that dies stops
 // extending: its chunks' leases expire and another replica claims them again. A chunk whose lease expired
 // `max_attempts` times fails its job (chunk_abandoned); a chunk whose work throws fails its job at once, with
@@ -51,8 +52,11 @@ class Connection;
 struct ChunkPlan {
   /// Chunks of a valid request (>= 1).
   std::function<long(const std::string& kind, const json& request)> chunks;
-  /// One chunk's result; throws the job's error. The cancel flag stops it early.
-  std::function<json(const std::string& kind, const json& request, long index, const std::atomic<bool>* cancel)> run;
+  /// One chunk's result; throws the job's error. `progress` takes the chunk's fraction done (any thread); the
+  /// cancel flag stops it early.
+  std::function<json(const std::string& kind, const json& request, long index,
+                     const std::function<void(double)>& progress, const std::atomic<bool>* cancel)>
+      run;
   /// Grid points a chunk result holds (for the replicas' shares; 0 for an operation not split in points).
   std::function<long(const std::string& kind, const json& chunk)> points;
   /// The job's result from its chunk results in index order (null: not run; only when cancelled).
@@ -88,6 +92,7 @@ class PgQueue : public Jobs {
     std::string job_id;
     long index = 0;
     std::atomic<bool> cancel{false};
+    std::atomic<double> progress{0.0};  ///< the chunk's own fraction done, written to the job by the heartbeat
   };
   struct Claim {
     std::string job_id, kind;
