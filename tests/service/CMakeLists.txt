@@ -30,7 +30,7 @@ foreach(name contract errors persistence auth concurrency browser docker campaig
 endforeach()
 # The suites that exercise the store, once more with every service on PostgreSQL (a database per data directory
 # on the tests' cluster: tests/service/lib/harness.mjs, tests/pg).
-foreach(name contract persistence campaign)
+foreach(name contract persistence campaign replicas)
   add_test(NAME service.pg.${name}
     COMMAND ${NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/${name}.test.mjs
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -38,6 +38,8 @@ foreach(name contract persistence campaign)
                        ENVIRONMENT "${svc_env};CYCLO_TEST_STORE=postgresql;CYCLO_TEST_PG_URI_FILE=${CYCLO_TEST_PG_URI_FILE}")
 endforeach()
 set_tests_properties(service.pg.persistence PROPERTIES RUN_SERIAL TRUE)
+# Two replicas and a killed one: sweeps of seconds that must not share the cores with other tests.
+set_tests_properties(service.pg.replicas PROPERTIES RUN_SERIAL TRUE)
 # The browser suite drives both pages at two widths: give it longer than the others.
 set_tests_properties(service.browser PROPERTIES TIMEOUT 1500)
 # Timing-sensitive ones do not share the two cores with other tests.
