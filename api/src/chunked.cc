@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/simulation.h"
 
 namespace cyclo::api {
 namespace {
@@ -90,6 +91,15 @@ Answer sweep_assemble(const json& body, const std::vector<json>& chunks, bool ca
 const ChunkedOperation* chunked_operation(std::string_view name) {
   static const std::vector<ChunkedOperation> list = {
       {"sweep", sweep_chunks, sweep_chunk, sweep_assemble},
+      {"campaign_simulation", simulation_chunk_count,
+       [](const json& b, long i, const Context& c) { return run_simulation_chunk(b, i, c.limits, c.progress, c.cancel); },
+       [](const json& b, const std::vector<json>& parts, bool cancelled, const Context& c) {
+         Answer a;
+         a.document = assemble_simulation(b, parts, cancelled, c.limits);
+         a.model_evaluations = a.document["statistics"].value("model_evaluations", 1LL);
+         a.status = a.document["status"] == "cancelled" ? Status::kCancelled : Status::kDone;
+         return a;
+       }},
   };
   for (const auto& op : list)
     if (name == op.name) return &op;

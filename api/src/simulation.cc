@@ -312,4 +312,105 @@ json run_simulation(const json& body, const Limits& limits, const std::function<
   return out;
 }
 
+// ---- in chunks (api/chunked.h): the seeds in chunks of kSimulationChunkSeeds, then the reported campaign ----
+
+long simulation_chunk_count(const json& body, const Limits& limits) {
+  const SimulationRequest req = decode_simulation_request(body, limits);
+  if (req.seeds <= 1) return 1;
+  return (req.seeds + kSimulationChunkSeeds - 1) / kSimulationChunkSeeds + 1;
+}
+
+json run_simulation_chunk(const json& body, long index, const Limits& limits, const std::function<void(double)>& progress,
+                          const std::atomic<bool>* cancel) {
+  const SimulationRequest req = decode_simulation_request(body, limits);
+  const long n = simulation_chunk_count(body, limits);
+  if (index < 0 || index >= n)
+    throw std::invalid_argument("campaign simulation chunk " + std::to_string(index) + " of " + std::to_string(n));
+  const rotor::RotorModel plant_model(req.plant.rotor_case), controller_model(req.controller_model.rotor_case);
+  const std::vector<int>& hs = req.options.controller.harmonics;
+  const hhc::RotorResponse plant(plant_model, hs, {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
+  const hhc::RotorResponse controller(controller_model, hs,
+                                      {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
+  if (index == n - 1) {  // the reported campaign of the first seed
+    const hhc::CampaignSimulation s = hhc::simulate_campaign(plant, controller, req.options, progress, cancel);
+    json c = campaign_doc(s, plant);
+    c["seed"] = req.options.seed;
+    return {{"campaign", c},
+            {"cancelled", s.status == hhc::LoopStatus::kCancelled},
+            {"evaluations", s.plant_work.solves + s.controller_work.solves}};
+  }
+  hhc::MonteCarloOptions mc;
+  const long first = index * kSimulationChunkSeeds;
+  mc.seeds = static_cast<int>(std::min<long>(kSimulationChunkSeeds, req.seeds - first));
+  mc.first_seed = req.options.seed + static_cast<unsigned long long>(first);
+  mc.threads = std::max(1, limits.sweep_threads);
+  const std::vector<hhc::MonteCarloSeed> seeds = hhc::monte_carlo_seeds(plant, controller, req.options, mc, progress, cancel);
+  json list = json::array();
+  for (const auto& r : seeds) {
+    if (!r.done) {
+      list.push_back(nullptr);
+      continue;
+    }
+    list.push_back({static_cast<int>(r.status), r.cams[0], r.cams[1], r.cams[2], r.printed, or_null(r.reduction_v),
+                    or_null(r.pl_change)});
+  }
+  return {{"first", first}, {"seeds", list}};
+}
+
+json assemble_simulation(const json& body, const std::vector<json>& chunks, bool cancelled, const Limits& limits) {
+  const SimulationRequest req = decode_simulation_request(body, limits);
+  const long n = simulation_chunk_count(body, limits);
+  if (static_cast<long>(chunks.size()) != n)
+    throw std::invalid_argument("a campaign simulation of " + std::to_string(req.seeds) + " seeds has " +
+                                std::to_string(n) + " chunks, not " + std::to_string(chunks.size()));
+  const rotor::RotorModel plant_model(req.plant.rotor_case);
+  json out;
+  out["units"] = {{"z", "force coefficient (MODEL 8)"}, {"force_reference_n", plant_model.force_reference_n()}};
+  out["labels"] = plant_model.vibration_labels();
+  bool stopped = false;
+  const auto number = [](const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); };
+  if (req.seeds > 1) {
+    std::vector<hhc::MonteCarloSeed> seeds(req.seeds);
+    for (long i = 0; i + 1 < n; ++i) {
+      const json& c = chunks[i];
+      if (c.is_null()) {
+        if (!cancelled) throw std::invalid_argument("campaign simulation chunk " + std::to_string(i) + " has no result");
+        continue;
+      }
+      const long first = c.at("first").get<long>();
+      if (first != i * kSimulationChunkSeeds)
+        throw std::invalid_argument("campaign simulation chunk " + std::to_string(i) + " starts at seed " + std::to_string(first));
+      const json& list = c.at("seeds");
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        if (list[k].is_null() || first + static_cast<long>(k) >= req.seeds) continue;
+        const json& r = list[k];
+        seeds[first + k] = {true, static_cast<hhc::LoopStatus>(r.at(0).get<int>()),
+                            {r.at(1).get<int>(), r.at(2).get<int>(), r.at(3).get<int>()},
+                            r.at(4).get<int>(), number(r.at(5)), number(r.at(6))};
+      }
+    }
+    const hhc::MonteCarloSummary m = hhc::summarise_monte_carlo(seeds, true);
+    if (!cancelled && m.finished != req.seeds)
+      throw std::invalid_argument("the campaign simulation's chunks leave " + std::to_string(req.seeds - m.finished) +
+                                  " seeds out");
+    out["monte_carlo"] = monte_carlo_doc(m);
+    stopped = m.cancelled;
+  }
+  long long evaluations = 0;
+  const json& last = chunks.back();
+  if (!stopped && !last.is_null()) {
+    out["campaign"] = last.at("campaign");
+    stopped = last.at("cancelled").get<bool>();
+    evaluations = last.at("evaluations").get<long long>();
+  } else if (!cancelled) {
+    throw std::invalid_argument("the campaign simulation's reported campaign has no result");
+  } else {
+    stopped = true;
+  }
+  out["status"] = stopped ? "cancelled" : "done";
+  out["statistics"] = {{"model_evaluations", std::max<long long>(1, evaluations)}};
+  require_finite(out);
+  return out;
+}
+
 }  // namespace cyclo::api

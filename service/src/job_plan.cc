@@ -1,5 +1,6 @@
 // How the queue the replicas share (pg_queue.h) splits, runs and assembles a job of each kind: the operations
-// api/chunked.h splits (sweeps) in chunks, every other job kind as one chunk holding its whole answer.
+// api/chunked.h splits (sweeps, campaign simulations) in chunks, every other job kind as one chunk holding its
+// whole answer.
 #include "cyclo/api/chunked.h"
 #include "service_impl.h"
 
@@ -37,7 +38,9 @@ ChunkPlan Service::Impl::chunk_plan() {
     }
   };
   plan.points = [](const std::string& kind, const json& part) -> long {
-    return kind == "sweep" && part.contains("j") ? static_cast<long>(part["j"].size()) : 0;
+    if (kind == "sweep" && part.contains("j")) return static_cast<long>(part["j"].size());
+    if (kind == "campaign_simulation" && part.contains("seeds")) return static_cast<long>(part["seeds"].size());
+    return 0;
   };
   plan.assemble = [this](const std::string& kind, const json& request, const std::vector<json>& parts,
                          bool cancelled) -> json {

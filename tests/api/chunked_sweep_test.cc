@@ -111,5 +111,30 @@ TEST(ChunkedSweep, ACancelledChunkKeepsThePointsItFinished) {
   EXPECT_TRUE(std::all_of(part["j"].begin(), part["j"].end(), [](const json& v) { return v.is_null(); }));
 }
 
+// A Monte Carlo campaign simulation in chunks of seeds (and the reported campaign last) answers the whole
+// simulation's document, member for member.
+TEST(ChunkedCampaignSimulation, EqualsTheWholeSimulation) {
+  const json body = json::parse(R"({"plant": {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
+                                               "model": {"steps_per_revolution": 72}},
+                                     "rig": {"measurement_sd": 7e-4, "cam_error_deg": 0.1}, "seeds": {"count": 60}})");
+  const ChunkedOperation* op = chunked_operation("campaign_simulation");
+  ASSERT_NE(op, nullptr);
+  ASSERT_EQ(op->chunk_count(body, {}), 4);  // 25 + 25 + 10 seeds, then the campaign
+  const Context c = context(2);
+  const Answer whole = operation("campaign_simulation").run(body, c);
+  const Answer chunked = op->assemble(body, run_chunks(*op, body, context(1)), false, c);
+  EXPECT_EQ(chunked.document, whole.document);
+  EXPECT_EQ(chunked.document["monte_carlo"]["finished"], 60);
+  std::vector<json> parts = run_chunks(*op, body, c);
+  parts.pop_back();
+  EXPECT_THROW(op->assemble(body, parts, false, c), std::invalid_argument);
+  parts.push_back(nullptr);
+  parts[1] = nullptr;
+  const Answer cancelled = op->assemble(body, parts, true, c);
+  EXPECT_EQ(cancelled.document["status"], "cancelled");
+  EXPECT_EQ(cancelled.document["monte_carlo"]["finished"], 35);
+  EXPECT_FALSE(cancelled.document.contains("campaign"));
+}
+
 }  // namespace
 }  // namespace cyclo::api

@@ -269,21 +269,14 @@ CampaignSimulation simulate_campaign(const ResponseModel& plant, const ResponseM
                         to_string(o.controller.update) + ", start " + to_string(o.start) + ")");
 }
 
-MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const ResponseModel& controller_model,
-                                        const CampaignSimulationOptions& options, const MonteCarloOptions& mc,
-                                        const std::function<void(double fraction)>& progress,
-                                        const std::atomic<bool>* cancel) {
+std::vector<MonteCarloSeed> monte_carlo_seeds(const ResponseModel& plant, const ResponseModel& controller_model,
+                                             const CampaignSimulationOptions& options, const MonteCarloOptions& mc,
+                                             const std::function<void(double fraction)>& progress,
+                                             const std::atomic<bool>* cancel) {
   std::string why;
   if (!mc.IsValid(&why)) throw std::invalid_argument(why);
   if (!options.IsValid(plant.output_count(), &why)) throw std::invalid_argument(why);
-  struct Result {
-    bool done = false;
-    LoopStatus status = LoopStatus::kFailed;
-    std::array<int, 3> cams{};
-    int printed = 0;
-    double reduction_v = 0, pl_change = 0;
-  };
-  std::vector<Result> results(mc.seeds);
+  std::vector<MonteCarloSeed> results(mc.seeds);
   std::atomic<int> next{0};
   std::mutex mutex;
   int finished = 0;
@@ -298,7 +291,7 @@ MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const Respon
       try {
         const CampaignSimulation s = simulate_campaign(plant, controller_model, o, {}, cancel);
         if (s.status == LoopStatus::kCancelled) return;
-        Result& r = results[i];
+        MonteCarloSeed& r = results[i];
         r = {true, s.status, s.cams_to_v_reduction, s.cams, s.reduction_v_final, s.power_loading_change};
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -319,13 +312,15 @@ MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const Respon
     for (auto& t : pool) t.join();
   }
   if (error) std::rethrow_exception(error);
+  return results;
+}
 
+MonteCarloSummary summarise_monte_carlo(const std::vector<MonteCarloSeed>& results, bool cancelled) {
   MonteCarloSummary out;
-  out.seeds = mc.seeds;
-  out.cancelled = cancel && cancel->load() && finished < mc.seeds;
+  out.seeds = static_cast<int>(results.size());
   std::array<std::vector<int>, 3> cams;
   std::vector<double> printed, red, pl;
-  for (const Result& r : results) {
+  for (const MonteCarloSeed& r : results) {
     if (!r.done) continue;
     ++out.finished;
     ++out.outcomes[static_cast<int>(r.status)];
@@ -336,6 +331,7 @@ MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const Respon
     }
     printed.push_back(r.printed), red.push_back(r.reduction_v), pl.push_back(r.pl_change);
   }
+  out.cancelled = cancelled && out.finished < out.seeds;
   for (int l = 0; l < 3; ++l) {
     out.median_cams[l] = nearest_rank(cams[l], 0.5);
     out.p90_cams[l] = nearest_rank(cams[l], 0.9);
@@ -344,6 +340,14 @@ MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const Respon
   out.median_reduction_v_final = nearest_rank(red, 0.5);
   out.median_power_loading_change = nearest_rank(pl, 0.5);
   return out;
+}
+
+MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const ResponseModel& controller_model,
+                                        const CampaignSimulationOptions& options, const MonteCarloOptions& mc,
+                                        const std::function<void(double fraction)>& progress,
+                                        const std::atomic<bool>* cancel) {
+  const std::vector<MonteCarloSeed> results = monte_carlo_seeds(plant, controller_model, options, mc, progress, cancel);
+  return summarise_monte_carlo(results, cancel && cancel->load());
 }
 
 Eigen::VectorXcd rig_gains(const std::vector<std::string>& labels, double revolution_hz,

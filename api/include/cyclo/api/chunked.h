@@ -11,6 +11,8 @@
 //
 // Sweeps: chunks of kSweepChunkPoints grid points in the flat order of hhc::sweep_grid (harmonics in order,
 // amplitude-major within each). A chunk result is {"first", "j": [J or null], "converged": [bool], "work"}.
+// Campaign simulations: the Monte Carlo seeds in chunks of kSimulationChunkSeeds, then the reported campaign
+// (api/simulation.h).
 #pragma once
 
 #include <string_view>

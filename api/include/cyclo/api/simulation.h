@@ -50,4 +50,13 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
 json run_simulation(const json& body, const Limits& limits, const std::function<void(double)>& progress,
                     const std::atomic<bool>* cancel);
 
+/// In chunks (api/chunked.h): with more than one seed, chunks 0 .. S-1 run kSimulationChunkSeeds seeds each and the
+/// last chunk the reported campaign of the first seed; one seed is one chunk. The assembly is run_simulation's
+/// document, the same member for member.
+constexpr long kSimulationChunkSeeds = 25;
+long simulation_chunk_count(const json& body, const Limits& limits);
+json run_simulation_chunk(const json& body, long index, const Limits& limits, const std::function<void(double)>& progress,
+                          const std::atomic<bool>* cancel);
+json assemble_simulation(const json& body, const std::vector<json>& chunks, bool cancelled, const Limits& limits);
+
 }  // namespace cyclo::api

@@ -145,6 +145,26 @@ struct MonteCarloSummary {
   std::vector<std::array<int, 3>> cams_per_seed;  ///< cams_to_v_reduction of each seed, in seed order
 };
 
+/// One seed's campaign as the Monte Carlo summary counts it.
+struct MonteCarloSeed {
+  bool done = false;  ///< false: not run (cancelled before it)
+  LoopStatus status = LoopStatus::kFailed;
+  std::array<int, 3> cams{};  ///< cams_to_v_reduction
+  int printed = 0;
+  double reduction_v = 0, pl_change = 0;
+};
+
+/// The campaigns of seeds first_seed .. first_seed + seeds - 1 on mc.threads threads, in seed order (each a
+/// function of its seed alone, so any split of the seeds gives the same list). `progress` and `cancel` as below.
+std::vector<MonteCarloSeed> monte_carlo_seeds(const ResponseModel& plant, const ResponseModel& controller_model,
+                                             const CampaignSimulationOptions& options, const MonteCarloOptions& mc,
+                                             const std::function<void(double fraction)>& progress,
+                                             const std::atomic<bool>* cancel);
+
+/// The summary of the seeds' campaigns in seed order (those not done left out; cancelled when any is missing
+/// and `cancelled`).
+MonteCarloSummary summarise_monte_carlo(const std::vector<MonteCarloSeed>& seeds, bool cancelled);
+
 /// The same campaign over seeds. `progress` as simulate_campaign's (called from one thread at a time).
 MonteCarloSummary monte_carlo_campaigns(const ResponseModel& plant, const ResponseModel& controller_model,
                                         const CampaignSimulationOptions& options, const MonteCarloOptions& mc,
