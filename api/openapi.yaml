@@ -2408,8 +2408,8 @@ components:
         --job-deadline-s). Jobs that were queued or running when the service stopped (or was killed) are failed
         with error code `interrupted` when it starts again.
         With a PostgreSQL database (several replicas, README "Scaling") a job runs in chunks any replica claims (a
-        sweep: 50 grid points each; a campaign simulation: 25 seeds each, then its reported campaign; other kinds: one
-        chunk), progress is chunks done / chunks, a cancel ends the job
+        sweep: 50 grid points each; a campaign simulation: 25 seeds each, then its reported campaign; a sensitivity
+        matrix by differences: 4 columns each; other kinds: one chunk), progress is chunks done / chunks, a cancel ends the job
         at once (a sweep's result: the chunks finished), a replica that dies loses its chunks' leases and another
         runs them (none is marked interrupted), a chunk that lost its lease 3 times fails the job with
         `chunk_abandoned`, and a finished job says which replicas ran it (`replicas`).

@@ -1,5 +1,6 @@
 #include "cyclo/api/chunked.h"
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -86,11 +87,95 @@ Answer sweep_assemble(const json& body, const std::vector<json>& chunks, bool ca
   return a;
 }
 
+// ---- sensitivity matrices by differences: kSensitivityChunkColumns columns a chunk ----
+
+bool by_columns(const SensitivityRequest& req) { return req.options.scheme != hhc::Scheme::kExact; }
+
+long sensitivity_chunks(const json& body, const Limits& limits) {
+  const SensitivityRequest req = decode_sensitivity_request(body, limits);
+  if (!by_columns(req)) return 1;
+  const long k = 2 * static_cast<long>(req.options.harmonics.size());
+  return (k + kSensitivityChunkColumns - 1) / kSensitivityChunkColumns;
+}
+
+json sensitivity_chunk(const json& body, long index, const Context& context) {
+  const SensitivityRequest req = decode_sensitivity_request(body, context.limits);
+  if (!by_columns(req)) return run_sensitivity(body, context.limits);  // exact: one pass, one chunk
+  const rotor::RotorModel model(req.performance.rotor_case);
+  const hhc::RotorResponse response(model, req.options.harmonics,
+                                    {.warm_start = true, .pitch_extrema = false, .budget = context.limits.budget});
+  const int k = response.input_count();
+  const long first = index * kSensitivityChunkColumns;
+  if (index < 0 || first >= k) throw std::invalid_argument("sensitivity chunk " + std::to_string(index) + " is past the last column");
+  const int count = static_cast<int>(std::min<long>(kSensitivityChunkColumns, k - first));
+  const hhc::Evaluation at_u0 = response.Evaluate(Eigen::VectorXd::Zero(k), nullptr);
+  const Eigen::MatrixXd cols =
+      hhc::sensitivity_columns(response, at_u0, req.options.scheme, req.options.perturbation_rad, static_cast<int>(first), count);
+  json columns = json::array();
+  for (Eigen::Index j = 0; j < cols.cols(); ++j)
+    columns.push_back(std::vector<double>(cols.col(j).data(), cols.col(j).data() + cols.rows()));
+  return {{"first", first}, {"columns", columns}, {"work", work_doc(response.counters())}};
+}
+
+Answer sensitivity_assemble(const json& body, const std::vector<json>& chunks, bool cancelled, const Context& context) {
+  const SensitivityRequest req = decode_sensitivity_request(body, context.limits);
+  Answer a;
+  if (!by_columns(req)) {
+    if (chunks.size() != 1 || chunks[0].is_null()) {
+      if (cancelled) return a;  // nothing to show
+      throw std::invalid_argument("a sensitivity matrix by its exact derivatives is one chunk");
+    }
+    a.document = chunks[0];
+  } else {
+    const auto t0 = std::chrono::steady_clock::now();
+    const long expected = sensitivity_chunks(body, context.limits);
+    if (static_cast<long>(chunks.size()) != expected)
+      throw std::invalid_argument("this sensitivity matrix has " + std::to_string(expected) + " chunks, not " +
+                                  std::to_string(chunks.size()));
+    const rotor::RotorModel model(req.performance.rotor_case);
+    const hhc::RotorResponse response(model, req.options.harmonics,
+                                      {.warm_start = true, .pitch_extrema = false, .budget = context.limits.budget});
+    const int k = response.input_count(), m = response.output_count();
+    hhc::SensitivitySummary s;
+    s.scheme = req.options.scheme;
+    s.baseline = response.Evaluate(Eigen::VectorXd::Zero(k), nullptr);
+    s.matrix = Eigen::MatrixXd::Zero(m, k);
+    s.rows = response.output_labels();
+    s.columns = hhc::input_labels(req.options.harmonics);
+    for (std::size_t i = 0; i < chunks.size(); ++i) {
+      const json& d = chunks[i];
+      if (d.is_null()) {
+        // A matrix with columns missing is no answer: a cancelled one has no result.
+        if (cancelled) return Answer{};
+        throw std::invalid_argument("sensitivity chunk " + std::to_string(i) + " has no result");
+      }
+      const long first = d.at("first").get<long>();
+      if (first != static_cast<long>(i) * kSensitivityChunkColumns)
+        throw std::invalid_argument("sensitivity chunk " + std::to_string(i) + " starts at column " + std::to_string(first));
+      const json& cols = d.at("columns");
+      for (std::size_t j = 0; j < cols.size(); ++j) {
+        if (static_cast<long>(cols[j].size()) != m || first + static_cast<long>(j) >= k)
+          throw std::invalid_argument("sensitivity chunk " + std::to_string(i) + " is malformed");
+        for (int r = 0; r < m; ++r) s.matrix(r, first + static_cast<long>(j)) = cols[j][r].get<double>();
+      }
+      const hhc::Counters w = work_of(d.at("work"));
+      s.work.solves += w.solves, s.work.derivative_passes += w.derivative_passes, s.work.revolutions += w.revolutions;
+    }
+    const hhc::Counters w = response.counters();
+    s.work.solves += w.solves, s.work.derivative_passes += w.derivative_passes, s.work.revolutions += w.revolutions;
+    s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    a.document = encode_sensitivity_result(req, model, s, context.limits);
+  }
+  a.model_evaluations = a.document["statistics"].value("model_evaluations", 1LL);
+  return a;
+}
+
 }  // namespace
 
 const ChunkedOperation* chunked_operation(std::string_view name) {
   static const std::vector<ChunkedOperation> list = {
       {"sweep", sweep_chunks, sweep_chunk, sweep_assemble},
+      {"sensitivity", sensitivity_chunks, sensitivity_chunk, sensitivity_assemble},
       {"campaign_simulation", simulation_chunk_count,
        [](const json& b, long i, const Context& c) { return run_simulation_chunk(b, i, c.limits, c.progress, c.cancel); },
        [](const json& b, const std::vector<json>& parts, bool cancelled, const Context& c) {

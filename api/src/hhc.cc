@@ -228,6 +228,12 @@ json run_sensitivity(const json& body, const Limits& limits) {
   const hhc::RotorResponse response(model, req.options.harmonics,
                                     {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
   const hhc::SensitivitySummary s = hhc::compute_sensitivity(response, req.options);
+  return encode_sensitivity_result(req, model, s, limits);
+}
+
+json encode_sensitivity_result(const SensitivityRequest& req, const rotor::RotorModel& model,
+                               const hhc::SensitivitySummary& s, const Limits& limits) {
+  const auto& c = req.performance.rotor_case;
   charge(limits);
   const rotor::PerformanceResult base = model.evaluate();
   json matrix = json::array();

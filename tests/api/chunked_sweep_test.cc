@@ -136,5 +136,23 @@ TEST(ChunkedCampaignSimulation, EqualsTheWholeSimulation) {
   EXPECT_FALSE(cancelled.document.contains("campaign"));
 }
 
+// A sensitivity matrix by differences, 4 columns a chunk: every entry as the whole computation's.
+TEST(ChunkedSensitivity, ColumnsByDifferencesEqualTheWholeMatrix) {
+  for (const char* scheme : {"forward", "central"}) {
+    const json body = {{"model", {{"steps_per_revolution", 72}}},
+                       {"sensitivity", {{"harmonics", {2, 3, 4}}, {"scheme", scheme}}}};
+    const ChunkedOperation* op = chunked_operation("sensitivity");
+    ASSERT_NE(op, nullptr);
+    ASSERT_EQ(op->chunk_count(body, {}), 2);  // 6 columns: 4 + 2
+    const Context c = context(1);
+    const Answer whole = operation("sensitivity").run(body, c);
+    const Answer chunked = op->assemble(body, run_chunks(*op, body, c), false, c);
+    for (const char* member : {"matrix", "rows", "columns", "baseline", "scheme", "perturbation_deg", "units"})
+      EXPECT_EQ(chunked.document[member], whole.document[member]) << scheme << " " << member;
+  }
+  const json exact = {{"model", {{"steps_per_revolution", 72}}}, {"sensitivity", {{"harmonics", {2, 3, 4}}, {"scheme", "exact"}}}};
+  EXPECT_EQ(chunked_operation("sensitivity")->chunk_count(exact, {}), 1);
+}
+
 }  // namespace
 }  // namespace cyclo::api

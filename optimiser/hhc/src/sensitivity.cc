@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cmath>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 namespace cyclo::hhc {
 namespace {
@@ -20,6 +22,21 @@ void difference_column(const Evaluation& plus, const Evaluation& minus, double s
   j->power_loading_n_per_w[col] = (plus.power_loading_n_per_w - minus.power_loading_n_per_w) / step;
   j->peak_pitch_rad[col] = (plus.peak_pitch_rad - minus.peak_pitch_rad) / step;
   j->trough_pitch_rad[col] = (plus.trough_pitch_rad - minus.trough_pitch_rad) / step;
+}
+
+// Column i of the Jacobian at u0 by forward or central differences.
+void column_at(const ResponseModel& model, const Eigen::VectorXd& u0, const Evaluation& at_u0, Scheme scheme,
+               double h, int i, Jacobian* j) {
+  Eigen::VectorXd up = u0;
+  up[i] += h;
+  const Evaluation plus = model.Evaluate(up, nullptr);
+  if (scheme == Scheme::kForward) {
+    difference_column(plus, at_u0, h, i, j);
+  } else {
+    Eigen::VectorXd um = u0;
+    um[i] -= h;
+    difference_column(plus, model.Evaluate(um, nullptr), 2.0 * h, i, j);
+  }
 }
 
 }  // namespace
@@ -51,18 +68,7 @@ Eigen::MatrixXd sensitivity_at(const ResponseModel& model, const Eigen::VectorXd
     j.z.resize(m, k);
     j.thrust_n = j.power_w = j.power_loading_n_per_w = j.peak_pitch_rad = j.trough_pitch_rad =
         Eigen::RowVectorXd::Zero(k);
-    for (int i = 0; i < k; ++i) {
-      Eigen::VectorXd up = u0;
-      up[i] += h;
-      const Evaluation plus = model.Evaluate(up, nullptr);
-      if (scheme == Scheme::kForward) {
-        difference_column(plus, at_u0, h, i, &j);
-      } else {
-        Eigen::VectorXd um = u0;
-        um[i] -= h;
-        difference_column(plus, model.Evaluate(um, nullptr), 2.0 * h, i, &j);
-      }
-    }
+    for (int i = 0; i < k; ++i) column_at(model, u0, at_u0, scheme, h, i, &j);
   }
   Eigen::MatrixXd t = j.z;
   if (full) *full = std::move(j);
@@ -89,6 +95,21 @@ SensitivitySummary compute_sensitivity(const ResponseModel& model, const Sensiti
   s.work = model.counters() - c0;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
+}
+
+Eigen::MatrixXd sensitivity_columns(const ResponseModel& model, const Evaluation& at_u0, Scheme scheme, double h,
+                                    int first, int count) {
+  const int k = model.input_count(), m = model.output_count();
+  if (scheme == Scheme::kExact) throw std::invalid_argument("sensitivity columns are by differences, not exact");
+  if (first < 0 || count < 0 || first + count > k)
+    throw std::invalid_argument("sensitivity columns [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                                ") outside the " + std::to_string(k) + " inputs");
+  const Eigen::VectorXd u0 = Eigen::VectorXd::Zero(k);
+  Jacobian j;
+  j.z = Eigen::MatrixXd::Zero(m, k);
+  j.thrust_n = j.power_w = j.power_loading_n_per_w = j.peak_pitch_rad = j.trough_pitch_rad = Eigen::RowVectorXd::Zero(k);
+  for (int i = first; i < first + count; ++i) column_at(model, u0, at_u0, scheme, h, i, &j);
+  return j.z.middleCols(first, count);
 }
 
 }  // namespace cyclo::hhc

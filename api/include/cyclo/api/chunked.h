@@ -11,6 +11,7 @@
 //
 // Sweeps: chunks of kSweepChunkPoints grid points in the flat order of hhc::sweep_grid (harmonics in order,
 // amplitude-major within each). A chunk result is {"first", "j": [J or null], "converged": [bool], "work"}.
+// Sensitivity matrices by differences: {"first", "columns": [[dz/du per radian] ...], "work"}.
 // Campaign simulations: the Monte Carlo seeds in chunks of kSimulationChunkSeeds, then the reported campaign
 // (api/simulation.h).
 #pragma once
@@ -23,6 +24,9 @@
 namespace cyclo::api {
 
 constexpr long kSweepChunkPoints = 50;
+/// A sensitivity matrix by differences (forward, central): its columns, 4 to a chunk (2 harmonics' sine and
+/// cosine). By its exact derivatives it is one pass: one chunk.
+constexpr long kSensitivityChunkColumns = 4;
 
 struct ChunkedOperation {
   const char* name = "";

@@ -41,6 +41,10 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits = {});
 
 /// POST /v1/sensitivity: rows, columns, matrix (per degree), baseline, statistics.
 json run_sensitivity(const json& body, const Limits& limits = {});
+/// The SensitivityResponse document of a matrix (run_sensitivity's, or a chunked one's assembly); evaluates the
+/// baseline for its "baseline" member under limits' budget.
+json encode_sensitivity_result(const SensitivityRequest& req, const rotor::RotorModel& model,
+                               const hhc::SensitivitySummary& s, const Limits& limits);
 
 /// POST /v1/optimisations: method, status, message, inputs, baseline, optimised, reduction, ...
 json run_optimisation(const json& body, const Limits& limits = {});

@@ -43,6 +43,11 @@ struct SensitivitySummary {
 /// T at u = 0 of `model` (whose inputs are options.harmonics, in order).
 SensitivitySummary compute_sensitivity(const ResponseModel& model, const SensitivityOptions& options);
 
+/// Columns [first, first + count) of T at u = 0 by differences (forward or central), computed as
+/// compute_sensitivity computes them (a matrix split by columns over processes; `at_u0` the response at u = 0).
+Eigen::MatrixXd sensitivity_columns(const ResponseModel& model, const Evaluation& at_u0, Scheme scheme,
+                                    double perturbation_rad, int first, int count);
+
 /// T at an arbitrary point u0 by the given scheme (used by the optimiser's finite-difference gradient).
 Eigen::MatrixXd sensitivity_at(const ResponseModel& model, const Eigen::VectorXd& u0, const Evaluation& at_u0,
                                Scheme scheme, double perturbation_rad, Jacobian* full = nullptr);
