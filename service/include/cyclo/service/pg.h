@@ -13,9 +13,10 @@
 // message this layer builds or passes on, and redact() gives the URI to print.
 //
 // Parameters go as text (numbers printed to round-trip) or, for bytea, binary (the bytes as they are: no
-// escaping, no size growth). Results come back as text, bytea columns decoded by bytes().
+// escaping, no size growth). Results come back as text, bytea columns decoded by bytes(). A text parameter
+// holding U+0000 is refused (pg::Error 22021): PostgreSQL text cannot hold it, and libpq would cut it there.
 //
-// A Connection is one libpq connection: not for two threads at once (the store keeps its own behind a mutex).
+// A Connection is one libpq connection: not for two threads at once (the store gives each call its own, from a pool).
 #pragma once
 
 #include <cstdint>
@@ -131,6 +132,10 @@ class Connection {
 
   /// One statement with $1, $2, ... parameters (an extended-protocol query: one statement only).
   Result exec(const std::string& sql, const std::vector<Param>& params = {});
+  /// The same with the results in binary format: for reading bytea (bytes() then copies them as they came,
+  /// half the transfer of the hex text). text() gives a column's raw binary value; int64() and float64() do
+  /// not apply.
+  Result exec_binary(const std::string& sql, const std::vector<Param>& params = {});
   /// Several statements separated by ';' without parameters (simple protocol: migrations, BEGIN, ...).
   void exec_script(const std::string& sql);
 
@@ -142,6 +147,7 @@ class Connection {
   pg_conn* raw() { return c_; }
 
  private:
+  Result run(const std::string& sql, const std::vector<Param>& params, int result_format);
   [[noreturn]] void fail(pg_result* r, const std::string& what);
   std::string scrub(std::string message) const;
   pg_conn* c_ = nullptr;
