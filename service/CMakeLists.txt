@@ -61,9 +61,11 @@ add_library(cyclo_service
   src/connections.cc
   src/http.cc
   src/ids.cc
+  src/job_plan.cc
   src/jobs.cc
   src/metrics.cc
   src/open_store.cc
+  src/pg_queue.cc
   src/pg_store.cc
   src/router.cc
   src/routes/aerofoils.cc

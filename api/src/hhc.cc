@@ -228,6 +228,12 @@ json run_sensitivity(const json& body, const Limits& limits) {
   const hhc::RotorResponse response(model, req.options.harmonics,
                                     {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
   const hhc::SensitivitySummary s = hhc::compute_sensitivity(response, req.options);
+  return encode_sensitivity_result(req, model, s, limits);
+}
+
+json encode_sensitivity_result(const SensitivityRequest& req, const rotor::RotorModel& model,
+                               const hhc::SensitivitySummary& s, const Limits& limits) {
+  const auto& c = req.performance.rotor_case;
   charge(limits);
   const rotor::PerformanceResult base = model.evaluate();
   json matrix = json::array();
@@ -338,6 +344,12 @@ json run_sweep(const json& body, const Limits& limits, const std::function<void(
   hhc::SweepOptions options = req.options;
   options.budget = limits.budget;
   const hhc::SweepSummary s = hhc::run_sweep(model, options, progress, cancel);
+  return encode_sweep_result(req, model, s, limits);
+}
+
+json encode_sweep_result(const SweepRequest& req, const rotor::RotorModel& model, const hhc::SweepSummary& s,
+                         const Limits& limits) {
+  const auto& c = req.performance.rotor_case;
   charge(limits);
   const rotor::PerformanceResult base = model.evaluate();
 

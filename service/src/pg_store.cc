@@ -109,6 +109,28 @@ CREATE TABLE aerofoils (
 ALTER TABLE cams ADD COLUMN label TEXT;
 ALTER TABLE cams ADD COLUMN notes TEXT;
 )sql",
+    // 10: jobs in chunks (the job queue the replicas share, pg_queue.h): a job's chunk count, the replica that
+    // finished it and each replica's share; one row per chunk with its lease (owner, expiry on the server's
+    // clock), attempts and result.
+    R"sql(
+ALTER TABLE jobs ADD COLUMN chunk_count INTEGER NOT NULL DEFAULT 1;
+ALTER TABLE jobs ADD COLUMN owner TEXT;
+ALTER TABLE jobs ADD COLUMN replicas TEXT;
+CREATE TABLE job_chunks (
+  job_id           TEXT COLLATE "C" NOT NULL REFERENCES jobs (id) ON DELETE CASCADE,
+  idx              INTEGER NOT NULL,
+  state            TEXT NOT NULL DEFAULT 'queued' CHECK (state IN ('queued', 'running', 'done', 'failed')),
+  lease_owner      TEXT,
+  lease_expires_at TIMESTAMPTZ,
+  attempts         INTEGER NOT NULL DEFAULT 0,
+  points           INTEGER,
+  done_by          TEXT,
+  result           TEXT,
+  error            TEXT,
+  PRIMARY KEY (job_id, idx)
+);
+CREATE INDEX job_chunks_by_state ON job_chunks (state, lease_expires_at);
+)sql",
 };
 
 json parse_stored(const std::string& text) { return text.empty() ? json() : json::parse(text); }

@@ -147,6 +147,13 @@ test('SIGTERM with a sweep running: the process stops promptly and records the j
   try {
     const g = await request(svc.base, 'GET', '/v1/jobs/' + j.json.id);
     assertContract('GET', '/v1/jobs/{id}', g);
+    if (STORE === 'postgresql') {
+      // The shared queue: the stopping replica gave its chunks back; the job goes on (here, or on any replica).
+      assert.ok(['queued', 'running'].includes(g.json.state), g.text);
+      assert.equal(g.json.error, undefined);
+      assert.equal((await request(svc.base, 'DELETE', '/v1/jobs/' + j.json.id)).status, 202);
+      return;
+    }
     assert.equal(g.json.state, 'failed');
     assert.equal(g.json.error.code, 'interrupted');
   } finally {
@@ -197,7 +204,7 @@ test('two services on one PostgreSQL database: one schema, a cam stored by one i
     for (const svc of [a, b]) {
       const h = await request(svc.base, 'GET', '/healthz');
       assert.equal(h.status, 200);
-      assert.equal(h.json.schema_version, 9);
+      assert.equal(h.json.schema_version, 10);
       assert.equal(h.json.store, 'postgresql');
     }
     const c = await request(a.base, 'POST', '/v1/cams', {body: smallCam});

@@ -41,6 +41,10 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits = {});
 
 /// POST /v1/sensitivity: rows, columns, matrix (per degree), baseline, statistics.
 json run_sensitivity(const json& body, const Limits& limits = {});
+/// The SensitivityResponse document of a matrix (run_sensitivity's, or a chunked one's assembly); evaluates the
+/// baseline for its "baseline" member under limits' budget.
+json encode_sensitivity_result(const SensitivityRequest& req, const rotor::RotorModel& model,
+                               const hhc::SensitivitySummary& s, const Limits& limits);
 
 /// POST /v1/optimisations: method, status, message, inputs, baseline, optimised, reduction, ...
 json run_optimisation(const json& body, const Limits& limits = {});
@@ -52,5 +56,9 @@ json run_optimisation(const json& body, const Limits& limits = {});
 /// stops at the next point and the result has "status": "cancelled" with the finished points.
 json run_sweep(const json& body, const Limits& limits, const std::function<void(double fraction)>& progress,
                const std::atomic<bool>* cancel);
+/// The SweepResult document of a sweep's summary (run_sweep's, or a chunked sweep's assembly); evaluates the
+/// baseline for its "baseline" member under limits' budget.
+json encode_sweep_result(const SweepRequest& req, const rotor::RotorModel& model, const hhc::SweepSummary& s,
+                         const Limits& limits);
 
 }  // namespace cyclo::api
