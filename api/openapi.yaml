@@ -1431,8 +1431,8 @@ components:
         end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
         blade_mass_kg: {type: number, minimum: 0, maximum: 100, default: 0.0207,
                         description: 'Blade mass with end fittings, pins and pin bearing (MODEL 11.3). Default: an estimate for the Bath blade (README), not a measurement; weigh your own.'}
-        cg_behind_pitch_axis_m: {type: number, minimum: 0, maximum: 2, default: 0.0107,
-                                 description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge). Default: the estimate.'}
+        cg_behind_pitch_axis_m: {type: number, minimum: -2, maximum: 2, default: 0.0107,
+                                 description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge); negative for a centre of gravity ahead of the axis (a mass-balanced blade). Default: the estimate.'}
         pitch_inertia_kg_m2: {type: number, minimum: 0, maximum: 100, default: 6.0e-6,
                               description: 'Moment of inertia about the pitch axis; at least blade_mass_kg x cg_behind_pitch_axis_m^2 (parallel-axis theorem). Default: the estimate.'}
         aerofoil:

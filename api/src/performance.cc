@@ -67,11 +67,12 @@ json encode_stall(const rotor::StallSummary& s) {
           {"peak_table_alpha_deg", s.peak_table_alpha_rad * kDegPerRad}};
 }
 
-// Blade mass properties (MODEL 11.3-11.4): each >= 0, and the inertia about the pitch axis at least m x_g^2 (the
-// parallel-axis theorem: the inertia about the centre of gravity cannot be negative).
+// Blade mass properties (MODEL 11.3-11.4): mass and inertia >= 0, the inertia about the pitch axis at least m x_g^2
+// (the parallel-axis theorem: the inertia about the centre of gravity cannot be negative). The CG offset may be
+// negative: a blade mass-balanced with its centre of gravity ahead of the pitch axis.
 void decode_blade_mass(Reader& r, rotor::RotorGeometry& g) {
   g.blade_mass_kg = r.number("blade_mass_kg", g.blade_mass_kg, {.min = 0, .max = 100});
-  g.cg_behind_pitch_axis_m = r.number("cg_behind_pitch_axis_m", g.cg_behind_pitch_axis_m, {.min = 0, .max = 2});
+  g.cg_behind_pitch_axis_m = r.number("cg_behind_pitch_axis_m", g.cg_behind_pitch_axis_m, {.min = -2, .max = 2});
   g.pitch_inertia_kg_m2 = r.number("pitch_inertia_kg_m2", g.pitch_inertia_kg_m2, {.min = 0, .max = 100});
   const double parallel_axis = g.blade_mass_kg * g.cg_behind_pitch_axis_m * g.cg_behind_pitch_axis_m;
   if (g.pitch_inertia_kg_m2 < parallel_axis * (1.0 - 1e-12)) {

@@ -84,7 +84,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadRequest{"model_bool", R"({"model": {"time_history": "yes"}})", code::kWrongType, "/model/time_history"},
         BadRequest{"rotor_blade_mass_negative", R"({"rotor": {"blade_mass_kg": -0.01}})", code::kOutOfRange,
                    "/rotor/blade_mass_kg"},
-        BadRequest{"rotor_cg_negative", R"({"rotor": {"cg_behind_pitch_axis_m": -0.001}})", code::kOutOfRange,
+        BadRequest{"rotor_cg_beyond_range", R"({"rotor": {"cg_behind_pitch_axis_m": -2.5}})", code::kOutOfRange,
                    "/rotor/cg_behind_pitch_axis_m"},
         BadRequest{"rotor_pitch_inertia_negative", R"({"rotor": {"pitch_inertia_kg_m2": -1e-6}})", code::kOutOfRange,
                    "/rotor/pitch_inertia_kg_m2"},
@@ -141,6 +141,11 @@ TEST(PerformanceCodec, HubLoadsAndInflowMembers) {
   EXPECT_EQ(heavy["hub_loads"]["total"]["ctx"], heavy["harmonics"]["ctx"]);
   EXPECT_NEAR(four(heavy, "inertial"), 2.0 * four(light, "inertial"), 1e-12 * four(heavy, "inertial"));
   EXPECT_NE(heavy["vibration"]["z"], light["vibration"]["z"]);
+  // A centre of gravity ahead of the pitch axis is accepted and flips the inertial hub load.
+  const json ahead = run_performance(parse_json(
+      R"({"rotor": {"blade_mass_kg": 0.04, "cg_behind_pitch_axis_m": -0.004, "pitch_inertia_kg_m2": 1.2e-5}})"));
+  EXPECT_NEAR(ahead["hub_loads"]["inertial"]["ctx"][3]["sine"].get<double>(),
+              -heavy["hub_loads"]["inertial"]["ctx"][3]["sine"].get<double>(), 1e-12 * four(heavy, "inertial"));
   // DMST inflow: the model and its tubes are echoed; the inflow varies along the orbit.
   const json d = run_performance(parse_json(R"({"model": {"inflow": "dmst", "dmst_tubes": 12, "time_history": true}})"));
   EXPECT_EQ(d["inflow"]["model"], "dmst");

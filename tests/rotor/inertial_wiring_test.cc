@@ -169,5 +169,53 @@ TEST(InertialWiring, HubLoadsSelectTheVibrationVectorAndTotalIsTheSum) {
   EXPECT_NE(why.find("blade_mass_kg"), std::string::npos) << why;
 }
 
+
+// A centre of gravity ahead of the pitch axis (x_g < 0, a mass-balanced blade) is a real blade. MODEL 11.3's
+// F_in = m R omega^2 r + (m x_g) [theta'' n - (theta' - omega)^2 c] is odd in x_g apart from the centrifugal
+// term, and Q_in = I_p theta'' - (m x_g) R [...] apart from I_p theta'': so per blade and sample
+// F_in(x_g) + F_in(-x_g) = 2 m R omega^2 r and Q_in(x_g) + Q_in(-x_g) = 2 I_p theta'', and the hub series (the
+// centrifugal term cancelled) flips sign exactly.
+TEST(InertialWiring, NegativeCgOffsetFlipsTheFirstMomentPartOfTheInertialLoad) {
+  PerformanceCase c = bath(40);
+  c.rotor.blade_mass_kg = 0.040;
+  c.rotor.pitch_inertia_kg_m2 = 1.2e-5;
+  c.rotor.cg_behind_pitch_axis_m = 0.004;
+  PerformanceCase ahead = c;
+  ahead.rotor.cg_behind_pitch_axis_m = -0.004;
+  ASSERT_TRUE(ahead.IsValid(nullptr));
+  const RotorModel behind_model(c), ahead_model(ahead);
+  const auto kin = behind_model.kinematics<double>(c.harmonics);
+  const AirField<double> air = AirField<double>::uniform_field(0.3, -2.0);
+  const RotorLoads<double> lb = behind_model.loads<double>(kin, air), la = ahead_model.loads<double>(kin, air);
+  const double w = c.omega_rad_s(), m = c.rotor.blade_mass_kg, R = c.rotor.radius_m;
+  const double pull = m * R * w * w;
+  const BladeGrid& g = behind_model.layout().grids[0];
+  const auto& b = lb.contributions[1].blades[0];
+  const auto& a = la.contributions[1].blades[0];
+  double first_moment = 0.0;
+  for (int j = 0; j < behind_model.layout().samples; ++j) {
+    EXPECT_NEAR(b.fx[j] + a.fx[j], 2.0 * pull * g.cos_psi[j], kRoundOffRel * pull) << j;
+    EXPECT_NEAR(b.fy[j] + a.fy[j], 2.0 * pull * g.sin_psi[j], kRoundOffRel * pull) << j;
+    const double ip_part = 2.0 * c.rotor.pitch_inertia_kg_m2 * kin.grids[0][j].d2theta_rad_s2;
+    EXPECT_NEAR(b.qz[j] + a.qz[j], ip_part, kRoundOffRel * (pull * R + std::abs(ip_part))) << j;
+    first_moment = std::max(first_moment, std::abs(b.fx[j] - a.fx[j]));
+  }
+  EXPECT_GT(first_moment, 0.1 * pull);  // the offset's part is not small beside the pull
+  const HubRevolution<double>& hb = lb.contributions[1].hub;
+  const HubRevolution<double>& ha = la.contributions[1].hub;
+  double scale = 0.0;
+  for (double f : hb.fx) scale = std::max(scale, std::abs(f));
+  for (std::size_t j = 0; j < hb.fx.size(); ++j) {
+    EXPECT_NEAR(ha.fx[j], -hb.fx[j], kCancelRel * pull + kRoundOffRel * scale) << j;
+    EXPECT_NEAR(ha.fy[j], -hb.fy[j], kCancelRel * pull + kRoundOffRel * scale) << j;
+  }
+  // Through the whole evaluation: the inertial 4/Rev harmonics flip, the aerodynamic ones do not move.
+  const PerformanceResult rb = behind_model.evaluate(), ra = ahead_model.evaluate();
+  const double four = named(rb, "inertial").ctx[3].amplitude;
+  EXPECT_NEAR(named(ra, "inertial").ctx[3].sine, -named(rb, "inertial").ctx[3].sine, kRoundOffRel * four);
+  EXPECT_NEAR(named(ra, "inertial").cty[3].cosine, -named(rb, "inertial").cty[3].cosine, kRoundOffRel * four);
+  EXPECT_EQ(named(ra, "aerodynamic").ctx[3].sine, named(rb, "aerodynamic").ctx[3].sine);
+}
+
 }  // namespace
 }  // namespace cyclo::rotor

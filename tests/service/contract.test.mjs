@@ -94,6 +94,20 @@ test('POST /v1/performance: blade inertia, hub_loads and DMST inflow (issue 13)'
   assert.deepEqual(d.json.hub_loads.aerodynamic.ctx, d.json.harmonics.ctx);
 });
 
+test('POST /v1/performance: a centre of gravity ahead of the pitch axis flips the inertial hub load (issue 13)', async () => {
+  const blade = (xg) => ({rotor: {blade_mass_kg: 0.04, cg_behind_pitch_axis_m: xg, pitch_inertia_kg_m2: 1.2e-5}});
+  const ahead = await call('POST', '/v1/performance', {body: blade(-0.004)});
+  assert.equal(ahead.status, 200, ahead.text);
+  assertContract('POST', '/v1/performance', ahead);
+  const behind = await call('POST', '/v1/performance', {body: blade(0.004)});
+  const a = ahead.json.hub_loads.inertial.ctx[3], b = behind.json.hub_loads.inertial.ctx[3];
+  assert.ok(Math.abs(a.sine + b.sine) <= 1e-12 * b.amplitude, `${a.sine} vs ${b.sine}`);
+  assert.ok(Math.abs(a.cosine + b.cosine) <= 1e-12 * b.amplitude);
+  const far = await call('POST', '/v1/performance', {body: blade(-2.5)});
+  assert.equal(far.status, 422);
+  assert.equal(far.json.pointer, '/rotor/cg_behind_pitch_axis_m');
+});
+
 // A small synthetic record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
 function syntheticRecord() {
   const time = [], fx = [], fy = [], mz = [], pulse = [];
