@@ -776,7 +776,8 @@ paths:
         harmonics, the one baseline run (none, or more than one, is 422 with pointer /runs or /runs/i, the
         campaign document's run index) and every perturbation run. Errors about a run point at it (/runs/i/...).
         With "order_cam": true the single-step inputs are cut as POST /v1/cams would (options in "cam"),
-        stored, and returned as `cam`.
+        stored, and returned as `cam`. Every answer carries `mass_moment`: the blade's m x_g identified from all
+        the runs (issue 13); with "mass_moment": "identified" the model side uses it.
 
         A campaign with a controller (PUT /v1/campaigns/{id}/controller) answers a `CampaignControllerStep`
         instead: its runs replayed in order through the closed-loop controller (the baseline first, perturbation
@@ -2962,6 +2963,52 @@ components:
         order_cam: {type: boolean, default: false, description: 'Cut, check and store the cam of the single-step inputs.'}
         cam: {$ref: '#/components/schemas/CamOptions'}
         reference_z: {type: array, items: {type: number}, description: The target vibration (default zero).}
+        mass_moment:
+          type: string
+          enum: [case, identified]
+          default: case
+          description: |
+            The model every comparison uses (the model matrix and z, the single-step or next cam): the campaign's
+            case as given, or the total hub load with the blade mass moment m x_g the runs identify (`mass_moment`
+            of the answer; runs that cannot determine it are then 422 infeasible at /runs).
+    CampaignMassMoment:
+      type: object
+      additionalProperties: false
+      required: [status, model]
+      description: |
+        The blade's mass moment m x_g from every run's measured z by least squares against the aerodynamic model
+        (measured z = aerodynamic z + m x_g x inertial z per unit m x_g, MODEL 11.3); sd from the residual
+        scatter (noise and aerodynamic-model error alike), ci95 with Student's t. "undetermined" (with the
+        reason) when the runs cannot give it, e.g. no pitch motion.
+      properties:
+        status: {type: string, enum: [identified, undetermined]}
+        model: {type: string, enum: [case, identified], description: The model the comparisons used.}
+        reason: {type: string}
+        estimate_kg_m: {type: number}
+        sd_kg_m: {type: number}
+        ci95_kg_m: {type: number, description: 95 % half-width.}
+        dof: {type: integer}
+        entries: {type: integer, description: The z entries fitted (runs x z size).}
+        residual_rms: {type: number, description: 'Residual scatter per z entry (z units).'}
+        case_kg_m: {type: number, description: "The case's own m x_g (blade_mass_kg x cg_behind_pitch_axis_m)."}
+        runs:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              run: {type: string}
+              residual_norm: {type: number}
+              model_z: {type: array, items: {type: number}, description: The aerodynamic z plus the identified inertial part.}
+        model_case:
+          type: object
+          additionalProperties: false
+          description: With "identified", the blade and hub load the comparisons used.
+          properties:
+            blade_mass_kg: {type: number}
+            cg_behind_pitch_axis_m: {type: number}
+            pitch_inertia_kg_m2: {type: number}
+            hub_loads: {type: string, enum: [total]}
     CampaignIdentification:
       type: object
       additionalProperties: false
@@ -2971,6 +3018,7 @@ components:
         baseline_run: {type: string, description: The baseline run's id.}
         perturbation_runs: {type: array, items: {type: string}, description: 'The perturbation runs used, in order.'}
         identification: {$ref: '#/components/schemas/IdentificationResponse'}
+        mass_moment: {$ref: '#/components/schemas/CampaignMassMoment'}
         cam: {$ref: '#/components/schemas/Cam'}
     CampaignController:
       type: object
@@ -3047,6 +3095,7 @@ components:
                 predicted_v: {type: number}
                 amplitude_limited: {type: boolean}
                 step_limited: {type: boolean}
+        mass_moment: {$ref: '#/components/schemas/CampaignMassMoment'}
         cam: {$ref: '#/components/schemas/Cam'}
     PerturbationCamsRequest:
       type: object

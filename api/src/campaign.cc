@@ -1,6 +1,8 @@
 #include "cyclo/api/campaign.h"
 
 #include "cyclo/api/harmonics.h"
+#include "cyclo/rig/identification.h"
+#include "cyclo/rotor/inertial_loads.h"
 
 #include <cmath>
 
@@ -275,6 +277,7 @@ IdentificationParams decode_identification_params(Reader& root) {
   if (cam && !cam->is_object()) throw FieldError(code::kWrongType, "/cam", "an object of cam options", brief(*cam, 64));
   if (cam) p.cam_options = *cam;
   if (const json* z = root.raw("reference_z")) p.reference_z = *z;
+  p.identified_mass_moment = root.string("mass_moment", "case", {"case", "identified"}) == "identified";
   return p;
 }
 
@@ -285,9 +288,103 @@ IdentificationParams decode_identification_params(const json& body) {
   return p;
 }
 
-json run_campaign_identification(const json& case_request, const json& harmonics, const std::vector<CampaignRunRef>& runs,
+json identify_mass_moment(const json& case_request, const std::vector<CampaignRunRef>& runs, const Limits& limits) {
+  PerformanceRequest perf = decode_performance_request(case_request, limits);
+  perf.rotor_case.model.hub_loads = rotor::HubLoads::kAerodynamic;
+  const rotor::RotorModel model(perf.rotor_case);
+  const auto labels = model.vibration_labels();
+  std::vector<rig::MassMomentRun> fit_runs;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string ptr = pointer_index("/runs", i);
+    Eigen::VectorXd z = read_baseline_z(Reader(json{{"z", runs[i].z}}, ptr), labels);
+    // The run's inputs read as the case reads them (as campaign_model does).
+    const std::vector<rotor::HarmonicInput> inputs =
+        decode_performance_request(case_with(case_request, hhc_components(runs[i].hhc)), limits).rotor_case.harmonics;
+    charge(limits);
+    const auto aero = model.evaluate(inputs).vibration.z;
+    const auto unit = rotor::inertial_vibration_per_mass_moment(model, inputs);
+    fit_runs.push_back({std::move(z), Eigen::Map<const Eigen::VectorXd>(aero.data(), Eigen::Index(aero.size())),
+                        Eigen::Map<const Eigen::VectorXd>(unit.data(), Eigen::Index(unit.size()))});
+  }
+  // One blade's response per unit m x_g is of order omega^2 (N per kg m), omega^2 / force_ref in C_T units.
+  const double w = perf.rotor_case.omega_rad_s();
+  const rig::MassMomentFit f = [&] {
+    try {
+      return rig::fit_mass_moment(fit_runs, w * w / model.force_reference_n());
+    } catch (const std::invalid_argument& e) {
+      throw FieldError(code::kInfeasible, "/runs", "runs that determine the blade's mass moment m x_g", e.what(), e.what());
+    }
+  }();
+  json per_run = json::array();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Eigen::VectorXd mz = fit_runs[i].aerodynamic + f.estimate_kg_m * fit_runs[i].unit;
+    per_run.push_back({{"run", runs[i].id},
+                       {"residual_norm", f.residual_norm(Eigen::Index(i))},
+                       {"model_z", std::vector<double>(mz.data(), mz.data() + mz.size())}});
+  }
+  const double case_mxg = perf.rotor_case.rotor.blade_mass().mass_moment_kg_m();
+  json out = {{"status", "identified"},
+              {"estimate_kg_m", f.estimate_kg_m},
+              {"sd_kg_m", f.sd_kg_m},
+              {"ci95_kg_m", f.ci95_kg_m},
+              {"dof", f.dof},
+              {"entries", f.entries},
+              {"residual_rms", f.residual_rms},
+              {"case_kg_m", case_mxg},
+              {"runs", per_run}};
+  require_finite(out);
+  return out;
+}
+
+json case_with_mass_moment(const json& case_request, double mass_moment_kg_m, const std::string& pointer, const Limits& limits) {
+  const rotor::RotorGeometry g = decode_performance_request(case_request, limits).rotor_case.rotor;
+  if (!(g.blade_mass_kg > 0))
+    throw FieldError(code::kInfeasible, pointer, "a case with a blade mass (rotor.blade_mass_kg > 0)",
+                     format_number(g.blade_mass_kg) + " kg",
+                     "the identified mass moment m x_g = " + format_number(mass_moment_kg_m) +
+                         " kg m needs the blade's mass to place its centre of gravity; state rotor.blade_mass_kg");
+  const double xg = mass_moment_kg_m / g.blade_mass_kg;
+  json c = case_request;
+  json& rotor = c["rotor"];
+  if (!rotor.is_object()) rotor = json::object();
+  rotor["blade_mass_kg"] = g.blade_mass_kg;
+  rotor["cg_behind_pitch_axis_m"] = xg;
+  rotor["pitch_inertia_kg_m2"] = std::max(g.pitch_inertia_kg_m2, g.blade_mass_kg * xg * xg);
+  json& model = c["model"];
+  if (!model.is_object()) model = json::object();
+  model["hub_loads"] = "total";
+  with_pointer_prefix(pointer, [&] { return decode_performance_request(c, limits); });
+  return c;
+}
+
+MassMomentStep campaign_mass_moment(const json& case_request, const std::vector<CampaignRunRef>& runs,
+                                    const IdentificationParams& params, const Limits& limits) {
+  MassMomentStep step{nullptr, case_request};
+  try {
+    step.report = identify_mass_moment(case_request, runs, limits);
+  } catch (const FieldError& e) {
+    if (params.identified_mass_moment || e.code != code::kInfeasible) throw;
+    step.report = {{"status", "undetermined"}, {"reason", e.detail.empty() ? std::string(e.what()) : e.detail}};
+  }
+  step.report["model"] = params.identified_mass_moment ? "identified" : "case";
+  if (params.identified_mass_moment) {
+    step.model_case = case_with_mass_moment(case_request, step.report.at("estimate_kg_m").get<double>(), "/mass_moment", limits);
+    const json& r = step.model_case.at("rotor");
+    step.report["model_case"] = {{"blade_mass_kg", r.at("blade_mass_kg")},
+                                 {"cg_behind_pitch_axis_m", r.at("cg_behind_pitch_axis_m")},
+                                 {"pitch_inertia_kg_m2", r.at("pitch_inertia_kg_m2")},
+                                 {"hub_loads", "total"}};
+  }
+  return step;
+}
+
+json run_campaign_identification(const json& case_request_as_given, const json& harmonics, const std::vector<CampaignRunRef>& runs,
                                  const IdentificationParams& params, const Limits& limits, const CamCutter& cut) {
+  // The model side of every comparison: the case as given, or with the identified mass moment.
+  MassMomentStep mm = campaign_mass_moment(case_request_as_given, runs, params, limits);
+  const json& case_request = mm.model_case;
   json out = identify_campaign(case_request, harmonics, runs, params.reference_z, limits);
+  out["mass_moment"] = std::move(mm.report);
   if (!params.order_cam) return out;
   const json& inputs = out["identification"].at("single_step").at("inputs");
   const json request = single_step_cam_request(case_request, out["identification"], params.cam_options);

@@ -78,9 +78,12 @@ CampaignControllerSettings decode_campaign_controller(const json& settings, cons
   return s;
 }
 
-json run_campaign_controller(const json& case_request, const json& harmonics, const json& settings,
+json run_campaign_controller(const json& case_request_as_given, const json& harmonics, const json& settings,
                              const std::vector<CampaignRunRef>& runs, const IdentificationParams& params,
                              const Limits& limits, const CamCutter& cut) {
+  // The model side (the start matrix, the cam): the case as given, or with the identified mass moment.
+  MassMomentStep mm = campaign_mass_moment(case_request_as_given, runs, params, limits);
+  const json& case_request = mm.model_case;
   CampaignControllerSettings s = with_pointer_prefix("/controller", [&] {
     return decode_campaign_controller(settings, case_request, harmonics, limits);
   });
@@ -178,6 +181,7 @@ json run_campaign_controller(const json& case_request, const json& harmonics, co
                        {"measured_j", measured_j},
                        {"estimate", estimate},
                        {"next", next}};
+  out["mass_moment"] = std::move(mm.report);
   require_finite(out);
   if (params.order_cam) {
     if (!step.usable())

@@ -7,4 +7,6 @@ add_library(cyclo_rig
 )
 add_library(cyclo::rig ALIAS cyclo_rig)
 target_include_directories(cyclo_rig PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cyclo_rig PUBLIC Eigen3::Eigen)
+# Boost.Math (header-only, libboost-dev): Student's t quantile of the mass-moment fit's confidence.
+find_package(Boost REQUIRED)
+target_link_libraries(cyclo_rig PUBLIC Eigen3::Eigen PRIVATE Boost::headers)

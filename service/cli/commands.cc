@@ -114,6 +114,14 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   out.update(controller.is_null() ? api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {}, cut)
                                   : api::run_campaign_controller(head.case_request, head.harmonics, controller, refs, params, {}, cut));
   if (params.order_cam) out["cam_dir"] = opt.out_dir;
+  if (const api::json& mm = out["mass_moment"]; !opt.quiet && mm.is_object()) {
+    if (mm.value("status", "") == "identified")
+      std::fprintf(stderr, "cyclo campaign: blade mass moment m x_g %.4g +- %.2g kg m (95 %%; the case's %.4g), model side: %s\n",
+                   mm["estimate_kg_m"].get<double>(), mm["ci95_kg_m"].get<double>(), mm["case_kg_m"].get<double>(),
+                   mm["model"].get<std::string>().c_str());
+    else
+      std::fprintf(stderr, "cyclo campaign: blade mass moment not determined: %s\n", mm.value("reason", "").c_str());
+  }
   return out;
 }
 

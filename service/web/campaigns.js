@@ -938,10 +938,23 @@ function showIdentification(doc) {
   if (atStep) cell(fr, expo(id.model.at_single_step.j), 'model');
 }
 
+// The blade's mass moment m x_g the runs identify (least squares against the aerodynamic model), beside the case's.
+function showMassMoment(mm) {
+  const p = $('mass_moment');
+  p.hidden = !mm;
+  if (!mm) return;
+  const used = mm.model === 'identified' ? 'the comparisons use it (total hub load)' : "the comparisons use the case's blade";
+  p.textContent = mm.status !== 'identified' ? `Blade mass moment m x_g: not determined (${mm.reason}); ${used}.`
+    : `Blade mass moment m x_g from ${mm.runs.length} runs: ${expo(mm.estimate_kg_m)} ± ${expo(mm.ci95_kg_m)} kg m (95 %, sd ${expo(mm.sd_kg_m)})` +
+      ` · the case's ${expo(mm.case_kg_m)} kg m · residual rms ${expo(mm.residual_rms)}; ${used}.`;
+}
+
 async function identify(order) {
   if (!current) return;
   const body = order ? {order_cam: true, cam: {bearing_od_mm: numberOf($('bearing_od_mm'))}} : {};
+  if ($('ident_mass_moment').value === 'identified') body.mass_moment = 'identified';
   const doc = await call('POST', current.links.identification, body);
+  showMassMoment(doc.mass_moment);
   if (doc.controller) {
     loopStep = {campaign: current.id, doc};
     $('identification').hidden = true;

@@ -640,6 +640,19 @@ test('the CLI campaign and the stored campaign identify the same matrix and sing
   assert.deepEqual(cli.identification, svc2.json.identification);
   assert.equal(cli.baseline_run, 'runs/0');
   assert.deepEqual(cli.perturbation_runs, ['runs/1', 'runs/2']);
+  // The blade's mass moment from the same runs: they are the aerodynamic model's, so m x_g is zero to round-off
+  // (beside the case's 2.2e-4 kg m); with "identified" the comparisons use that blade.
+  assert.equal(svc2.json.mass_moment.status, 'identified');
+  assert.equal(svc2.json.mass_moment.model, 'case');
+  assert.equal(cli.mass_moment.estimate_kg_m, svc2.json.mass_moment.estimate_kg_m);
+  assert.ok(Math.abs(svc2.json.mass_moment.estimate_kg_m) < 1e-9 * svc2.json.mass_moment.case_kg_m, svc2.json.mass_moment.estimate_kg_m);
+  const svc3 = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {mass_moment: 'identified'}});
+  assert.equal(svc3.status, 200, svc3.text);
+  assertContract('POST', '/v1/campaigns/{id}/identification', svc3);
+  assert.equal(svc3.json.mass_moment.model, 'identified');
+  assert.equal(svc3.json.mass_moment.model_case.hub_loads, 'total');
+  // m x_g = 0: the total hub load is the aerodynamic one, so the model's matrix is the case's.
+  assert.ok(Math.abs(svc3.json.identification.model.relative_difference - svc2.json.identification.model.relative_difference) < 1e-9);
 
   // Driven by a controller, both replay the same runs through it and propose the same next input.
   const controller = {identification: 'rls', start: 'perturbations', measurement_sd: 1e-4};

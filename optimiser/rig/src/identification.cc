@@ -1,5 +1,7 @@
 #include "cyclo/rig/identification.h"
 
+#include <boost/math/distributions/students_t.hpp>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
@@ -45,6 +47,52 @@ Identification identify(const Eigen::VectorXd& z0, const std::vector<Identificat
   id.residual_norm = res.colwise().norm().transpose();
   id.residual_rms = std::sqrt(res.squaredNorm() / double(res.size()));
   return id;
+}
+
+MassMomentFit fit_mass_moment(const std::vector<MassMomentRun>& runs, double unit_scale) {
+  if (runs.empty()) throw std::invalid_argument("no measured runs: the mass moment needs at least one");
+  const Eigen::Index m = runs.front().measured.size();
+  double gg = 0, gy = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const MassMomentRun& r = runs[k];
+    if (r.measured.size() != m || r.aerodynamic.size() != m || r.unit.size() != m)
+      throw std::invalid_argument("run " + std::to_string(k) + ": measured, aerodynamic and unit vectors of unequal sizes");
+    if (!r.measured.allFinite() || !r.aerodynamic.allFinite() || !r.unit.allFinite())
+      throw std::invalid_argument("run " + std::to_string(k) + ": a value that is not finite");
+    gg += r.unit.squaredNorm();
+    gy += r.unit.dot(r.measured - r.aerodynamic);
+    n += int(m);
+  }
+  if (n < 2) throw std::invalid_argument("one measured entry cannot give the mass moment and its scatter");
+  const double floor = 1e-9 * unit_scale * std::sqrt(double(n));
+  if (!(std::sqrt(gg) > floor)) {
+    char b[300];
+    std::snprintf(b, sizeof b,
+                  "the runs cannot determine the mass moment: the inertial response per unit m x_g is %.3g over them, "
+                  "indistinguishable from none (below %.3g); runs with pitch motion (a nonzero eccentricity or inputs) "
+                  "are needed",
+                  std::sqrt(gg), floor);
+    throw std::invalid_argument(b);
+  }
+  MassMomentFit f;
+  f.runs = int(runs.size());
+  f.entries = n;
+  f.dof = n - 1;
+  f.response_norm = std::sqrt(gg);
+  f.estimate_kg_m = gy / gg;
+  f.residual_norm.resize(Eigen::Index(runs.size()));
+  double ss = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const Eigen::VectorXd e = runs[k].measured - runs[k].aerodynamic - f.estimate_kg_m * runs[k].unit;
+    f.residual_norm(Eigen::Index(k)) = e.norm();
+    ss += e.squaredNorm();
+  }
+  f.residual_rms = std::sqrt(ss / f.dof);
+  f.sd_kg_m = f.residual_rms / f.response_norm;
+  const boost::math::students_t t(f.dof);
+  f.ci95_kg_m = boost::math::quantile(t, 0.975) * f.sd_kg_m;
+  return f;
 }
 
 }  // namespace cyclo::rig

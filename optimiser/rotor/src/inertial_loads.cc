@@ -191,4 +191,21 @@ CYCLO_INSTANTIATE_INERTIAL(Jet<16>)
 CYCLO_INSTANTIATE_INERTIAL(Jet<34>)
 #undef CYCLO_INSTANTIATE_INERTIAL
 
+std::vector<double> inertial_vibration_per_mass_moment(const RotorModel& model, std::span<const HarmonicInput> harmonics) {
+  const PerformanceCase& c = model.performance_case();
+  const RotorFrame frame{c.omega_rad_s(), c.rotor.radius_m, c.rotor.blade_count};
+  const auto kin = model.kinematics<double>(harmonics);
+  std::vector<std::vector<PitchSample<double>>> grids(kin.grids.size());
+  for (std::size_t q = 0; q < kin.grids.size(); ++q) {
+    grids[q].reserve(kin.grids[q].size());
+    for (const auto& k : kin.grids[q]) grids[q].push_back({k.sin_theta, k.cos_theta, k.dtheta_rad_s, k.d2theta_rad_s2});
+  }
+  const InertialHubBasis<double> basis = inertial_hub_basis<double>(frame, grids);
+  HubRevolution<double> hub;
+  hub.fx = basis.fx_per_kg_m;
+  hub.fy = basis.fy_per_kg_m;
+  hub.qz = basis.qz_per_kg_m;
+  return model.vibration_vector<double>(hub);
+}
+
 }  // namespace cyclo::rotor

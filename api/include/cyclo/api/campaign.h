@@ -106,14 +106,42 @@ json identify_campaign(const json& case_request, const json& harmonics, const st
 /// The cam request that carries the single step: the case plus its inputs and the cam options.
 json single_step_cam_request(const json& case_request, const json& identification, const json& cam_options);
 
-/// The parameters of a campaign's identification step: {"order_cam", "cam", "reference_z"} (the service's
-/// body, members of the CLI's campaign file). Reads them from `root` (does not finish it); "cam" without
-/// "order_cam" is a conflict.
+/// The blade's mass moment m x_g from a campaign's measured runs (issue 13; README "The blade's mass moment from
+/// a campaign"): the inertial hub load is linear in m x_g, so with every run's measured z, the aerodynamic model's
+/// z at its inputs (model.hub_loads "aerodynamic", whatever the case says) and the inertial z per unit m x_g
+/// (rotor/inertial_loads.h), least squares over all the runs' entries (rig::fit_mass_moment). Every run counts,
+/// whatever its kind. Answers {"status": "identified", "estimate_kg_m", "sd_kg_m", "ci95_kg_m", "dof", "entries",
+/// "residual_rms", "case_kg_m", "runs": [{"run", "residual_norm", "model_z"}]} (model_z: the aerodynamic model
+/// plus the identified inertial part). Runs that cannot determine it are 422 infeasible at /runs.
+json identify_mass_moment(const json& case_request, const std::vector<CampaignRunRef>& runs, const Limits& limits = {});
+
+/// The case whose model is the total hub load with the blade's mass moment `mass_moment_kg_m`: model.hub_loads
+/// "total", the case's blade mass kept, x_g = m x_g / m, and I_p raised to m x_g^2 when below it (the hub force does
+/// not depend on I_p). A case with no blade mass is 422 infeasible at `pointer`.
+json case_with_mass_moment(const json& case_request, double mass_moment_kg_m, const std::string& pointer,
+                           const Limits& limits = {});
+
+/// The parameters of a campaign's identification step: {"order_cam", "cam", "reference_z", "mass_moment"} (the
+/// service's body, members of the CLI's campaign file). Reads them from `root` (does not finish it); "cam"
+/// without "order_cam" is a conflict. "mass_moment" says which model every comparison uses: "case" (the
+/// default: the case as given, its own blade and hub_loads) or "identified" (the total hub load with the mass
+/// moment the runs identify: the model matrix, the model's z and the single-step cam).
 struct IdentificationParams {
   bool order_cam = false;
   json cam_options = nullptr;  ///< an object, or null
   json reference_z = nullptr;  ///< as given (checked by the identification), or null
+  bool identified_mass_moment = false;  ///< "mass_moment": "identified"
 };
+
+/// The identification step's mass moment: the report (identify_mass_moment's, or {"status": "undetermined",
+/// "reason"} when the runs cannot give it and the case's model is used), with "model": "case" | "identified",
+/// and the case every comparison uses. With "identified", undetermined is the 422 of identify_mass_moment.
+struct MassMomentStep {
+  json report;
+  json model_case;
+};
+MassMomentStep campaign_mass_moment(const json& case_request, const std::vector<CampaignRunRef>& runs,
+                                    const IdentificationParams& params, const Limits& limits = {});
 IdentificationParams decode_identification_params(Reader& root);
 /// The same from a whole body (the service's; an empty body is {}), finished.
 IdentificationParams decode_identification_params(const json& body);

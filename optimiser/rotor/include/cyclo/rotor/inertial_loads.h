@@ -142,6 +142,12 @@ InertialHubBasis<T> inertial_hub_basis(const RotorFrame& frame, std::span<const 
 template <typename T>
 HubRevolution<T> inertial_hub_loads(const InertialHubBasis<T>& basis, const BladeMassProperties& mass);
 
+/// The vibration vector (MODEL 7, the model's labels) of the inertial hub load per unit mass moment m x_g
+/// (C_T units per kg m) at these harmonic inputs: the regressor of a campaign's m x_g identification. The
+/// inertial hub load of blades (m, x_g, I_p) is m x_g times this exactly (the centrifugal part cancels over the
+/// rotor, I_p does not reach the hub force), whatever the air and the aerodynamics model.
+std::vector<double> inertial_vibration_per_mass_moment(const RotorModel& model, std::span<const HarmonicInput> harmonics);
+
 /// Harmonics n = 1..count of hub series as coefficients, like PerformanceResult's: ctx = fx / force_ref,
 /// cty = fy / force_ref, cq = -qz / (force_ref R) (torque required, MODEL 7).
 struct HubHarmonics {
