@@ -232,6 +232,63 @@ TEST(Dmst, AsymmetricLoadingShowsAsXAndYAsymmetryOfTheInflow) {
               sa, cb, sb);
 }
 
+// The tube rule (dmst.h, "Tube rule"; README): one tube pair along +Y (psi_T = 90 deg), the upstream half
+// (blades at 0..180 deg) carrying a force a along +Y, the downstream half b. Samples at half steps keep every
+// sample inside one window, so T_u = Nb a / 2 and T_d = Nb b / 2 exactly.
+std::vector<double> update_for_half_loads(const DmstInflow& dmst, double a, double b) {
+  std::vector<double> psi(kSamples), fx(kSamples, 0.0), fy(kSamples);
+  for (int j = 0; j < kSamples; ++j) {
+    psi[j] = 2.0 * kPi * (j + 0.5) / kSamples;
+    fy[j] = psi[j] < kPi ? a : b;
+  }
+  const DmstForces<double> f{psi, fx, fy, double(kBlades)};
+  std::vector<double> x = dmst.uniform_start(0.5, 0.5 * kPi), g(x.size());
+  dmst.update<double>(x, {&f, 1}, g);
+  return g;
+}
+
+TEST(Dmst, TubeRuleKeepsEachTubesMomentumWhenAHalfLoadsAgainstTheFlow) {
+  const DmstGeometry geo = bath(1);
+  const DmstInflow dmst(geo);
+  const double two_rho_a = 2.0 * geo.density_kg_m3 * dmst.tube_area_m2(0);
+  auto half = [](double f) { return kBlades * f / 2.0; };
+  // Both halves with the flow: Paraschivoiu's two actuators, each balance exact.
+  {
+    const auto g = update_for_half_loads(dmst, 0.2, 0.1);
+    const double wu = g[0], vd = 2.0 * g[0] + g[1];
+    EXPECT_NEAR(two_rho_a * wu * wu, half(0.2), kCorrespondenceRel * half(0.2));
+    EXPECT_NEAR(two_rho_a * vd * g[1], half(0.1), kCorrespondenceRel * half(0.2));
+  }
+  // Halves loaded in opposite senses: whatever the split, the tube's own momentum T_u + T_d = 2 rho A (w_u + w_d)^2
+  // holds, and the velocities lie within [0, 2 s], s = w_u + w_d: the flow is the net load's.
+  for (auto [a, b] : {std::pair{-0.3, 0.4}, std::pair{0.4, -0.3}, std::pair{-0.05, 0.06}, std::pair{0.06, -0.05}}) {
+    const auto g = update_for_half_loads(dmst, a, b);
+    const double s = g[0] + g[1], vd = 2.0 * g[0] + g[1];
+    const double net = half(a) + half(b);
+    EXPECT_NEAR(two_rho_a * s * s, net, kCorrespondenceRel * (std::abs(half(a)) + std::abs(half(b)))) << a << " " << b;
+    EXPECT_GE(g[0], 0.0);
+    EXPECT_LE(g[0], s * (1 + 1e-15));
+    EXPECT_GE(vd, 0.0);
+    EXPECT_LE(vd, 2.0 * s * (1 + 1e-15));
+  }
+  // The rule this replaced (a half loaded against the flow induces nothing and the other balances alone) made a
+  // tube of two opposite halves of nearly equal size carry the larger half's flow: here 0.06 against -0.05 would
+  // have given the downstream half sqrt(T_d / (2 rho A)), 2.4 times the net load's s.
+  {
+    const auto g = update_for_half_loads(dmst, -0.05, 0.06);
+    const double s = std::sqrt((half(0.06) + half(-0.05)) / two_rho_a), alone = std::sqrt(half(0.06) / two_rho_a);
+    EXPECT_EQ(g[0], 0.0);                               // the opposing first half sees nothing
+    EXPECT_NEAR(g[1], s, kCorrespondenceRel * s);       // the second the net load's flow
+    EXPECT_GT(alone / s, 2.4);
+  }
+  // A net load against the mean flow: no flow through the tube.
+  for (auto [a, b] : {std::pair{-0.3, 0.2}, std::pair{0.2, -0.3}, std::pair{0.1, -0.11}}) {
+    const auto g = update_for_half_loads(dmst, a, b);
+    EXPECT_EQ(g[0], 0.0) << a << " " << b;
+    EXPECT_EQ(g[1], 0.0) << a << " " << b;
+  }
+}
+
 TEST(Dmst, ZeroThrustGivesZeroInflow) {
   const std::vector<double> psi = azimuths();
   const DmstInflow dmst(bath(12));

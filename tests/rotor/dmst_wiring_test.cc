@@ -194,5 +194,24 @@ TEST(DmstWiring, XAndYFourRevAmplitudesDifferAtFortyDegrees) {
   EXPECT_LT(speed(90), speed(270));
 }
 
+// Low pitch (issue 13): the field converges from 2 to 40 deg on the default rotor (18 tubes) and at 36 tubes; with
+// the tube rule the fixed point exists where the rule it replaced had none below about 8 deg (README, "Low pitch").
+TEST(DmstWiring, ConvergesFromTwoToFortyDegreesPitch) {
+  for (int tubes : {18, 36}) {
+    for (double amplitude : {2.0, 5.0, 8.0, 20.0, 40.0}) {
+      PerformanceCase c;
+      c.rpm = 600.0;
+      c.eccentricity_m = EccentricLinkage(c.rotor).eccentricity_for_peak(amplitude * kRadPerDeg);
+      c.model.inflow = "dmst";
+      c.model.dmst_tubes = tubes;
+      const PerformanceResult r = RotorModel(c).evaluate();
+      EXPECT_TRUE(r.inflow.converged) << tubes << " tubes, " << amplitude << " deg: " << r.inflow.iterations << " iterations";
+      EXPECT_GT(r.mean.thrust_n, 0.0);
+      std::printf("dmst %2d tubes, %4.1f deg: %3d iterations, thrust %.4f N, axis %.2f deg\n", tubes, amplitude,
+                  r.inflow.iterations, r.mean.thrust_n, r.inflow.direction_rad * kDegPerRad);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cyclo::rotor

@@ -64,6 +64,43 @@ T wrap_pi(const T& a) {
   return a - k * 2.0 * kPiD;
 }
 
+// One tube's velocities from its two half loads (N along e_T): the tube rule of dmst.h. The tube's own momentum sets
+// the flow, T_k = T_u + T_d = 2 rho A s^2 (none for T_k <= 0); the upstream half sees V_u = sqrt(T_u / (2 rho A))
+// (Paraschivoiu's upstream actuator; 0 when it loads against the flow, capped at s when the downstream half does),
+// the downstream V_d = V_u + s (its actuator in the upstream wake: T'_d = 2 rho A V_d (V_d - 2 V_u)). t_up and
+// t_down are the half loads these velocities balance: T_u and T_d themselves where both halves load the flow.
+template <typename T>
+struct TubeVelocities {
+  T vu = 0.0, vd = 0.0;          ///< along -e_T at the upstream and downstream halves
+  T t_up = 0.0, t_down = 0.0;    ///< the loads (N, along e_T) the velocities balance
+  bool upstream_opposes = false; ///< the upstream half loads against the flow, or the tube has none
+  bool capped = false;           ///< V_u capped at s (the downstream half loads against the flow)
+};
+
+template <typename T>
+T root_or_zero(const T& a) {  // sqrt for a > 0, else 0 (no infinite derivative at 0)
+  return value(a) > 0.0 ? T(sqrt(a)) : T(0.0);
+}
+
+template <typename T>
+TubeVelocities<T> tube_velocities(const T& tu, const T& td, double two_rho_a) {
+  TubeVelocities<T> v;
+  const T tk = tu + td;
+  if (!(value(tk) > 0.0)) {  // the tube's net load does not push the air along the mean flow: no flow
+    v.upstream_opposes = true;
+    return v;
+  }
+  const T s = sqrt(tk / two_rho_a);
+  T wu = root_or_zero<T>(tu / two_rho_a);
+  v.upstream_opposes = !(value(tu) > 0.0);
+  if (value(wu) > value(s)) wu = s, v.capped = true;
+  v.vu = wu;
+  v.vd = wu + s;
+  v.t_up = two_rho_a * wu * wu;
+  v.t_down = tk - v.t_up;
+  return v;
+}
+
 }  // namespace
 
 const char* to_string(TubeHalf h) { return h == TubeHalf::kUpstream ? "upstream" : "downstream"; }
@@ -222,31 +259,11 @@ DmstUpdateInfo DmstInflow::update(std::span<const T> x, std::span<const DmstForc
     return info;
   }
   for (int k = 0; k < n; ++k) {
-    const double two_rho_a = 2.0 * rho * area_[k];
-    const T& tu = loads.upstream_n[k];
-    const T& td = loads.downstream_n[k];
-    // An upstream half whose load does not push the air along -e_T induces nothing (header: "Unloaded halves").
-    T gu = 0.0;
-    if (value(tu) > 0.0) {
-      gu = sqrt(tu / two_rho_a);
-    } else {
-      ++info.unloaded_upstream_halves;
-    }
-    const T ve = 2.0 * gu;
-    T gd = 0.0;
-    if (value(ve) == 0.0) {
-      if (value(td) > 0.0) gd = sqrt(td / two_rho_a);
-    } else {
-      const T disc = ve * ve / 4.0 + td / two_rho_a;
-      if (value(disc) >= 0.0) {
-        gd = -ve / 2.0 + sqrt(disc);
-      } else {
-        gd = -ve / 2.0;
-        ++info.unsolvable_tubes;
-      }
-    }
-    g[upstream_index(k)] = gu;
-    g[downstream_index(k)] = gd;
+    const TubeVelocities<T> v = tube_velocities<T>(loads.upstream_n[k], loads.downstream_n[k], 2.0 * rho * area_[k]);
+    info.unloaded_upstream_halves += v.upstream_opposes ? 1 : 0;
+    info.unsolvable_tubes += v.capped ? 1 : 0;
+    g[upstream_index(k)] = v.vu;
+    g[downstream_index(k)] = v.vd - 2.0 * v.vu;
   }
   g[direction_index()] = psi_t + wrap_pi<T>(atan2(loads.mean_fy_n, loads.mean_fx_n) - psi_t);
   return info;
@@ -261,18 +278,13 @@ void DmstInflow::residual(std::span<const T> x, std::span<const DmstForces<T>> b
   const DmstTubeLoads<T> loads = tube_loads<T>(x, blades);
   for (int k = 0; k < n; ++k) {
     const double two_rho_a = 2.0 * rho * area_[k];
+    const TubeVelocities<T> v = tube_velocities<T>(loads.upstream_n[k], loads.downstream_n[k], two_rho_a);
     const T& wu = x[upstream_index(k)];
-    const T& wd = x[downstream_index(k)];
-    // An unloaded half's balance is w = 0 (the update's rule), written with its load taken as zero.
-    const T& tu = loads.upstream_n[k];
-    const T& td = loads.downstream_n[k];
-    r[upstream_index(k)] = (value(tu) > 0.0 ? tu : T(0.0)) - two_rho_a * abs(wu) * wu;
-    const bool unloaded_down = !(value(tu) > 0.0) && !(value(td) > 0.0);
-    // Where the downstream relation has no root the update takes its least load, -2 rho A w_u^2 at w_d = -w_u:
-    // the residual with the load clamped there has the update's clamped value as its root.
-    const T least = -two_rho_a * wu * wu;
-    const T td_eff = unloaded_down ? T(0.0) : (value(td) < value(least) ? least : td);
-    r[downstream_index(k)] = td_eff - two_rho_a * abs(2.0 * wu + wd) * wd;
+    const T vd = 2.0 * wu + x[downstream_index(k)];
+    // Each half's balance with the load the tube rule gives it (tube_velocities): T' = 2 rho A |V_in + w| w, V_in the
+    // velocity the flow brings to the half (0 upstream, the upstream wake 2 w_u downstream).
+    r[upstream_index(k)] = v.t_up - two_rho_a * abs(wu) * wu;
+    r[downstream_index(k)] = v.t_down - two_rho_a * abs(vd) * (vd - 2.0 * wu);
   }
   const T thrust = sqrt(loads.mean_fx_n * loads.mean_fx_n + loads.mean_fy_n * loads.mean_fy_n);
   r[direction_index()] = value(thrust) <= g_.zero_thrust_n

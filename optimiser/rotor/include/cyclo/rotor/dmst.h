@@ -58,21 +58,35 @@
 //   downstream  T_d,k = 2 rho A_k |2 w_u,k + w_d,k| w_d,k
 //   axis        psi_T = atan2(F_bar)
 //
-// Update g(x) (b), solving each relation for its induction at the loads T_w(x):
+// Update g(x) (b), solving each tube's relations for its velocities at the loads T_w(x) (the tube rule):
 //
-//   g_u,k = sqrt(T_u,k / (2 rho A_k))  for T_u,k > 0,  0 otherwise (unloaded halves, below)
-//   g_d,k = -V_e/2 + sqrt(V_e^2/4 + T_d,k / (2 rho A_k)),  V_e = 2 g_u,k  (the root continuous with g_d = 0 at T_d = 0;
-//           with V_e = 0 the same rule as upstream; where the square root's argument is negative the downstream half
-//           would have to stop its incoming wake: momentum theory has no solution there, g_d = -V_e/2 and the update
-//           counts it)
+//   T_k = T_u,k + T_d,k > 0:  s = sqrt(T_k / (2 rho A_k))                     (the tube's own momentum, exact)
+//                            V_u = min(sqrt(T_u,k / (2 rho A_k)), s)  for T_u,k > 0, else 0
+//                            V_d = V_u + s                              (so g_u = V_u, g_d = V_d - 2 V_u = s - V_u)
+//   T_k <= 0:                V_u = V_d = 0
 //
-// Unloaded halves (choice). Near the tube edges the blades' force along e_T is their drag-like tangential force and
-// can point along +e_T: the half pushes the air against the induced flow. In hover there is no free stream to carry
-// a tube through such an actuator, and a reversed upstream flow (w_u < 0) fed into a downstream half that pushes
-// along -e_T leaves that half without a momentum solution, so the field has no fixed point (the first wiring of this
-// model into the rotor met exactly that at 40 deg with 2 to 36 tubes). As blade-element momentum theory does for a
-// hovering rotor's negatively loaded sections, a half whose load is not positive induces nothing (w = 0; its
-// residual below is w = 0); its load still counts in the mean thrust and in the axis.
+// Where both halves load the flow (T_u, T_d >= 0) this is Paraschivoiu's pair exactly: g_u = sqrt(T_u / (2 rho A))
+// and g_d the root of the downstream balance continuous with g_d = 0 at T_d = 0. A downstream half loaded against
+// the flow (T_d < 0 < T_k) keeps the same algebra (it slows the upstream wake: g_d < 0) until V_u would exceed s,
+// where V_u is capped at s.
+//
+// Tube rule (choice; it replaces an earlier "unloaded halves" rule). Near the tube edges, and everywhere at low
+// pitch, the blades' force along e_T is dominated by the virtual-camber radial lift and the drag-like tangential
+// force, which change sign between the halves: |T_u|, |T_d| >> |T_u + T_d|. In hover there is no free stream to
+// carry a tube through a half that pushes the air against the flow. The earlier rule let such a half induce
+// nothing and balanced the other half alone, T_d = 2 rho A V_d^2: that drops the opposing half's momentum, so a
+// tube of two nearly equal and opposite halves carried the larger half's flow although its net load is nearly
+// zero. At low pitch those fabricated flows are larger than the thrust supports and turn the mean force away
+// from the tube axis: with one tube pair at 5 deg, for every axis psi_T held fixed, the converged tubes gave a
+// mean force 105 to 180 deg from the axis, so no axis was self-consistent (the field had no fixed point below
+// about 8 deg for any tube count). The tube rule keeps each tube's momentum T_u + T_d = 2 rho A_k (w_u + w_d)^2
+// always (the sum relation below), splits it between the halves as DMST does where both load the flow, and lets
+// the flow vanish with the tube's net load: velocities lie in [0, 2 s]. A tube whose net load pushes the air
+// against the mean flow induces nothing (as blade-element momentum theory treats a hovering rotor's negatively
+// loaded annuli; reversing such a tube's flow diverged at 40 deg with 18 and 36 tubes, the edge tubes' tiny
+// cross-sections giving velocities without bound). Its loads still count in the mean thrust and the axis.
+// Paraschivoiu's Glauert-type correction for high induction (a > 0.4, the turbulent-wake state of a windmill)
+// is written for an induction factor of a free stream; in hover there is none, so it does not apply here.
 //   g_psi = psi_T + wrap(atan2(F_bar) - psi_T)
 //
 // A mean thrust at or below zero_thrust_n gives zero inductions (MODEL 5: zero thrust, zero inflow).
@@ -146,8 +160,8 @@ struct DmstTubeLoads {
 /// What an update met: tubes outside momentum theory's range, or zero thrust.
 struct DmstUpdateInfo {
   bool zero_thrust = false;
-  int unloaded_upstream_halves = 0;  ///< upstream halves with a load <= 0 along e_T: no induction (header)
-  int unsolvable_tubes = 0; ///< downstream halves past the point where their wake would stop (clamped)
+  int unloaded_upstream_halves = 0;  ///< tubes whose upstream half loads against the flow, or with no flow (header)
+  int unsolvable_tubes = 0; ///< tubes whose upstream velocity was capped at the tube's s (downstream half opposing)
 };
 
 class DmstInflow {
@@ -187,9 +201,10 @@ class DmstInflow {
   template <typename T>
   DmstUpdateInfo update(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> g) const;
 
-  /// (c) Momentum residuals: r[k] = T_u,k - 2 rho A_k |w_u| w_u, r[n + k] = T_d,k - 2 rho A_k |V_d| w_d (N) (an
-  /// unloaded half's load taken as 0; a downstream load below the relation's least, -2 rho A_k w_u^2, taken as that),
-  /// r[2n] = wrap(atan2(F_bar) - psi_T) (rad; 0 at zero thrust).
+  /// (c) Momentum residuals: r[k] = T'_u,k - 2 rho A_k |w_u| w_u, r[n + k] = T'_d,k - 2 rho A_k |V_d| w_d (N), T' the
+  /// half loads the tube rule balances (the loads themselves where both halves load the flow; 2 rho A V_u^2 and
+  /// T_k - 2 rho A V_u^2 otherwise, 0 for a tube without flow), r[2n] = wrap(atan2(F_bar) - psi_T) (rad; 0 at zero
+  /// thrust). Its root is g's fixed point.
   template <typename T>
   void residual(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> r) const;
 
