@@ -514,6 +514,29 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/cams/{id}/loads.svg:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamLoads
+      summary: M_pin, the groove force by wall and the contact pressure against azimuth, SVG (inline)
+      description: |
+        Drawn from the stored manifest's `loads` (the plot is not stored): the same SVG as `cyclo cam` writes as
+        loads.svg. A cam whose manifest has no loads (stored before cams carried them) is 404 saying so.
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The plot.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="cam-ID-loads.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /healthz:
     get:
       operationId: health
@@ -1923,7 +1946,7 @@ components:
             dxf: {type: string}
             svg: {type: string}
             departure_svg: {type: string}
-            loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service does not store it.'}
+            loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service draws it from the manifest (GET /v1/cams/{id}/loads.svg).'}
             manifest: {type: string}
             3mf: {type: string, description: 'cam.3mf, the same mesh as a 3MF package; absent when there is no mesh (a draft whose outlines cross).'}
     HarmonicList:
@@ -2459,6 +2482,7 @@ components:
             preview: {type: string}
             departure: {type: string}
             3mf: {type: string, description: 'The 3MF package (GET /v1/cams/{id}/cam.3mf); absent when the cam has none.'}
+            loads: {type: string, description: 'The loads plot (GET /v1/cams/{id}/loads.svg); absent when the manifest has no loads.'}
         manifest: {$ref: '#/components/schemas/CamManifest'}
     CamList:
       type: object
@@ -2956,6 +2980,7 @@ components:
             preview: {type: string}
             departure: {type: string}
             3mf: {type: string, description: The cam's 3MF package; absent when it has none.}
+            loads: {type: string, description: The loads plot; absent when the manifest has no loads.}
     CampaignIdentificationRequest:
       type: object
       additionalProperties: false

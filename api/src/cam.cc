@@ -17,6 +17,7 @@ namespace cyclo::api {
 namespace {
 
 using rotor::kDegPerRad;
+using rotor::kRadPerDeg;
 using rotor::kPi;
 
 
@@ -510,6 +511,57 @@ CamArtifacts run_cam(const json& body, const Limits& limits, const CamStamp& sta
                  limits, false);
   if (!out.threemf.empty()) m["files"]["3mf"] = "cam.3mf";
   return out;
+}
+
+namespace {
+
+// caption() from a manifest's "pitch" (its eccentricity, peak and resolved inputs): the same text.
+std::string caption_of_manifest(const json& pitch) {
+  std::string s = fmt("e = %.3f mm (peak %+.2f deg)", pitch.at("eccentricity_mm").get<double>(), pitch.at("peak_deg").get<double>());
+  const json& hhc = pitch.at("hhc");
+  for (const auto& h : hhc)
+    s += fmt(", %.0f/rev %.2f deg @ %.1f deg", h.at("harmonic").get<double>(), h.at("amplitude_deg").get<double>(),
+             h.at("phase_deg").get<double>());
+  if (hhc.empty()) s += ", no HHC";
+  return s;
+}
+
+rotor::GrooveWall wall_of(const std::string& name) {
+  for (rotor::GrooveWall w : {rotor::GrooveWall::kNone, rotor::GrooveWall::kInner, rotor::GrooveWall::kOuter})
+    if (name == rotor::to_string(w)) return w;
+  throw std::invalid_argument("a manifest's loads name an unknown groove wall: " + name);
+}
+
+}  // namespace
+
+std::optional<std::string> loads_svg_from_manifest(const json& manifest) {
+  if (!manifest.is_object() || !manifest.contains("loads") || !manifest.contains("pitch")) return std::nullopt;
+  const json& l = manifest.at("loads");
+  const json& a = l.at("per_azimuth");
+  // What camgen::loads_svg draws, as encode_cam_loads wrote it (degrees back to radians, MPa back to Pa).
+  camgen::CamLoads loads;
+  const std::size_t n = a.at("azimuth_deg").size();
+  for (std::size_t j = 0; j < n; ++j) {
+    rotor::PinLoadSample p;
+    p.psi_rad = a.at("azimuth_deg")[j].get<double>() * kRadPerDeg;
+    p.m_pin_n_m = a.at("m_pin_n_m")[j].get<double>();
+    p.contact_force_magnitude_n = a.at("contact_force_n")[j].get<double>();
+    p.wall = wall_of(a.at("wall")[j].get<std::string>());
+    loads.pin.samples.push_back(p);
+    camgen::GrooveContactSample c;
+    c.psi_rad = p.psi_rad;
+    c.wall = p.wall;
+    c.contact.max_pressure_pa = a.at("contact_pressure_mpa")[j].get<double>() * 1e6;
+    loads.contact.samples.push_back(c);
+  }
+  for (const auto& w : l.at("wall_changes"))
+    loads.pin.wall_changes.push_back({w.at("azimuth_deg").get<double>() * kRadPerDeg, wall_of(w.at("from").get<std::string>()),
+                                      wall_of(w.at("to").get<std::string>())});
+  camgen::Check allowable;
+  allowable.name = "contact_pressure";
+  allowable.limit = l.at("options").at("allowable_contact_pressure_mpa").get<double>();
+  loads.contact.checks.push_back(allowable);
+  return camgen::loads_svg(loads, "Pitch-pin and groove loads over the revolution: " + caption_of_manifest(manifest.at("pitch")));
 }
 
 CamArtifacts run_cam_preview(const json& body, const Limits& limits) {

@@ -175,10 +175,13 @@ function renderOrdered(key = currentKey()) {
     $('dl_dxf').href = c.links.dxf;
     $('dl_svg').href = c.links.preview;
     $('dl_departure').href = c.links.departure;
+    $('dl_loads').hidden = !c.links.loads;  // none for a cam stored before manifests carried the loads
+    if (c.links.loads) $('dl_loads').href = c.links.loads; else $('dl_loads').removeAttribute('href');
   } else {
     delete $('ordered').dataset.cam;
-    for (const id of ['dl_stl', 'dl_3mf', 'dl_dxf', 'dl_svg', 'dl_departure']) $(id).removeAttribute('href');
+    for (const id of ['dl_stl', 'dl_3mf', 'dl_dxf', 'dl_svg', 'dl_departure', 'dl_loads']) $(id).removeAttribute('href');
     $('dl_3mf').hidden = true;
+    $('dl_loads').hidden = true;
     const last = state.lastCam;
     $('ordered_state').textContent = 'No cam for the current inputs yet: predict, look at the checks, then order.' +
       (last ? ` The last cam ordered here (${last.id}) was for other inputs; it is under Past cams.` : '');
@@ -233,7 +236,32 @@ function renderPrediction() {
   draw($('pitch_plot'), (host) => drawPitch(host, [['baseline', 'line-base', base], ['with HHC', 'line-hhc', hhc]]));
   draw($('groove'), (host) => showGroove(host, preview.preview_svg));
   showDeparture(preview.departure_svg);
+  draw($('pin_loads'), (host) => drawPinLoads(host, preview.manifest.loads));
   renderChecks(preview.manifest.checks || []);
+}
+
+// M_pin and the groove's contact force over the revolution (the manifest's loads, MODEL 11.4), one panel each on
+// one azimuth axis; wall changes (backlash through the running clearance) marked. The note gives the peaks.
+function drawPinLoads(host, loads) {
+  const note = $('pin_loads_note');
+  if (!loads) { host.textContent = ''; note.textContent = 'No pin and groove loads in this preview.'; return; }
+  const a = loads.per_azimuth, pk = loads.peak;
+  const panels = [['M_pin (N m)', a.m_pin_n_m, 'line-base', 'M_pin'], ['contact force (N)', a.contact_force_n, 'line-hhc', 'contact force']];
+  const panelH = 130, gap = 24;
+  const c = new Chart(host, {title: 'Pitch-pin moment and groove contact force against azimuth', height: 12 + 2 * panelH + gap + 40,
+                             legend: panels.map(([, , cls, name]) => [name, cls, 'line']), margin: {l: 66}});
+  panels.forEach(([label, ys, cls, name], k) => {
+    const p = c.panel({top: c.m.t + k * (panelH + gap), height: panelH - 8}).x(0, 360).y(...extent(ys, {withZero: true}));
+    p.axisY(label);
+    p.axisX({ticks: azimuthTicks(p), labels: k === 1, format: String});
+    tip(p.line(a.azimuth_deg, ys, cls, {'data-series': name}), name);
+    for (const w of loads.wall_changes) tip(p.vline(w.azimuth_deg, 'wall-change'), `contact moves from the ${w.from} to the ${w.to} wall at ${fixed(w.azimuth_deg, 1)} deg`);
+  });
+  c.xLabel('azimuth ψ (deg)');
+  const walls = loads.wall_changes.length ? `${loads.wall_changes.length} wall change${loads.wall_changes.length > 1 ? 's' : ''} (backlash through the clearance)` : 'no wall change';
+  note.textContent = `Peak M_pin ${sig(pk.m_pin_n_m)} N m at ${fixed(pk.m_pin_azimuth_deg, 0)} deg · peak contact force ${sig(pk.contact_force_n)} N at ` +
+    `${fixed(pk.contact_force_azimuth_deg, 0)} deg · contact pressure ${sig(pk.contact_pressure_mpa)} MPa (${pk.contact_pressure_wall} wall; allowable ` +
+    `${sig(loads.options.allowable_contact_pressure_mpa)} MPa) · ${walls}.`;
 }
 
 function drawSummary(base, hhc) {

@@ -117,6 +117,16 @@ TEST(CamApi, ManifestCarriesThePinAndGrooveLoads) {
   EXPECT_TRUE(saw);
   EXPECT_EQ(a.manifest["files"]["loads_svg"], "loads.svg");
   EXPECT_NE(a.loads_svg.find("<svg"), std::string::npos);
+  // The plot drawn again from the manifest alone (what the service serves) is the cut's, byte for byte; a
+  // manifest without loads has none. The JSON text round trip is the stored one.
+  EXPECT_EQ(loads_svg_from_manifest(parse_json(a.manifest.dump())).value_or(""), a.loads_svg);
+  json old = a.manifest;
+  old.erase("loads");
+  EXPECT_FALSE(loads_svg_from_manifest(old).has_value());
+  // With wall changes and an inner wall: a blade whose centre of gravity is ahead of the axis.
+  const auto w = run_cam(parse_json(R"({"rotor": {"blade_mass_kg": 0.04, "cg_behind_pitch_axis_m": -0.004,
+                                         "pitch_inertia_kg_m2": 1.2e-5}, "cam": {"draft": true}})"));
+  EXPECT_EQ(loads_svg_from_manifest(parse_json(w.manifest.dump())).value_or(""), w.loads_svg);
   // A friction coefficient costs power.
   const auto f = run_cam(parse_json(R"({"cam": {"friction_coefficient": 0.1}})"));
   EXPECT_GT(f.manifest["loads"]["mean_absorbed_power_w"].get<double>(), 0.0);

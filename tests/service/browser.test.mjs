@@ -12,6 +12,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import {chromium} from 'playwright-core';
 import {startService, tempDir, request, contract, SOURCE} from './lib/harness.mjs';
+import {sig} from '../../service/web/lib/format.js';
 
 const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 let svc, browser;
@@ -1470,6 +1471,48 @@ for (const width of WIDTHS) {
     await page.click('#predict');
     await page.waitForSelector('#air_temperature_k.invalid');
     await assertNoHorizontalScroll(page, 'the form with its air');
+    assert.deepEqual(log.errors, []);
+    await context.close();
+  });
+}
+
+// ---------- issue 13: the cam section's pitch-pin and groove loads, at 1280 px and at 390 px ----------
+
+for (const width of WIDTHS) {
+  test(`form at ${width} px: the cam section plots M_pin and the groove contact force, and links the loads plot`, async () => {
+    const {context, page, log} = await open('/', width);
+    await page.fill('#rpm', '600');
+    await page.fill('#amplitude_deg', '40');
+    await page.click('#predict');
+    await page.waitForSelector('#pin_loads svg polyline[data-series="contact force"]', {timeout: 60000});
+    // The plot is the preview's manifest loads: one point per azimuth sample in each panel.
+    const preview = (await request(svc.base, 'POST', '/v1/cam-previews', {body: postsTo(log, '/v1/cam-previews')[0].postDataJSON()})).json;
+    const loads = preview.manifest.loads;
+    const points = await page.$$eval('#pin_loads svg polyline', (ls) => ls.map((l) => [l.dataset.series, l.getAttribute('points').trim().split(/\s+/).length]));
+    assert.deepEqual(points, [['M_pin', loads.per_azimuth.azimuth_deg.length], ['contact force', loads.per_azimuth.azimuth_deg.length]]);
+    // The highest point of the contact-force line is at the manifest's peak azimuth (the x scale is 0..360).
+    const peakAt = await page.$eval('#pin_loads svg polyline[data-series="contact force"]', (l) => {
+      const pts = l.getAttribute('points').trim().split(/\s+/).map((p) => p.split(',').map(Number));
+      const xs = pts.map((p) => p[0]), x0 = Math.min(...xs), x1 = Math.max(...xs);
+      const top = pts.reduce((a, b) => (b[1] < a[1] ? b : a));
+      return (360 * (top[0] - x0)) / (x1 - x0) * (pts.length - 1) / pts.length;
+    });
+    assert.ok(Math.abs(peakAt - loads.peak.contact_force_azimuth_deg) < 1.5, `peak drawn at ${peakAt} deg, manifest ${loads.peak.contact_force_azimuth_deg}`);
+    const note = await page.textContent('#pin_loads_note');
+    assert.match(note, new RegExp(`Peak M_pin ${sig(loads.peak.m_pin_n_m)} N m at ${loads.peak.m_pin_azimuth_deg.toFixed(0)} deg`));
+    assert.match(note, new RegExp(`contact pressure ${sig(loads.peak.contact_pressure_mpa)} MPa \\(outer wall; allowable 40 MPa\\)`));
+    assert.match(note, /no wall change/);
+    const box = await page.$eval('#pin_loads svg', (s) => s.getBoundingClientRect().width);
+    assert.ok(box <= width, `the loads plot is ${box} px wide`);
+    await assertNoHorizontalScroll(page, 'the cam section with its loads');
+    // Ordered: the cam's loads plot is linked, and it is the service's SVG.
+    await page.click('#order');
+    await page.waitForSelector('#ordered[data-cam]', {timeout: 60000});
+    const id = await page.getAttribute('#ordered', 'data-cam');
+    assert.equal(await page.getAttribute('#dl_loads', 'href'), `/v1/cams/${id}/loads.svg`);
+    assert.equal(await page.isVisible('#dl_loads'), true);
+    const svg = await page.evaluate(async (u) => (await fetch(u)).text(), `/v1/cams/${id}/loads.svg`);
+    assert.match(svg, /^<svg[^>]*>\n<title>Pitch-pin and groove loads over the revolution/);
     assert.deepEqual(log.errors, []);
     await context.close();
   });

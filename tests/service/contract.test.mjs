@@ -3,7 +3,8 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE} from './lib/harness.mjs';
+import {execFileSync} from 'node:child_process';
+import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE, BIN, tempDir} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -320,6 +321,26 @@ test('cams: the 3MF package (model/3mf) holds the STL\'s mesh and the stored cam
   const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/cam.3mf');
   assert.equal(ghost.status, 404);
   assertContract('GET', '/v1/cams/{id}/cam.3mf', ghost);
+});
+
+// Issue 13: the pitch-pin and groove loads plot, drawn from the stored manifest: the same SVG `cyclo cam` writes.
+test('cams: loads.svg is drawn from the stored manifest and is the command line\'s loads.svg', async () => {
+  const r = await call('POST', '/v1/cams', {body: smallCam});
+  assert.equal(r.status, 201, r.text);
+  const {id, links} = r.json;
+  assert.equal(links.loads, `/v1/cams/${id}/loads.svg`);
+  const f = await call('GET', links.loads);
+  assert.equal(f.status, 200, f.text);
+  assertContract('GET', '/v1/cams/{id}/loads.svg', f);
+  assert.equal(f.headers.get('content-type'), 'image/svg+xml');
+  assert.equal(f.headers.get('content-disposition'), `inline; filename="cam-${id}-loads.svg"`);
+  const dir = tempDir('cyclo-loads-');
+  execFileSync(path.join(BIN, 'cyclo'), ['cam', '-', '--out', dir, '--quiet'], {input: JSON.stringify(smallCam)});
+  assert.equal(f.bytes.toString('utf8'), fs.readFileSync(path.join(dir, 'loads.svg'), 'utf8'));
+  fs.rmSync(dir, {recursive: true, force: true});
+  const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/loads.svg');
+  assert.equal(ghost.status, 404);
+  assertContract('GET', '/v1/cams/{id}/loads.svg', ghost);
 });
 
 // Issue 11: a cam's label and notes, stored with it, listed, edited with PATCH; they are not part of its request

@@ -1,16 +1,23 @@
-// Unit tests of the service's pieces that need no socket: flags and environment, ids, tokens, store.
+// Unit tests of the service's pieces that need no socket: flags and environment, ids, tokens, store; and routes that
+// need a store the HTTP API cannot make (a cam stored before its manifest carried loads), over a loopback socket.
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <sqlite3.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include "cyclo/service/auth.h"
 #include "cyclo/service/config.h"
 #include "cyclo/service/ids.h"
 #include "cyclo/service/problem.h"
+#include "cyclo/service/server.h"
 #include "cyclo/service/store.h"
 #include "cyclo/hhc/response.h"
 
@@ -646,6 +653,58 @@ TEST(Store, QuotaAndDeletingCams) {
   EXPECT_NO_THROW(s.update_job(j.id, "failed", 1.0, nullptr, json{{"code", "store_full"}}));
   EXPECT_EQ(s.job(j.id)->state, "failed");
   std::filesystem::remove_all(dir);
+}
+
+// One HTTP/1.1 GET over loopback: the status line and headers, then the body.
+std::string http_get(int port, const std::string& path) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return {};
+  }
+  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  (void)!::write(fd, req.data(), req.size());
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  return out;
+}
+
+// GET /v1/cams/{id}/loads.svg draws the plot from the stored manifest's loads; a cam stored before manifests
+// carried them (one written here straight into the store) answers 404 saying so, and an unknown cam 404 "no cam".
+TEST(CamLoadsRoute, ACamStoredWithoutLoadsAnswers404WithTheReason) {
+  const auto dir = temp_dir("loads-route");
+  const std::string id = new_ulid();
+  {
+    Store s(dir);
+    s.put_cam({id, now_rfc3339(), json{{"cam", json::object()}}, json{{"passed", true}, {"format", "cyclo-cam"}},
+               std::string(84, '\0'), "0\nSECTION", "<svg/>", "<svg/>"});
+  }
+  Config config;
+  config.data_dir = dir.string();
+  config.port = 0;
+  config.threads = 1;
+  Service service(config);
+  const int port = service.bind();
+  std::thread server([&] { service.serve(); });
+  const std::string old_cam = http_get(port, "/v1/cams/" + id + "/loads.svg");
+  const std::string ghost = http_get(port, "/v1/cams/" + new_ulid() + "/loads.svg");
+  const std::string doc = http_get(port, "/v1/cams/" + id);
+  service.stop();
+  server.join();
+  EXPECT_EQ(old_cam.rfind("HTTP/1.1 404", 0), 0u) << old_cam;
+  EXPECT_NE(old_cam.find("has no pin and groove loads in its manifest"), std::string::npos) << old_cam;
+  EXPECT_NE(old_cam.find("order it again"), std::string::npos) << old_cam;
+  EXPECT_EQ(ghost.rfind("HTTP/1.1 404", 0), 0u) << ghost;
+  EXPECT_NE(ghost.find("no cam"), std::string::npos) << ghost;
+  // Its document links no loads plot.
+  EXPECT_EQ(doc.rfind("HTTP/1.1 200", 0), 0u) << doc;
+  EXPECT_EQ(doc.find("loads.svg"), std::string::npos) << doc;
 }
 
 }  // namespace

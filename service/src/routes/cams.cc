@@ -9,6 +9,7 @@ json Service::Impl::cam_doc(const CamSummary& c) {
   json links = {{"self", base}, {"stl", base + "/cam.stl"}, {"dxf", base + "/cam.dxf"}, {"preview", base + "/preview.svg"},
                 {"departure", base + "/departure.svg"}};
   if (c.has_threemf) links["3mf"] = base + "/cam.3mf";  // none for a draft without a mesh, or a cam from before 3MF
+  if (c.manifest.is_object() && c.manifest.contains("loads")) links["loads"] = base + "/loads.svg";
   const auto text_or_null = [](const std::string& t) { return t.empty() ? json(nullptr) : json(t); };
   return {{"id", c.id},       {"created_at", c.created_at},         {"label", text_or_null(c.label)},
           {"notes", text_or_null(c.notes)}, {"links", links}, {"manifest", c.manifest}};
@@ -125,6 +126,21 @@ void Service::Impl::add_cam_routes() {
   });
   add("GET", "/v1/cams/{id}/departure.svg", Access::kRead, [this](const auto&, auto& res, const auto& m) {
     send_file(m, res, CamFile::kDepartureSvg, "image/svg+xml", "departure.svg", false);
+  });
+  // The pitch-pin and groove loads plot, drawn from the stored manifest's loads (the plot itself is not stored:
+  // the same SVG as `cyclo cam` writes); a cam stored before manifests carried the loads has none.
+  add("GET", "/v1/cams/{id}/loads.svg", Access::kRead, [this](const auto&, auto& res, const auto& m) {
+    const std::string id = id_param(m, "cam");
+    const std::optional<CamSummary> cam = store.cam(id);
+    if (!cam) throw HttpError(404, "not_found", "no cam " + id);
+    std::optional<std::string> svg = api::loads_svg_from_manifest(cam->manifest);
+    if (!svg)
+      throw HttpError(404, "not_found",
+                      "cam " + id + " has no pin and groove loads in its manifest: it was stored before cams carried them; "
+                      "order it again for the loads and their plot");
+    res.status = 200;
+    res.set_header("Content-Disposition", "inline; filename=\"cam-" + id + "-loads.svg\"");
+    res.set_content(std::move(*svg), "image/svg+xml");
   });
 }
 

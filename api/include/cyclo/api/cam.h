@@ -104,4 +104,10 @@ CamLabel decode_cam_label_edit(const json& body);
 /// A preview before ordering: the same request cut as a draft (checks reported, not enforced).
 CamArtifacts run_cam_preview(const json& body, const Limits& limits = {});
 
+/// The loads plot (CamArtifacts::loads_svg, the CLI's loads.svg) drawn again from a manifest's "loads" (per
+/// azimuth M_pin, groove force, wall and contact pressure, the wall changes and the allowable) and its "pitch"
+/// (the caption): the same SVG as the cut wrote, so a front end that keeps only the manifest (the service) can
+/// serve it. nullopt when the manifest has no loads (a cam stored before cams carried them).
+std::optional<std::string> loads_svg_from_manifest(const json& manifest);
+
 }  // namespace cyclo::api
