@@ -37,6 +37,33 @@ void expect_only_blade_passage(const PerformanceResult& r, int nb, const std::st
   }
 }
 
+// The three-series DFT the result's harmonics use is fourier() of each series, to the bit.
+TEST(Model, FusedThreeSeriesTransformIsTheSingleSeriesOneExactly) {
+  const std::size_t n = 360;
+  std::vector<double> x(n), y(n), q(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double p = 2.0 * kPi * double(j) / double(n);
+    x[j] = std::sin(4 * p + 0.3) + 0.1 * std::cos(11 * p) + 1e-3 * double(j % 7);
+    y[j] = std::exp(std::cos(p)) - 0.2 * std::sin(8 * p);
+    q[j] = double((j * 37) % 101) / 101.0;
+  }
+  const TrigTable table(n);
+  std::vector<Harmonic> hx, hy, hq;
+  fourier3(x, y, q, 16, table, &hx, &hy, &hq);
+  for (auto [series, fused] : {std::pair{&x, &hx}, std::pair{&y, &hy}, std::pair{&q, &hq}}) {
+    const std::vector<Harmonic> one = fourier(*series, 16, table);
+    ASSERT_EQ(fused->size(), one.size());
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      EXPECT_EQ((*fused)[k].n, one[k].n);
+      EXPECT_EQ((*fused)[k].sine, one[k].sine);
+      EXPECT_EQ((*fused)[k].cosine, one[k].cosine);
+      EXPECT_EQ((*fused)[k].amplitude, one[k].amplitude);
+      EXPECT_EQ((*fused)[k].phase_rad, one[k].phase_rad);
+    }
+  }
+  EXPECT_THROW(fourier3(x, std::vector<double>(n - 1), q, 16, table, &hx, &hy, &hq), std::invalid_argument);
+}
+
 TEST(Model, ZeroEccentricityGivesZeroPitchAndZeroThrust) {
   // MODEL 10.2. With theta = 0 the symmetric blade still sees the virtual incidence -atan(d/R),
   // but it is the same at every azimuth, so the hub force averages to zero.

@@ -62,6 +62,29 @@ BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, co
 }
 
 template <typename T>
+BladeInertialLoad<T> blade_inertial_load(const BladeMassProperties& mass, const RotorFrame& f, double cp, double sp,
+                                         const PitchSample<T>& s) {
+  const double w = f.omega_rad_s, R = f.radius_m;
+  const double m = mass.blade_mass_kg, xg = mass.cg_behind_pitch_axis_m, ip = mass.pitch_inertia_kg_m2;
+  const T& st = s.sin_theta;
+  const T& ct = s.cos_theta;
+  const T& thd = s.dtheta_rad_s;
+  const T& thdd = s.d2theta_rad_s2;
+  const T cx = ct * -sp + st * cp, cy = ct * cp + st * sp;
+  const T nx = -st * -sp + ct * cp, ny = -st * cp + ct * sp;
+  const T rel = thd - w;
+  BladeInertialLoad<T> b;
+  b.ag_x = -R * w * w * cp - xg * (thdd * nx - rel * rel * cx);
+  b.ag_y = -R * w * w * sp - xg * (thdd * ny - rel * rel * cy);
+  b.fx = -m * b.ag_x;
+  b.fy = -m * b.ag_y;
+  // unit_sample's qz_per_kg_m and qz_per_kg_m2 (the same expressions).
+  const T qz_per_kg_m = -R * (thdd * st + (thd * thd - 2.0 * w * thd) * ct);
+  b.qz = (m * xg) * qz_per_kg_m + ip * thdd;
+  return b;
+}
+
+template <typename T>
 BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& f, double cp,
                                              double sp, const PitchSample<T>& s) {
   const double w = f.omega_rad_s, R = f.radius_m;
@@ -71,17 +94,15 @@ BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, co
   const T cx = ct * -sp + st * cp, cy = ct * cp + st * sp;
   const T nx = -st * -sp + ct * cp, ny = -st * cp + ct * sp;
   const T rel = s.dtheta_rad_s - w;
+  const BladeInertialLoad<T> l = blade_inertial_load<T>(mass, f, cp, sp, s);
   BladeInertialSample<T> b;
   b.rg_x = R * cp - xg * cx;
   b.rg_y = R * sp - xg * cy;
   b.vg_x = -w * R * sp - xg * rel * nx;
   b.vg_y = w * R * cp - xg * rel * ny;
-  b.ag_x = -R * w * w * cp - xg * (s.d2theta_rad_s2 * nx - rel * rel * cx);
-  b.ag_y = -R * w * w * sp - xg * (s.d2theta_rad_s2 * ny - rel * rel * cy);
-  b.fx = -m * b.ag_x;
-  b.fy = -m * b.ag_y;
+  b.ag_x = l.ag_x, b.ag_y = l.ag_y;
+  b.fx = l.fx, b.fy = l.fy, b.qz = l.qz;
   const InertialUnitSample<T> u = unit_sample<T>(f, cp, sp, s);
-  b.qz = (m * xg) * u.qz_per_kg_m + ip * u.qz_per_kg_m2;
   b.m_pin = (m * xg) * u.mpin_per_kg_m + ip * u.mpin_per_kg_m2;
   return b;
 }
@@ -176,6 +197,8 @@ HubHarmonics hub_harmonics(const HubRevolution<double>& hub, double force_ref, d
 
 #define CYCLO_INSTANTIATE_INERTIAL(T)                                                                          \
   template InertialUnitSample<T> inertial_unit_sample<T>(const RotorFrame&, double, const PitchSample<T>&);    \
+  template BladeInertialLoad<T> blade_inertial_load<T>(const BladeMassProperties&, const RotorFrame&, double,  \
+                                                     double, const PitchSample<T>&);                         \
   template BladeInertialSample<T> blade_inertial_sample<T>(const BladeMassProperties&, const RotorFrame&,      \
                                                            double, const PitchSample<T>&);                     \
   template BladeInertialSample<T> blade_inertial_sample<T>(const BladeMassProperties&, const RotorFrame&,      \

@@ -320,9 +320,7 @@ PerformanceResult RotorModel::evaluate(std::span<const HarmonicInput> harmonics,
       y[j] = h.fy[j] / force_ref_;
       q[j] = -h.qz[j] / (force_ref_ * g.radius_m);
     }
-    *ctx = fourier(x, count, trig_);
-    *cty = fourier(y, count, trig_);
-    *cq = fourier(q, count, trig_);
+    fourier3(x, y, q, count, trig_, ctx, cty, cq);  // fourier() of each, to the bit, in one pass
   };
   to_harmonics(hub, &r.ctx, &r.cty, &r.cq);
   // Every series side by side. The DFT is linear, so the total's harmonics are the sum of the contributions'

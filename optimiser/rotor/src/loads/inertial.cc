@@ -35,7 +35,7 @@ class InertialLoad final : public LoadContribution<T> {
       l.fx.resize(n), l.fy.resize(n), l.qz.resize(n);
       for (int j = 0; j < n; ++j) {
         const PitchSample<T> s{ks[j].sin_theta, ks[j].cos_theta, ks[j].dtheta_rad_s, ks[j].d2theta_rad_s2};
-        const BladeInertialSample<T> i = blade_inertial_sample<T>(mass_, frame_, b.cos_psi[j], b.sin_psi[j], s);
+        const BladeInertialLoad<T> i = blade_inertial_load<T>(mass_, frame_, b.cos_psi[j], b.sin_psi[j], s);
         l.fx[j] = i.fx, l.fy[j] = i.fy, l.qz[j] = i.qz;
       }
     }

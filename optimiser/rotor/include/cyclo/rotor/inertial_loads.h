@@ -111,6 +111,16 @@ struct BladeInertialSample {
 template <typename T>
 InertialUnitSample<T> inertial_unit_sample(const RotorFrame& frame, double psi_rad, const PitchSample<T>& s);
 
+/// The part of BladeInertialSample the hub loads need: a_G, the force -m a_G and the torque Q_in (the same
+/// arithmetic, so the same values to the bit), at an azimuth given by its cosine and sine.
+template <typename T>
+struct BladeInertialLoad {
+  T ag_x = 0.0, ag_y = 0.0, fx = 0.0, fy = 0.0, qz = 0.0;
+};
+template <typename T>
+BladeInertialLoad<T> blade_inertial_load(const BladeMassProperties& mass, const RotorFrame& frame, double cos_psi,
+                                         double sin_psi, const PitchSample<T>& s);
+
 template <typename T>
 BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& frame,
                                              double psi_rad, const PitchSample<T>& s);

@@ -59,6 +59,10 @@ struct TrigTable {
 /// Harmonics n = 1..count of samples taken at psi_j = 2 pi j / N.
 std::vector<Harmonic> fourier(std::span<const double> samples, int count);
 std::vector<Harmonic> fourier(std::span<const double> samples, int count, const TrigTable& table);
+/// The same for three series of one length in one pass (a hub series' C_Tx, C_Ty and C_Q): each result is
+/// fourier()'s to the bit (the same products summed in the same order); the table is read once for all three.
+void fourier3(std::span<const double> x, std::span<const double> y, std::span<const double> q, int count,
+              const TrigTable& table, std::vector<Harmonic>* hx, std::vector<Harmonic>* hy, std::vector<Harmonic>* hq);
 
 /// Sine and cosine components of harmonic n, generic in the scalar (for exact derivatives).
 template <typename T>
