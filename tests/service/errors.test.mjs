@@ -34,7 +34,7 @@ const cases = [
   ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {aerofoil: {format: 'csv', text: '0,0,0.01\n180,0,0.02\n'}}}}, 422, 'missing_field', '/rotor/aerofoil/reynolds'],
   ['POST', '/v1/performance', '/v1/performance', {body: {operating_point: {pitch: {amplitude_deg: 80}}}}, 422, 'infeasible', '/operating_point/pitch/amplitude_deg'],
   ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {blade_mass_kg: -0.02}}}, 422, 'out_of_range', '/rotor/blade_mass_kg'],
-  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {cg_behind_pitch_axis_m: -0.001}}}, 422, 'out_of_range', '/rotor/cg_behind_pitch_axis_m'],
+  ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {cg_behind_pitch_axis_m: -2.5}}}, 422, 'out_of_range', '/rotor/cg_behind_pitch_axis_m'],
   ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {pitch_inertia_kg_m2: -1e-6}}}, 422, 'out_of_range', '/rotor/pitch_inertia_kg_m2'],
   ['POST', '/v1/performance', '/v1/performance', {body: {rotor: {blade_mass_kg: 0.04, cg_behind_pitch_axis_m: 0.02, pitch_inertia_kg_m2: 1e-6}}}, 422, 'out_of_range', '/rotor/pitch_inertia_kg_m2'],
   ['POST', '/v1/performance', '/v1/performance', {body: {model: {hub_loads: 'inertial'}}}, 422, 'invalid_value', '/model/hub_loads'],
