@@ -236,6 +236,8 @@ test('the campaign page lists a campaign, shows its runs and matrices, and order
   assert.match(await page.textContent('#fit'), /rank 2 of 2 inputs/);
   assert.match(await page.textContent('#fit'), /condition number 1\.00/);
   assert.equal(await page.isHidden('#ident_warning'), true, 'model-made runs fit: no warning');
+  // The blade's mass moment the runs give, beside the case's, and which model the comparisons used.
+  assert.match(await page.textContent('#mass_moment'), /^Blade mass moment m x_g from \d runs: .* kg m \(95 %, sd .*\) · the case's 2\.22\de-4 kg m .*; the comparisons use the case's blade\.$/);
   await page.click('#order_next');
   await page.waitForSelector('#next_cam:not([hidden])', {timeout: 60000});
   assert.match(await page.textContent('#next_cam_id'), /[0-9A-Z]{26}/);
