@@ -514,6 +514,29 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/cams/{id}/loads.svg:
+    parameters:
+      - {$ref: '#/components/parameters/CamId'}
+    get:
+      operationId: getCamLoads
+      summary: M_pin, the groove force by wall and the contact pressure against azimuth, SVG (inline)
+      description: |
+        Drawn from the stored manifest's `loads` (the plot is not stored): the same SVG as `cyclo cam` writes as
+        loads.svg. A cam whose manifest has no loads (stored before cams carried them) is 404 saying so.
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The plot.
+          headers:
+            Content-Disposition: {schema: {type: string}, description: inline; filename="cam-ID-loads.svg"}
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503': {$ref: '#/components/responses/Overloaded'}
   /healthz:
     get:
       operationId: health
@@ -776,7 +799,8 @@ paths:
         harmonics, the one baseline run (none, or more than one, is 422 with pointer /runs or /runs/i, the
         campaign document's run index) and every perturbation run. Errors about a run point at it (/runs/i/...).
         With "order_cam": true the single-step inputs are cut as POST /v1/cams would (options in "cam"),
-        stored, and returned as `cam`.
+        stored, and returned as `cam`. Every answer carries `mass_moment`: the blade's m x_g identified from all
+        the runs (issue 13); with "mass_moment": "identified" the model side uses it.
 
         A campaign with a controller (PUT /v1/campaigns/{id}/controller) answers a `CampaignControllerStep`
         instead: its runs replayed in order through the closed-loop controller (the baseline first, perturbation
@@ -1431,8 +1455,8 @@ components:
         end_plate_thickness_m: {type: number, minimum: 0, maximum: 1, default: 0.003}
         blade_mass_kg: {type: number, minimum: 0, maximum: 100, default: 0.0207,
                         description: 'Blade mass with end fittings, pins and pin bearing (MODEL 11.3). Default: an estimate for the Bath blade (README), not a measurement; weigh your own.'}
-        cg_behind_pitch_axis_m: {type: number, minimum: 0, maximum: 2, default: 0.0107,
-                                 description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge). Default: the estimate.'}
+        cg_behind_pitch_axis_m: {type: number, minimum: -2, maximum: 2, default: 0.0107,
+                                 description: 'Chordwise distance of the centre of gravity behind the pitch axis (towards the trailing edge); negative for a centre of gravity ahead of the axis (a mass-balanced blade). Default: the estimate.'}
         pitch_inertia_kg_m2: {type: number, minimum: 0, maximum: 100, default: 6.0e-6,
                               description: 'Moment of inertia about the pitch axis; at least blade_mass_kg x cg_behind_pitch_axis_m^2 (parallel-axis theorem). Default: the estimate.'}
         aerofoil:
@@ -1975,7 +1999,7 @@ components:
             dxf: {type: string}
             svg: {type: string}
             departure_svg: {type: string}
-            loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service does not store it.'}
+            loads_svg: {type: string, description: 'Written by the command-line cut (cyclo cam) beside the other files; the service draws it from the manifest (GET /v1/cams/{id}/loads.svg).'}
             manifest: {type: string}
             3mf: {type: string, description: 'cam.3mf, the same mesh as a 3MF package; absent when there is no mesh (a draft whose outlines cross).'}
     HarmonicList:
@@ -2528,6 +2552,7 @@ components:
             preview: {type: string}
             departure: {type: string}
             3mf: {type: string, description: 'The 3MF package (GET /v1/cams/{id}/cam.3mf); absent when the cam has none.'}
+            loads: {type: string, description: 'The loads plot (GET /v1/cams/{id}/loads.svg); absent when the manifest has no loads.'}
         manifest: {$ref: '#/components/schemas/CamManifest'}
     CamList:
       type: object
@@ -3026,6 +3051,7 @@ components:
             preview: {type: string}
             departure: {type: string}
             3mf: {type: string, description: The cam's 3MF package; absent when it has none.}
+            loads: {type: string, description: The loads plot; absent when the manifest has no loads.}
     CampaignIdentificationRequest:
       type: object
       additionalProperties: false
@@ -3039,6 +3065,52 @@ components:
             The single-step cam's label, checked as POST /v1/cams checks it (only with "order_cam": true, else 422
             conflicting_fields); with none, the cam is labelled "single step 3/Rev 2.15 deg at 9.12 deg (campaign ID)".
         notes: {$ref: '#/components/schemas/CamNotes'}
+        mass_moment:
+          type: string
+          enum: [case, identified]
+          default: case
+          description: |
+            The model every comparison uses (the model matrix and z, the single-step or next cam): the campaign's
+            case as given, or the total hub load with the blade mass moment m x_g the runs identify (`mass_moment`
+            of the answer; runs that cannot determine it are then 422 infeasible at /runs).
+    CampaignMassMoment:
+      type: object
+      additionalProperties: false
+      required: [status, model]
+      description: |
+        The blade's mass moment m x_g from every run's measured z by least squares against the aerodynamic model
+        (measured z = aerodynamic z + m x_g x inertial z per unit m x_g, MODEL 11.3); sd from the residual
+        scatter (noise and aerodynamic-model error alike), ci95 with Student's t. "undetermined" (with the
+        reason) when the runs cannot give it, e.g. no pitch motion.
+      properties:
+        status: {type: string, enum: [identified, undetermined]}
+        model: {type: string, enum: [case, identified], description: The model the comparisons used.}
+        reason: {type: string}
+        estimate_kg_m: {type: number}
+        sd_kg_m: {type: number}
+        ci95_kg_m: {type: number, description: 95 % half-width.}
+        dof: {type: integer}
+        entries: {type: integer, description: The z entries fitted (runs x z size).}
+        residual_rms: {type: number, description: 'Residual scatter per z entry (z units).'}
+        case_kg_m: {type: number, description: "The case's own m x_g (blade_mass_kg x cg_behind_pitch_axis_m)."}
+        runs:
+          type: array
+          items:
+            type: object
+            additionalProperties: false
+            properties:
+              run: {type: string}
+              residual_norm: {type: number}
+              model_z: {type: array, items: {type: number}, description: The aerodynamic z plus the identified inertial part.}
+        model_case:
+          type: object
+          additionalProperties: false
+          description: With "identified", the blade and hub load the comparisons used.
+          properties:
+            blade_mass_kg: {type: number}
+            cg_behind_pitch_axis_m: {type: number}
+            pitch_inertia_kg_m2: {type: number}
+            hub_loads: {type: string, enum: [total]}
     CampaignIdentification:
       type: object
       additionalProperties: false
@@ -3048,6 +3120,7 @@ components:
         baseline_run: {type: string, description: The baseline run's id.}
         perturbation_runs: {type: array, items: {type: string}, description: 'The perturbation runs used, in order.'}
         identification: {$ref: '#/components/schemas/IdentificationResponse'}
+        mass_moment: {$ref: '#/components/schemas/CampaignMassMoment'}
         cam: {$ref: '#/components/schemas/Cam'}
     CampaignController:
       type: object
@@ -3124,6 +3197,7 @@ components:
                 predicted_v: {type: number}
                 amplitude_limited: {type: boolean}
                 step_limited: {type: boolean}
+        mass_moment: {$ref: '#/components/schemas/CampaignMassMoment'}
         cam: {$ref: '#/components/schemas/Cam'}
     PerturbationCamsRequest:
       type: object

@@ -3,7 +3,8 @@ import {test, before, after} from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE, STORE} from './lib/harness.mjs';
+import {execFileSync} from 'node:child_process';
+import {startService, request, assertContract, waitJob, smallCam, readZip, SOURCE, STORE, BIN, tempDir} from './lib/harness.mjs';
 
 let svc;
 before(async () => { svc = await startService(); });
@@ -93,6 +94,20 @@ test('POST /v1/performance: blade inertia, hub_loads and DMST inflow (issue 13)'
   const d = await call('POST', '/v1/performance', {body: {}});
   assert.equal(d.json.hub_loads.vibration_from, 'aerodynamic');
   assert.deepEqual(d.json.hub_loads.aerodynamic.ctx, d.json.harmonics.ctx);
+});
+
+test('POST /v1/performance: a centre of gravity ahead of the pitch axis flips the inertial hub load (issue 13)', async () => {
+  const blade = (xg) => ({rotor: {blade_mass_kg: 0.04, cg_behind_pitch_axis_m: xg, pitch_inertia_kg_m2: 1.2e-5}});
+  const ahead = await call('POST', '/v1/performance', {body: blade(-0.004)});
+  assert.equal(ahead.status, 200, ahead.text);
+  assertContract('POST', '/v1/performance', ahead);
+  const behind = await call('POST', '/v1/performance', {body: blade(0.004)});
+  const a = ahead.json.hub_loads.inertial.ctx[3], b = behind.json.hub_loads.inertial.ctx[3];
+  assert.ok(Math.abs(a.sine + b.sine) <= 1e-12 * b.amplitude, `${a.sine} vs ${b.sine}`);
+  assert.ok(Math.abs(a.cosine + b.cosine) <= 1e-12 * b.amplitude);
+  const far = await call('POST', '/v1/performance', {body: blade(-2.5)});
+  assert.equal(far.status, 422);
+  assert.equal(far.json.pointer, '/rotor/cg_behind_pitch_axis_m');
 });
 
 // A small synthetic record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
@@ -307,6 +322,26 @@ test('cams: the 3MF package (model/3mf) holds the STL\'s mesh and the stored cam
   const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/cam.3mf');
   assert.equal(ghost.status, 404);
   assertContract('GET', '/v1/cams/{id}/cam.3mf', ghost);
+});
+
+// Issue 13: the pitch-pin and groove loads plot, drawn from the stored manifest: the same SVG `cyclo cam` writes.
+test('cams: loads.svg is drawn from the stored manifest and is the command line\'s loads.svg', async () => {
+  const r = await call('POST', '/v1/cams', {body: smallCam});
+  assert.equal(r.status, 201, r.text);
+  const {id, links} = r.json;
+  assert.equal(links.loads, `/v1/cams/${id}/loads.svg`);
+  const f = await call('GET', links.loads);
+  assert.equal(f.status, 200, f.text);
+  assertContract('GET', '/v1/cams/{id}/loads.svg', f);
+  assert.equal(f.headers.get('content-type'), 'image/svg+xml');
+  assert.equal(f.headers.get('content-disposition'), `inline; filename="cam-${id}-loads.svg"`);
+  const dir = tempDir('cyclo-loads-');
+  execFileSync(path.join(BIN, 'cyclo'), ['cam', '-', '--out', dir, '--quiet'], {input: JSON.stringify(smallCam)});
+  assert.equal(f.bytes.toString('utf8'), fs.readFileSync(path.join(dir, 'loads.svg'), 'utf8'));
+  fs.rmSync(dir, {recursive: true, force: true});
+  const ghost = await call('GET', '/v1/cams/01M9S5EW45V5B7M7RQ88JDR50T/loads.svg');
+  assert.equal(ghost.status, 404);
+  assertContract('GET', '/v1/cams/{id}/loads.svg', ghost);
 });
 
 // Issue 11: a cam's label and notes, stored with it, listed, edited with PATCH; they are not part of its request

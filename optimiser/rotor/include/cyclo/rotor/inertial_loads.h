@@ -111,6 +111,16 @@ struct BladeInertialSample {
 template <typename T>
 InertialUnitSample<T> inertial_unit_sample(const RotorFrame& frame, double psi_rad, const PitchSample<T>& s);
 
+/// The part of BladeInertialSample the hub loads need: a_G, the force -m a_G and the torque Q_in (the same
+/// arithmetic, so the same values to the bit), at an azimuth given by its cosine and sine.
+template <typename T>
+struct BladeInertialLoad {
+  T ag_x = 0.0, ag_y = 0.0, fx = 0.0, fy = 0.0, qz = 0.0;
+};
+template <typename T>
+BladeInertialLoad<T> blade_inertial_load(const BladeMassProperties& mass, const RotorFrame& frame, double cos_psi,
+                                         double sin_psi, const PitchSample<T>& s);
+
 template <typename T>
 BladeInertialSample<T> blade_inertial_sample(const BladeMassProperties& mass, const RotorFrame& frame,
                                              double psi_rad, const PitchSample<T>& s);
@@ -141,6 +151,12 @@ InertialHubBasis<T> inertial_hub_basis(const RotorFrame& frame, std::span<const 
 /// Throws std::invalid_argument when !mass.IsValid().
 template <typename T>
 HubRevolution<T> inertial_hub_loads(const InertialHubBasis<T>& basis, const BladeMassProperties& mass);
+
+/// The vibration vector (MODEL 7, the model's labels) of the inertial hub load per unit mass moment m x_g
+/// (C_T units per kg m) at these harmonic inputs: the regressor of a campaign's m x_g identification. The
+/// inertial hub load of blades (m, x_g, I_p) is m x_g times this exactly (the centrifugal part cancels over the
+/// rotor, I_p does not reach the hub force), whatever the air and the aerodynamics model.
+std::vector<double> inertial_vibration_per_mass_moment(const RotorModel& model, std::span<const HarmonicInput> harmonics);
 
 /// Harmonics n = 1..count of hub series as coefficients, like PerformanceResult's: ctx = fx / force_ref,
 /// cty = fy / force_ref, cq = -qz / (force_ref R) (torque required, MODEL 7).
