@@ -4,6 +4,7 @@ add_library(cyclo_api
   src/cam.cc
   src/campaign.cc
   src/harmonics.cc
+  src/issues.cc
   src/hhc.cc
   src/operations.cc
   src/performance.cc

@@ -1,6 +1,7 @@
 #include "cyclo/api/performance.h"
 
 #include "cyclo/api/aerofoil.h"
+#include "cyclo/api/issues.h"
 
 #include "cyclo/hhc/response.h"
 #include "cyclo/rotor/aerofoil_io.h"
@@ -46,12 +47,12 @@ void decode_dynamic_stall(Reader d, rotor::DynamicStallSettings& s) {
                                          : rotor::DynamicStallFormulation::oye;
   s.f_st = d.string("f_st", "monotone", {"monotone", "openfast"}) == "monotone" ? rotor::SeparationConstruction::monotone
                                                                                 : rotor::SeparationConstruction::openfast;
-  const Range tc{.min = 0, .max = 1000, .min_exclusive = true};
+  const Range tc{.max = 1000};  // and > 0: ModelOptions::validate
   s.t_f0 = d.number("T_f0", s.t_f0, tc);
   s.t_p = d.number("T_p", s.t_p, tc);
   s.t_v0 = d.number("T_V0", s.t_v0, tc);
   s.t_vl = d.number("T_VL", s.t_vl, tc);
-  s.max_revolutions = d.integer("max_revolutions", s.max_revolutions, {.min = 2, .max = 1000});
+  s.max_revolutions = d.integer("max_revolutions", s.max_revolutions, {.max = 1000});
   d.finish();
 }
 
@@ -67,19 +68,12 @@ json encode_stall(const rotor::StallSummary& s) {
           {"peak_table_alpha_deg", s.peak_table_alpha_rad * kDegPerRad}};
 }
 
-// Blade mass properties (MODEL 11.3-11.4): each >= 0, and the inertia about the pitch axis at least m x_g^2 (the
-// parallel-axis theorem: the inertia about the centre of gravity cannot be negative).
+// Blade mass properties (MODEL 11.3-11.4): the contract's upper limits here; >= 0 and the parallel-axis theorem
+// (the inertia about the pitch axis at least m x_g^2) are RotorGeometry::validate's.
 void decode_blade_mass(Reader& r, rotor::RotorGeometry& g) {
-  g.blade_mass_kg = r.number("blade_mass_kg", g.blade_mass_kg, {.min = 0, .max = 100});
+  g.blade_mass_kg = r.number("blade_mass_kg", g.blade_mass_kg, {.max = 100});
   g.cg_behind_pitch_axis_m = r.number("cg_behind_pitch_axis_m", g.cg_behind_pitch_axis_m, {.min = 0, .max = 2});
-  g.pitch_inertia_kg_m2 = r.number("pitch_inertia_kg_m2", g.pitch_inertia_kg_m2, {.min = 0, .max = 100});
-  const double parallel_axis = g.blade_mass_kg * g.cg_behind_pitch_axis_m * g.cg_behind_pitch_axis_m;
-  if (g.pitch_inertia_kg_m2 < parallel_axis * (1.0 - 1e-12)) {
-    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_inertia_kg_m2"),
-                     "at least blade_mass_kg x cg_behind_pitch_axis_m^2 = " + format_number(parallel_axis) +
-                         " kg m^2 (the parallel-axis theorem)",
-                     format_number(g.pitch_inertia_kg_m2));
-  }
+  g.pitch_inertia_kg_m2 = r.number("pitch_inertia_kg_m2", g.pitch_inertia_kg_m2, {.max = 100});
 }
 
 }  // namespace
@@ -91,13 +85,14 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g, const Limits& limits) {
   g.span_m = r.number("span_m", g.span_m, {.min = 0.005, .max = 20.0});
   g.chord_m = r.number("chord_m", g.chord_m, {.min = 0.001, .max = 2.0});
   g.blade_count = r.integer("blade_count", g.blade_count, {.min = 1, .max = 12});
-  g.pitch_axis_chord_fraction = r.number("pitch_axis_chord_fraction", g.pitch_axis_chord_fraction, {.min = 0, .max = 1});
-  g.pitch_pin_chord_fraction = r.number("pitch_pin_chord_fraction", g.pitch_pin_chord_fraction, {.min = 0, .max = 1.5});
-  g.lift_slope_2d_per_rad = r.number("lift_slope_2d_per_rad", g.lift_slope_2d_per_rad, {.min = 0, .max = 10, .min_exclusive = true});
+  // The chord fractions' ranges, the positive lift slope and drag coefficients: RotorGeometry::validate.
+  g.pitch_axis_chord_fraction = r.number("pitch_axis_chord_fraction", g.pitch_axis_chord_fraction);
+  g.pitch_pin_chord_fraction = r.number("pitch_pin_chord_fraction", g.pitch_pin_chord_fraction);
+  g.lift_slope_2d_per_rad = r.number("lift_slope_2d_per_rad", g.lift_slope_2d_per_rad, {.max = 10});
   if (auto d = r.optional_object("drag")) {
-    g.drag_d0 = d->number("d0", g.drag_d0, {.min = 0, .max = 1});
-    g.drag_d1 = d->number("d1", g.drag_d1, {.min = 0, .max = 10});
-    g.drag_d2 = d->number("d2", g.drag_d2, {.min = 0, .max = 100});
+    g.drag_d0 = d->number("d0", g.drag_d0, {.max = 1});
+    g.drag_d1 = d->number("d1", g.drag_d1, {.max = 10});
+    g.drag_d2 = d->number("d2", g.drag_d2, {.max = 100});
     d->finish();
   }
   g.end_plate_diameter_m = r.number("end_plate_diameter_m", g.end_plate_diameter_m, {.min = 0, .max = 20});
@@ -111,25 +106,17 @@ void decode_rotor(Reader r, rotor::RotorGeometry& g, const Limits& limits) {
   g.aerofoil_reynolds = r.optional_number("aerofoil_reynolds", {.min = 1, .max = 1e9});
   decode_blade_mass(r, g);
   r.finish();
-  if (!(g.pitch_pin_chord_fraction > g.pitch_axis_chord_fraction)) {
-    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
-                     "a pin position behind the pitch axis (> " + format_number(g.pitch_axis_chord_fraction) + ")",
-                     format_number(g.pitch_pin_chord_fraction));
-  }
-  if (!(g.pin_offset_m() < g.radius_m)) {
-    throw FieldError(code::kOutOfRange, r.pointer_of("pitch_pin_chord_fraction"),
-                     "a pin offset (x_pin - x_p) c smaller than the radius " + format_number(g.radius_m) + " m",
-                     format_number(g.pin_offset_m()) + " m");
-  }
+  require_valid(g.validate(), r.pointer());
 }
 
 void decode_air(Reader r, rotor::AirProperties& a) {
   a.pressure_pa = r.number("pressure_pa", a.pressure_pa, {.min = 1000, .max = 2e6});
   a.temperature_k = r.number("temperature_k", a.temperature_k, {.min = 150, .max = 500});
   a.gas_constant_j_per_kg_k = r.number("gas_constant_j_per_kg_k", a.gas_constant_j_per_kg_k, {.min = 50, .max = 5000});
-  a.gamma = r.number("gamma", a.gamma, {.min = 1, .max = 2, .min_exclusive = true});
+  a.gamma = r.number("gamma", a.gamma, {.max = 2});  // > 1: AirProperties::validate
   a.viscosity_pa_s = r.number("viscosity_pa_s", a.viscosity_pa_s, {.min = 1e-7, .max = 1e-2});
   r.finish();
+  require_valid(a.validate(), r.pointer());
 }
 
 namespace {
@@ -139,16 +126,17 @@ void decode_loads_and_inflow(Reader& r, rotor::ModelOptions& m) {
   const std::string hub = r.string("hub_loads", "aerodynamic", {"aerodynamic", "total"});
   m.hub_loads = hub == "total" ? rotor::HubLoads::kTotal : rotor::HubLoads::kAerodynamic;
   m.inflow = r.string("inflow", m.inflow, {"uniform", "dmst"});
-  m.dmst_tubes = r.integer("dmst_tubes", m.dmst_tubes, {.min = 1, .max = 180});
+  m.dmst_tubes = r.integer("dmst_tubes", m.dmst_tubes, {.max = 180});
 }
 
 void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   m.steps_per_revolution = r.integer("steps_per_revolution", m.steps_per_revolution,
                                      {.min = 36, .max = double(limits.max_steps_per_revolution)});
-  m.inflow_factor = r.number("inflow_factor", m.inflow_factor, {.min = 0, .max = 5});
-  m.inflow_relaxation = r.number("inflow_relaxation", m.inflow_relaxation, {.min = 0, .max = 1, .min_exclusive = true});
+  // The contract's upper limits here; the lower ones, and the relaxation's (0, 1], are ModelOptions::validate's.
+  m.inflow_factor = r.number("inflow_factor", m.inflow_factor, {.max = 5});
+  m.inflow_relaxation = r.number("inflow_relaxation", m.inflow_relaxation);
   m.inflow_tolerance = r.number("inflow_tolerance", m.inflow_tolerance, {.min = 1e-12, .max = 1e-2});
-  m.max_inflow_iterations = r.integer("max_inflow_iterations", m.max_inflow_iterations, {.min = 1, .max = 10000});
+  m.max_inflow_iterations = r.integer("max_inflow_iterations", m.max_inflow_iterations, {.max = 10000});
   // "indicial" and "quasi_steady" are the attached model's two forms (kept from before the table models);
   // "attached" is "indicial".
   const std::string aero = r.string("aerodynamics", "indicial",
@@ -166,11 +154,12 @@ void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   }
   m.apparent_mass = r.boolean("apparent_mass", m.apparent_mass);
   m.end_plates = r.boolean("end_plates", m.end_plates);
-  m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.min = 1, .max = 8});
-  m.harmonic_count = r.integer("harmonics", m.harmonic_count, {.min = 1, .max = double(limits.max_harmonic)});
+  m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.max = 8});
+  m.harmonic_count = r.integer("harmonics", m.harmonic_count, {.max = double(limits.max_harmonic)});
   m.time_history = r.boolean("time_history", m.time_history);
   decode_loads_and_inflow(r, m);
   r.finish();
+  require_valid(m.validate(), r.pointer());
 }
 
 std::vector<rotor::HarmonicInput> decode_hhc(const json& arr, const std::string& ptr, const Limits& limits) {
@@ -240,15 +229,11 @@ PerformanceRequest decode_case(Reader& root, const Limits& limits) {
   decode_rotor(root.object("rotor"), c.rotor, limits);
   decode_air(root.object("air"), c.air);
   decode_model(root.object("model"), c.model, limits);
-  const int top = std::max(c.model.harmonic_count, c.model.vibration_harmonic_count * c.rotor.blade_count);
-  if (2 * top >= c.model.steps_per_revolution) {
-    throw FieldError(code::kOutOfRange, "/model/steps_per_revolution",
-                     "more than twice the highest harmonic analysed (" + std::to_string(2 * top) + ")",
-                     std::to_string(c.model.steps_per_revolution));
-  }
 
   Reader op = root.object("operating_point");
-  c.rpm = op.number("rpm", 600.0, {.min = 0, .max = limits.max_rpm, .min_exclusive = true});
+  c.rpm = op.number("rpm", 600.0, {.max = limits.max_rpm});
+  // rpm > 0 and the sampling against the highest harmonic analysed: PerformanceCase::validate.
+  require_valid(c.validate(), root.pointer());
   {
     // The coefficients divide by rho A_R (omega R)^2 and the power by one more omega R: below the speed at
     // which rho A_R (omega R)^3 leaves the normal doubles the answers would be 0/0.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "cyclo/api/issues.h"
 #include "cyclo/api/performance.h"
 
 namespace cyclo::api {
@@ -183,6 +184,39 @@ TEST(PerformanceCodec, TimeHistoryOnlyWhenAsked) {
   ASSERT_TRUE(r.contains("time_history"));
   EXPECT_EQ(r["time_history"]["azimuth_deg"].size(), 360u);
   EXPECT_EQ(r["time_history"]["blade"]["cl"].size(), 360u);
+}
+
+// A core issue's path becomes the request's pointer under the document's base, with the documents' names
+// where they differ from the core's members (api/issues.h).
+TEST(CoreIssues, MapToTheRequestPointerUnderTheBase) {
+  const auto pointer = [](std::vector<std::string> path, const std::string& base) {
+    return issue_pointer(rotor::FieldIssue{std::move(path), "e", "g", "m"}, base);
+  };
+  EXPECT_EQ(pointer({"rotor", "blade_mass_kg"}, ""), "/rotor/blade_mass_kg");
+  EXPECT_EQ(pointer({"model", "harmonic_count"}, ""), "/model/harmonics");
+  EXPECT_EQ(pointer({"model", "vibration_harmonic_count"}, "/case"), "/case/model/vibration_harmonics");
+  EXPECT_EQ(pointer({"model", "dynamic_stall", "t_vl"}, ""), "/model/dynamic_stall/T_VL");
+  EXPECT_EQ(pointer({"drag_d2"}, "/rig/rotor"), "/rig/rotor/drag/d2");
+  EXPECT_EQ(pointer({"rpm"}, "/plant"), "/plant/operating_point/rpm");
+  const FieldError e = field_error(rotor::FieldIssue{{"gamma"}, "a number > 1", "1", "gamma must be > 1"}, "/air");
+  EXPECT_EQ(e.code, code::kOutOfRange);
+  EXPECT_EQ(e.pointer, "/air/gamma");
+  EXPECT_EQ(std::string(e.what()), "/air/gamma: expected a number > 1, got 1");
+}
+
+// The checks the decoders left to the core still refuse with the same pointer and code, in a nested document too.
+TEST(CoreIssues, NestedDocumentsPointUnderTheirBase) {
+  const json body = parse_json(R"({"case": {"model": {"inflow_relaxation": 0}}})");
+  Reader root(body);
+  Reader c = root.object("case");
+  try {
+    (void)decode_case(c);
+    FAIL() << "accepted a relaxation of 0";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.code, code::kOutOfRange);
+    EXPECT_EQ(e.pointer, "/case/model/inflow_relaxation");
+    EXPECT_NE(e.expected.find("(0, 1]"), std::string::npos) << e.expected;
+  }
 }
 
 }  // namespace

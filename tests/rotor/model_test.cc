@@ -240,5 +240,47 @@ TEST(Model, InvalidCasesAreRejected) {
   EXPECT_THROW(RotorModel{c}, GeometryError);
 }
 
+// The validation names the field by its path from the case, what was expected and what was given
+// (cyclo/rotor/validation.h); RotorModel throws it as InvalidField.
+TEST(Model, ValidationNamesTheFieldPath) {
+  PerformanceCase c = bath();
+  c.rotor.pitch_pin_chord_fraction = 0.2;  // ahead of the pitch axis at 0.25
+  const Validation v = c.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "rotor.pitch_pin_chord_fraction");
+  EXPECT_EQ(v->got, "0.2");
+  EXPECT_NE(v->expected.find("> 0.25"), std::string::npos) << v->expected;
+  try {
+    RotorModel{c};
+    FAIL() << "accepted a pin ahead of the pitch axis";
+  } catch (const InvalidField& e) {
+    EXPECT_EQ(e.issue().path, (std::vector<std::string>{"rotor", "pitch_pin_chord_fraction"}));
+  }
+
+  c = bath();
+  c.rotor.pitch_inertia_kg_m2 = 1e-6;  // below m x_g^2 for the default blade
+  c.rotor.blade_mass_kg = 0.04, c.rotor.cg_behind_pitch_axis_m = 0.02;
+  ASSERT_TRUE(c.validate());
+  EXPECT_EQ(c.validate()->dotted(), "rotor.pitch_inertia_kg_m2");
+
+  c = bath();
+  c.model.dynamic_stall.t_p = 0;
+  ASSERT_TRUE(c.validate());
+  EXPECT_EQ(c.validate()->dotted(), "model.dynamic_stall.t_p");
+
+  c = bath();
+  c.model.steps_per_revolution = 30;  // 2 x 16/Rev = 32 >= 30
+  ASSERT_TRUE(c.validate());
+  EXPECT_EQ(c.validate()->dotted(), "model.steps_per_revolution");
+  EXPECT_EQ(c.validate()->got, "30");
+
+  // A geometry alone: paths from it.
+  RotorGeometry g;
+  g.radius_m = -1;
+  ASSERT_TRUE(g.validate());
+  EXPECT_EQ(g.validate()->dotted(), "radius_m");
+  EXPECT_FALSE(bath().validate());
+}
+
 }  // namespace
 }  // namespace cyclo::rotor

@@ -105,22 +105,37 @@ AerofoilSection naca00xx_section(double c, double tau) {
   return s;
 }
 
-bool BladeMassProperties::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
+Validation BladeMassProperties::validate() const {
+  auto fail = [](const char* field, std::string expected, double got, std::string m) {
+    return FieldIssue{{field}, std::move(expected), fmt("%g", got), std::move(m)};
+  };
   if (!(std::isfinite(blade_mass_kg) && blade_mass_kg >= 0.0))
-    return fail(fmt("blade_mass_kg must be a finite number >= 0 (got %g)", blade_mass_kg));
+    return fail("blade_mass_kg", "a finite number >= 0 (the mass, kg)", blade_mass_kg,
+                fmt("blade_mass_kg must be a finite number >= 0 (got %g)", blade_mass_kg));
   if (!std::isfinite(cg_behind_pitch_axis_m))
-    return fail(fmt("cg_behind_pitch_axis_m must be finite (got %g)", cg_behind_pitch_axis_m));
+    return fail("cg_behind_pitch_axis_m", "a finite number (the offset, m)", cg_behind_pitch_axis_m,
+                fmt("cg_behind_pitch_axis_m must be finite (got %g)", cg_behind_pitch_axis_m));
   if (!(std::isfinite(pitch_inertia_kg_m2) && pitch_inertia_kg_m2 >= 0.0))
-    return fail(fmt("pitch_inertia_kg_m2 must be a finite number >= 0 (got %g)", pitch_inertia_kg_m2));
+    return fail("pitch_inertia_kg_m2", "a finite number >= 0 (the inertia, kg m^2)", pitch_inertia_kg_m2,
+                fmt("pitch_inertia_kg_m2 must be a finite number >= 0 (got %g)", pitch_inertia_kg_m2));
   const double parallel_axis = blade_mass_kg * cg_behind_pitch_axis_m * cg_behind_pitch_axis_m;
   // Relative round-off allowance so that a point mass (I_p = m x_g^2 exactly) passes.
   if (pitch_inertia_kg_m2 < parallel_axis * (1.0 - 1e-12)) {
-    return fail(fmt("pitch_inertia_kg_m2 must be at least blade mass x cg offset^2 = %g kg m^2 "
+    return fail("pitch_inertia_kg_m2",
+                fmt("at least blade_mass_kg x cg_behind_pitch_axis_m^2 = %g kg m^2 (the parallel-axis theorem)",
+                    parallel_axis),
+                pitch_inertia_kg_m2,
+                fmt("pitch_inertia_kg_m2 must be at least blade mass x cg offset^2 = %g kg m^2 "
                     "(the parallel-axis theorem)", parallel_axis) +
-                fmt(" (got %g)", pitch_inertia_kg_m2));
+                    fmt(" (got %g)", pitch_inertia_kg_m2));
   }
-  return true;
+  return std::nullopt;
+}
+
+bool BladeMassProperties::IsValid(std::string* why) const {
+  const Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 bool BladeConstruction::IsValid(std::string* why) const {

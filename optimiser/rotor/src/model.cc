@@ -18,8 +18,7 @@ using std::sin;
 }  // namespace
 
 RotorModel::RotorModel(PerformanceCase c) : case_(std::move(c)) {
-  std::string why;
-  if (!case_.IsValid(&why)) throw std::invalid_argument(why);
+  if (auto issue = case_.validate()) throw InvalidField(std::move(*issue));
   const auto& g = case_.rotor;
   const auto& opt = case_.model;
   omega_ = case_.omega_rad_s();

@@ -48,6 +48,8 @@
 #include <string>
 #include <vector>
 
+#include "cyclo/rotor/validation.h"
+
 namespace cyclo::rotor {
 
 /// The estimate's values (the defaults of BladeMassProperties), computed once from BladeConstruction{}.
@@ -64,6 +66,7 @@ struct BladeMassProperties {
   double mass_moment_kg_m() const { return blade_mass_kg * cg_behind_pitch_axis_m; }
   /// False with a reason naming the field for: negative or non-finite mass or inertia, a non-finite x_g, or an
   /// inertia below m x_g^2 (the parallel-axis theorem: the inertia about the CG cannot be negative).
+  Validation validate() const;
   bool IsValid(std::string* why) const;
 };
 

@@ -11,6 +11,7 @@
 
 #include "cyclo/rotor/kinematics.h"
 #include "cyclo/rotor/rotor.h"
+#include "cyclo/rotor/validation.h"
 
 namespace cyclo::rotor {
 
@@ -24,6 +25,9 @@ struct PerformanceCase {
   std::vector<HarmonicInput> harmonics;
 
   double omega_rad_s() const { return 2.0 * kPi * rpm / 60.0; }
+  /// The rotor's, air's and model's issues under "rotor.", "air.", "model."; then "rpm" and the sampling
+  /// ("model.steps_per_revolution" against the highest harmonic analysed).
+  Validation validate() const;
   bool IsValid(std::string* why) const;
 };
 

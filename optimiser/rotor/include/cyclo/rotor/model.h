@@ -126,7 +126,7 @@ struct PerformanceResult {
 
 class RotorModel {
  public:
-  /// Validates the case (throws std::invalid_argument / GeometryError; an unknown model name is an
+  /// Validates the case (throws InvalidField naming the field, validation.h, or GeometryError; an unknown model name is an
   /// std::invalid_argument naming the registered ones), tabulates the baseline kinematics and builds
   /// the selected models for every scalar they support.
   explicit RotorModel(PerformanceCase c);

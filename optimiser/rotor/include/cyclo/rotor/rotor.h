@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cyclo/rotor/blade_mass.h"
+#include "cyclo/rotor/validation.h"
 
 namespace cyclo::rotor {
 
@@ -59,7 +60,9 @@ struct RotorGeometry {
   double lift_slope_3d_per_rad() const {
     return lift_slope_2d_per_rad / (1.0 + lift_slope_2d_per_rad / (kPi * aspect_ratio()));
   }
-  /// False with a reason when the description is not a physical rotor.
+  /// The first field that makes the description no physical rotor (paths from the geometry: "blade_mass_kg").
+  Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
 };
 
@@ -72,6 +75,7 @@ struct AirProperties {
 
   double density_kg_m3() const { return pressure_pa / (gas_constant_j_per_kg_k * temperature_k); }
   double speed_of_sound_m_s() const { return std::sqrt(gamma * gas_constant_j_per_kg_k * temperature_k); }
+  Validation validate() const;
   bool IsValid(std::string* why) const;
 };
 
@@ -131,6 +135,7 @@ struct VortexModelOptions {
   bool leading_edge_shedding = true;
   bool finite_span = true;              ///< the lifting-line correction with AR = S / c
 
+  Validation validate() const;
   bool IsValid(std::string* why) const;
 };
 
@@ -163,6 +168,8 @@ struct ModelOptions {
   DynamicStallSettings dynamic_stall;    ///< "dynamic_stall"
   VortexModelOptions vortex;             ///< "vortex" aerodynamics
 
+  /// Paths from the options, by member name ("harmonic_count", "dynamic_stall.t_f0", "extra_loads.1").
+  Validation validate() const;
   bool IsValid(std::string* why) const;
 };
 

@@ -1,0 +1,27 @@
+// The one mapping from the core's validation issues (cyclo/rotor/validation.h: a path from the validated
+// object, what was expected, what was given) to a request error at its JSON pointer. The decoders read types
+// and the contract's own limits; what the core checks (positive sizes, the pin behind the pitch axis, the
+// parallel-axis theorem, the sampling against the harmonics) they leave to the core and map its issue here.
+//
+//   decode the rotor at /rig/rotor, then:  require_valid(g.validate(), "/rig/rotor");
+#pragma once
+
+#include <string>
+
+#include "cyclo/api/reader.h"
+#include "cyclo/rotor/validation.h"
+
+namespace cyclo::api {
+
+/// The request's pointer for a core path under `base`: member names are the core's except where the documents
+/// name them otherwise (harmonic_count -> harmonics, drag_d0 -> drag/d0, dynamic_stall.t_f0 -> dynamic_stall/T_f0,
+/// a case's rpm -> operating_point/rpm).
+std::string issue_pointer(const rotor::FieldIssue& issue, const std::string& base);
+
+/// The FieldError of an issue (out_of_range or invalid_value) at its pointer under `base`.
+FieldError field_error(const rotor::FieldIssue& issue, const std::string& base);
+
+/// Throws field_error(*v, base) when there is an issue.
+void require_valid(const rotor::Validation& v, const std::string& base);
+
+}  // namespace cyclo::api
