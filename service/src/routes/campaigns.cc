@@ -1,5 +1,6 @@
 // Stored campaigns (the experimental loop, thesis 8.4.4): campaigns, their runs, identification and the
-// campaign's cam sets. The workflow is api/campaign.h's; these routes read and write the store.
+// campaign's cam sets. The workflow is api/campaign.h's; these routes read and write the store. One handler
+// per route (CampaignRoutes below); add_campaign_routes only lists them.
 #include "cyclo/api/campaign.h"
 #include "cyclo/api/campaign_controller.h"
 #include "../service_impl.h"
@@ -10,13 +11,178 @@ namespace {
 
 using api::FieldError;
 namespace code = api::code;
+using Request = httplib::Request;
+using Response = httplib::Response;
 
-}  // namespace
+// `Server` is Service::Impl (a template parameter: the type is private to Service).
+template <class Server>
+class CampaignRoutes {
+ public:
+  explicit CampaignRoutes(Server& s) : s_(s), limits_(s.config.limits) {}
 
-void Service::Impl::add_campaign_routes() {
-  const api::Limits& limits = config.limits;
+  // POST /v1/campaigns
+  void create(const Request& req, Response& res) {
+    const api::CampaignRequest c = api::decode_campaign_request(
+        body_of(req), limits_, [this](const std::string& name) { return s_.store.calibration(name).has_value(); });
+    CampaignRecord rec{new_ulid(), now_rfc3339(), c.name, c.case_request, c.harmonics, 0, c.calibration};
+    s_.store.put_campaign(rec);
+    res.set_header("Location", "/v1/campaigns/" + rec.id);
+    send_json(res, 201, campaign_doc(rec));
+  }
 
-  const auto campaign_doc = [](const CampaignRecord& c) {
+  // GET /v1/campaigns
+  void list(const Request& req, Response& res) {
+    send_page(req, res, "/v1/campaigns", "campaign", [this](int n, const auto& c) { return s_.store.list_campaigns(n, c); },
+              campaign_doc);
+  }
+
+  // GET /v1/campaigns/{id}
+  void show(Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    json out = campaign_doc(c);
+    json runs = json::array();
+    for (const auto& r : s_.store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r)));
+    out["runs"] = runs;
+    // The cams ordered from the campaign, in order, with what each was for.
+    json cams = json::array();
+    for (const auto& k : s_.store.campaign_cams(c.id)) {
+      json e = {{"position", k.position}, {"kind", k.kind}, {"cam_id", k.cam_id}, {"created_at", k.created_at},
+                {"stored", k.stored}};
+      for (const char* f : {"component", "amplitude_deg", "phase_deg", "hhc"})
+        if (k.detail.contains(f)) e[f] = k.detail[f];
+      if (k.stored) e["links"] = Server::cam_doc({k.cam_id, k.created_at, json::object(), k.has_threemf}).at("links");
+      cams.push_back(e);
+    }
+    out["cams"] = cams;
+    send_json(res, 200, out);
+  }
+
+  // POST /v1/campaigns/{id}/runs
+  void post_run(const Request& req, Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    const json body = body_of(req);
+    api::CampaignRun run = [&] {
+      auto ticket = s_.compute_slot();
+      return s_.budgeted(s_.smaller_advice(), [&](const api::Limits& limits) {
+        return api::read_campaign_run(c.request, body, limits, s_.calibration_lookup(),
+                                      c.calibration ? json(*c.calibration) : json(nullptr));
+      });
+    }();
+    s_.metrics.count_evaluations("performance");
+    if (run.cam_id && (!is_ulid(*run.cam_id) || !s_.store.cam(*run.cam_id)))
+      throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", api::brief(json(*run.cam_id)));
+    RunRecord rec{new_ulid(), c.id, now_rfc3339(), api::to_string(run.kind), run.hhc, run.cam_id, run.vibration, run.reduction,
+                  !run.reduction.is_null(), run.model};
+    s_.store.put_run(rec);
+    res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
+    json out = run_doc(rec, run.model);
+    out["warnings"] = run.warnings;
+    send_json(res, 201, out);
+  }
+
+  // DELETE /v1/campaigns/{id}/runs/{run_id}: a run posted by mistake (the wrong kind, a second baseline) is
+  // removed; identification then uses the rest.
+  void delete_run(Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    const std::string run_id = run_id_param(m);
+    if (!s_.store.delete_run(c.id, run_id)) throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+    s_.log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "run deleted"}, {"campaign", c.id}, {"run", run_id}});
+    res.status = 204;
+  }
+
+  // GET /v1/campaigns/{id}/runs/{run_id}
+  void show_run(Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    const std::string run_id = run_id_param(m);
+    for (const auto& r : s_.store.runs(c.id, true)) {
+      if (r.id != run_id) continue;
+      json out = run_doc(r, model_at(c, r));
+      out["reduction"] = r.reduction;
+      send_json(res, 200, out);
+      return;
+    }
+    throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
+  }
+
+  // PUT /v1/campaigns/{id}/controller: the closed-loop identification its identification step runs
+  // (api/campaign_controller.h), checked against the campaign's case and harmonics.
+  void put_controller(const Request& req, Response& res, const std::smatch& m) {
+    CampaignRecord c = find_campaign(m);
+    const json body = body_of(req);
+    (void)api::decode_campaign_controller(body, c.request, c.harmonics, limits_);
+    if (!s_.store.set_campaign_controller(c.id, body)) throw HttpError(404, "not_found", "no campaign " + c.id);
+    c.controller = body;
+    send_json(res, 200, campaign_doc(c));
+  }
+
+  // DELETE /v1/campaigns/{id}/controller: back to the batch default.
+  void delete_controller(Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    if (!s_.store.set_campaign_controller(c.id, nullptr)) throw HttpError(404, "not_found", "no campaign " + c.id);
+    res.status = 204;
+  }
+
+  // POST /v1/campaigns/{id}/identification
+  void identify(const Request& req, Response& res, const std::smatch& m) {
+    const CampaignRecord c = find_campaign(m);
+    const api::IdentificationParams params =
+        api::decode_identification_params(req.body.empty() ? json::object() : body_of(req));
+    std::vector<api::CampaignRunRef> runs;
+    for (const auto& r : s_.store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
+    // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
+    // The identification holds a compute slot; the cam, ordered after it, takes its own.
+    std::optional<Admission::Ticket> ticket;
+    ticket.emplace(s_.compute_slot());
+    const auto cut = [&](const json& cam_request) {
+      ticket.reset();
+      const json detail = {{"hhc", api::decode_case_hhc(cam_request, s_.config.limits)}};
+      return Server::cam_doc(order_cams(c.id, {cam_request}, "single_step", {detail}).front());
+    };
+    json out = {{"campaign_id", c.id}};
+    out.update(s_.budgeted(s_.smaller_advice(), [&](const api::Limits& limits) {
+      if (!c.controller.is_null())
+        return api::run_campaign_controller(c.request, c.harmonics, c.controller, runs, params, limits, cut);
+      return api::run_campaign_identification(c.request, c.harmonics, runs, params, limits, cut);
+    }));
+    ticket.reset();
+    s_.metrics.count_evaluations("identification");
+    send_json(res, 200, out);
+  }
+
+  // POST /v1/campaigns/{id}/perturbation-cams and /confirmation-cams: a set of cams (perturbations, or
+  // confirmations around the optimum), all generated and checked, then stored in one transaction; items in
+  // the set's order.
+  using SetReader = std::vector<api::CamSetItem> (*)(const json&, const json&, const json&, const api::Limits&);
+  void post_cam_set(const Request& req, Response& res, const std::smatch& m, SetReader read, bool components) {
+    const CampaignRecord c = find_campaign(m);
+    const json body = body_of(req);
+    const auto set = read(c.request, c.harmonics, body, limits_);
+    std::vector<json> requests, details;
+    for (const auto& p : set) {
+      requests.push_back(p.cam_request);
+      json d = {{"hhc", p.hhc}, {"amplitude_deg", p.amplitude_deg}};
+      if (components) d["component"] = p.component;
+      else d["phase_deg"] = body.at("phase_deg");
+      details.push_back(d);
+    }
+    const auto ordered = order_cams(c.id, requests, components ? "perturbation" : "confirmation", details);
+    json items = json::array();
+    for (std::size_t i = 0; i < ordered.size(); ++i) {
+      json item = json::object();
+      if (components) item["component"] = set[i].component;
+      item["amplitude_deg"] = set[i].amplitude_deg;
+      item["hhc"] = set[i].hhc;
+      item["cam"] = Server::cam_doc(ordered[i]);
+      items.push_back(item);
+    }
+    json out = {{"campaign_id", c.id}, {"harmonic", body.at("harmonic")}};
+    if (!components) out["phase_deg"] = body.at("phase_deg");
+    out["items"] = items;
+    send_json(res, 201, out);
+  }
+
+ private:
+  static json campaign_doc(const CampaignRecord& c) {
     const std::string base = "/v1/campaigns/" + c.id;
     return json{{"id", c.id},
                 {"created_at", c.created_at},
@@ -33,8 +199,9 @@ void Service::Impl::add_campaign_routes() {
                   {"controller", base + "/controller"},
                   {"perturbation_cams", base + "/perturbation-cams"},
                   {"confirmation_cams", base + "/confirmation-cams"}}}};
-  };
-  const auto run_doc = [](const RunRecord& r, const json& model) {
+  }
+
+  static json run_doc(const RunRecord& r, const json& model) {
     return json{{"id", r.id},
                 {"created_at", r.created_at},
                 {"kind", r.kind},
@@ -43,223 +210,99 @@ void Service::Impl::add_campaign_routes() {
                 {"reduced", r.reduced},
                 {"measured", r.vibration},
                 {"model", model}};
-  };
+  }
+
   // The model's vibration at a run's inputs (the campaign's case plus the run's hhc), as stored with the
   // run when it was posted. Reads never run the model: a run stored before schema 4 has its prediction
   // computed at start (backfill_run_models); should that have failed, it is computed here once and stored.
-  const auto model_at = [this](const CampaignRecord& c, const RunRecord& r) {
+  json model_at(const CampaignRecord& c, const RunRecord& r) {
     if (!r.model.is_null()) return r.model;
-    auto ticket = compute_slot();
-    json out = budgeted(smaller_advice(), [&](const api::Limits& limits) { return api::campaign_model(c.request, r.hhc, limits); });
-    metrics.count_evaluations("performance");
-    store.set_run_model(r.id, out);
+    auto ticket = s_.compute_slot();
+    json out = s_.budgeted(s_.smaller_advice(),
+                           [&](const api::Limits& limits) { return api::campaign_model(c.request, r.hhc, limits); });
+    s_.metrics.count_evaluations("performance");
+    s_.store.set_run_model(r.id, out);
     return out;
-  };
-  const auto find_campaign = [this](const std::smatch& m) {
+  }
+
+  CampaignRecord find_campaign(const std::smatch& m) {
     const std::string id = id_param(m, "campaign");
-    auto c = store.campaign(id);
+    auto c = s_.store.campaign(id);
     if (!c) throw HttpError(404, "not_found", "no campaign " + id);
     return *c;
-  };
-  add("POST", "/v1/campaigns", Access::kWrite, [this, &limits, campaign_doc](const auto& req, auto& res, const auto&) {
-    const api::CampaignRequest c = api::decode_campaign_request(
-        body_of(req), limits, [this](const std::string& name) { return store.calibration(name).has_value(); });
-    CampaignRecord rec{new_ulid(), now_rfc3339(), c.name, c.case_request, c.harmonics, 0, c.calibration};
-    store.put_campaign(rec);
-    res.set_header("Location", "/v1/campaigns/" + rec.id);
-    send_json(res, 201, campaign_doc(rec));
-  });
+  }
 
-  add("GET", "/v1/campaigns", Access::kRead, [this, campaign_doc](const auto& req, auto& res, const auto&) {
-    send_page(req, res, "/v1/campaigns", "campaign", [this](int n, const auto& c) { return store.list_campaigns(n, c); },
-              campaign_doc);
-  });
-
-  add("GET", "/v1/campaigns/{id}", Access::kRead,
-      [this, campaign_doc, run_doc, model_at, find_campaign](const auto&, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        json out = campaign_doc(c);
-        json runs = json::array();
-        for (const auto& r : store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r)));
-        out["runs"] = runs;
-        // The cams ordered from the campaign, in order, with what each was for.
-        json cams = json::array();
-        for (const auto& k : store.campaign_cams(c.id)) {
-          json e = {{"position", k.position}, {"kind", k.kind}, {"cam_id", k.cam_id}, {"created_at", k.created_at},
-                    {"stored", k.stored}};
-          for (const char* f : {"component", "amplitude_deg", "phase_deg", "hhc"})
-            if (k.detail.contains(f)) e[f] = k.detail[f];
-          if (k.stored) e["links"] = cam_doc({k.cam_id, k.created_at, json::object(), k.has_threemf}).at("links");
-          cams.push_back(e);
-        }
-        out["cams"] = cams;
-        send_json(res, 200, out);
-      });
-
-  add("POST", "/v1/campaigns/{id}/runs", Access::kWrite,
-      [this, run_doc, find_campaign](const auto& req, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        const json body = body_of(req);
-        api::CampaignRun run = [&] {
-          auto ticket = compute_slot();
-          return budgeted(smaller_advice(), [&](const api::Limits& limits) {
-            return api::read_campaign_run(c.request, body, limits, calibration_lookup(),
-                                          c.calibration ? json(*c.calibration) : json(nullptr));
-          });
-        }();
-        metrics.count_evaluations("performance");
-        if (run.cam_id && (!is_ulid(*run.cam_id) || !store.cam(*run.cam_id)))
-          throw FieldError(code::kInvalidValue, "/cam_id", "the id of a stored cam", api::brief(json(*run.cam_id)));
-        RunRecord rec{new_ulid(), c.id, now_rfc3339(), api::to_string(run.kind), run.hhc, run.cam_id, run.vibration, run.reduction,
-                      !run.reduction.is_null(), run.model};
-        store.put_run(rec);
-        res.set_header("Location", "/v1/campaigns/" + c.id + "/runs/" + rec.id);
-        json out = run_doc(rec, run.model);
-        out["warnings"] = run.warnings;
-        send_json(res, 201, out);
-      });
-
-  const auto run_id_param = [](const std::smatch& m) {
+  static std::string run_id_param(const std::smatch& m) {
     const std::string run_id = m[2].str();
     if (!is_ulid(run_id))
-      throw HttpError(400, "invalid_id", "'" + api::message_text(run_id, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
+      throw HttpError(400, "invalid_id",
+                      "'" + api::message_text(run_id, 64) + "' is not a run id (26 characters of Crockford base32, a ULID)");
     return run_id;
-  };
-  // A run posted by mistake (the wrong kind, a second baseline) is removed; identification then uses the rest.
-  add("DELETE", "/v1/campaigns/{id}/runs/{run_id}", Access::kWrite,
-      [this, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        const std::string run_id = run_id_param(m);
-        if (!store.delete_run(c.id, run_id)) throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
-        log_line({{"time", now_rfc3339()}, {"level", "info"}, {"message", "run deleted"}, {"campaign", c.id}, {"run", run_id}});
-        res.status = 204;
-      });
-  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
-      [this, run_doc, model_at, find_campaign, run_id_param](const auto&, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        const std::string run_id = run_id_param(m);
-        for (const auto& r : store.runs(c.id, true)) {
-          if (r.id != run_id) continue;
-          json out = run_doc(r, model_at(c, r));
-          out["reduction"] = r.reduction;
-          send_json(res, 200, out);
-          return;
-        }
-        throw HttpError(404, "not_found", "no run " + run_id + " in campaign " + c.id);
-      });
+  }
 
   // Orders (generates, checks) every cam of `requests`, then stores them all in one transaction; the set
-  // shares one budget (the request's deadline).
-  // Each cam is listed with the campaign (kind and detail per cam, store.campaign_cams) in the same transaction.
-  const auto order_cams = [this](const std::string& campaign_id, const std::vector<json>& requests, const std::string& kind,
-                                 const std::vector<json>& details) {
+  // shares one budget (the request's deadline). Each cam is listed with the campaign (kind and detail per
+  // cam, store.campaign_cams) in the same transaction.
+  std::vector<CamSummary> order_cams(const std::string& campaign_id, const std::vector<json>& requests,
+                                     const std::string& kind, const std::vector<json>& details) {
     std::vector<CamRecord> recs;
     hhc::Budget budget;
-    budget.deadline = Clock::now() + std::chrono::seconds(config.request_deadline_s);
-    budget.max_evaluations = config.request_max_evaluations;
-    budget.cancelled = client_gone();
-    api::Limits cam_limits = config.limits;
+    budget.deadline = Clock::now() + std::chrono::seconds(s_.config.request_deadline_s);
+    budget.max_evaluations = s_.config.request_max_evaluations;
+    budget.cancelled = Server::client_gone();
+    api::Limits cam_limits = s_.config.limits;
     cam_limits.budget = &budget;
     for (const auto& body : requests) {
       const api::CamStamp stamp{new_ulid(), now_rfc3339()};  // the stored cam's id and time, written into its 3MF
       api::CamArtifacts art = [&] {
-        auto ticket = compute_slot();
+        auto ticket = s_.compute_slot();
         try {
           return api::run_cam(body, cam_limits, stamp);
         } catch (const hhc::Interrupted& e) {
-          budget_stopped(e, "order fewer cams at once");
+          s_.budget_stopped(e, "order fewer cams at once");
         }
       }();
-      metrics.count_evaluations("cam");
+      s_.metrics.count_evaluations("cam");
       recs.push_back({stamp.request_id, stamp.created_at, body, std::move(art.manifest), std::move(art.stl),
                       std::move(art.dxf), std::move(art.svg), std::move(art.departure_svg), std::move(art.threemf)});
     }
     std::vector<CampaignCamRecord> links;
     for (std::size_t i = 0; i < recs.size(); ++i) links.push_back({0, recs[i].id, kind, details[i], recs[i].created_at, true});
-    store.put_campaign_cams(campaign_id, recs, links);
+    s_.store.put_campaign_cams(campaign_id, recs, links);
     std::vector<CamSummary> out;
     for (const auto& r : recs) out.push_back({r.id, r.created_at, r.manifest, !r.threemf.empty()});
     return out;
-  };
+  }
 
-  // A campaign's controller: the closed-loop identification its identification step runs (api/campaign_controller.h).
-  // PUT sets it (checked against the campaign's case and harmonics), DELETE returns to the batch default.
+  Server& s_;
+  const api::Limits& limits_;
+};
+
+}  // namespace
+
+void Service::Impl::add_campaign_routes() {
+  const auto r = std::make_shared<CampaignRoutes<Impl>>(*this);
+  add("POST", "/v1/campaigns", Access::kWrite, [r](const auto& req, auto& res, const auto&) { r->create(req, res); });
+  add("GET", "/v1/campaigns", Access::kRead, [r](const auto& req, auto& res, const auto&) { r->list(req, res); });
+  add("GET", "/v1/campaigns/{id}", Access::kRead, [r](const auto&, auto& res, const auto& m) { r->show(res, m); });
+  add("POST", "/v1/campaigns/{id}/runs", Access::kWrite,
+      [r](const auto& req, auto& res, const auto& m) { r->post_run(req, res, m); });
+  add("DELETE", "/v1/campaigns/{id}/runs/{run_id}", Access::kWrite,
+      [r](const auto&, auto& res, const auto& m) { r->delete_run(res, m); });
+  add("GET", "/v1/campaigns/{id}/runs/{run_id}", Access::kRead,
+      [r](const auto&, auto& res, const auto& m) { r->show_run(res, m); });
   add("PUT", "/v1/campaigns/{id}/controller", Access::kWrite,
-      [this, &limits, find_campaign, campaign_doc](const auto& req, auto& res, const auto& m) {
-        CampaignRecord c = find_campaign(m);
-        const json body = body_of(req);
-        (void)api::decode_campaign_controller(body, c.request, c.harmonics, limits);
-        if (!store.set_campaign_controller(c.id, body)) throw HttpError(404, "not_found", "no campaign " + c.id);
-        c.controller = body;
-        send_json(res, 200, campaign_doc(c));
-      });
-  add("DELETE", "/v1/campaigns/{id}/controller", Access::kWrite, [this, find_campaign](const auto&, auto& res, const auto& m) {
-    const CampaignRecord c = find_campaign(m);
-    if (!store.set_campaign_controller(c.id, nullptr)) throw HttpError(404, "not_found", "no campaign " + c.id);
-    res.status = 204;
-  });
-
+      [r](const auto& req, auto& res, const auto& m) { r->put_controller(req, res, m); });
+  add("DELETE", "/v1/campaigns/{id}/controller", Access::kWrite,
+      [r](const auto&, auto& res, const auto& m) { r->delete_controller(res, m); });
   add("POST", "/v1/campaigns/{id}/identification", Access::kWrite,
-      [this, find_campaign, order_cams](const auto& req, auto& res, const auto& m) {
-        const CampaignRecord c = find_campaign(m);
-        const api::IdentificationParams params =
-            api::decode_identification_params(req.body.empty() ? json::object() : body_of(req));
-        std::vector<api::CampaignRunRef> runs;
-        for (const auto& r : store.runs(c.id)) runs.push_back({r.id, *api::run_kind(r.kind), r.hhc, r.vibration.at("z")});
-        // The workflow is the api's (the CLI's campaign runs the same); cams are ordered into the store.
-        // The identification holds a compute slot; the cam, ordered after it, takes its own.
-        std::optional<Admission::Ticket> ticket;
-        ticket.emplace(compute_slot());
-        const auto cut = [&](const json& cam_request) {
-          ticket.reset();
-          const json detail = {{"hhc", api::decode_case_hhc(cam_request, config.limits)}};
-          return cam_doc(order_cams(c.id, {cam_request}, "single_step", {detail}).front());
-        };
-        json out = {{"campaign_id", c.id}};
-        out.update(budgeted(smaller_advice(), [&](const api::Limits& limits) {
-          if (!c.controller.is_null())
-            return api::run_campaign_controller(c.request, c.harmonics, c.controller, runs, params, limits, cut);
-          return api::run_campaign_identification(c.request, c.harmonics, runs, params, limits, cut);
-        }));
-        ticket.reset();
-        metrics.count_evaluations("identification");
-        send_json(res, 200, out);
-      });
-
-  // A set of cams (perturbations, or confirmations around the optimum): all generated and checked, then
-  // stored in one transaction; items in the set's order.
-  using SetReader = std::vector<api::CamSetItem> (*)(const json&, const json&, const json&, const api::Limits&);
-  const auto add_cam_set = [this, &limits, find_campaign, order_cams](const std::string& path, SetReader read, bool components) {
-    add("POST", path, Access::kWrite, [this, &limits, find_campaign, order_cams, read, components](const auto& req, auto& res, const auto& m) {
-      const CampaignRecord c = find_campaign(m);
-      const json body = body_of(req);
-      const auto set = read(c.request, c.harmonics, body, limits);
-      std::vector<json> requests, details;
-      for (const auto& p : set) {
-        requests.push_back(p.cam_request);
-        json d = {{"hhc", p.hhc}, {"amplitude_deg", p.amplitude_deg}};
-        if (components) d["component"] = p.component;
-        else d["phase_deg"] = body.at("phase_deg");
-        details.push_back(d);
-      }
-      const auto ordered = order_cams(c.id, requests, components ? "perturbation" : "confirmation", details);
-      json items = json::array();
-      for (std::size_t i = 0; i < ordered.size(); ++i) {
-        json item = json::object();
-        if (components) item["component"] = set[i].component;
-        item["amplitude_deg"] = set[i].amplitude_deg;
-        item["hhc"] = set[i].hhc;
-        item["cam"] = cam_doc(ordered[i]);
-        items.push_back(item);
-      }
-      json out = {{"campaign_id", c.id}, {"harmonic", body.at("harmonic")}};
-      if (!components) out["phase_deg"] = body.at("phase_deg");
-      out["items"] = items;
-      send_json(res, 201, out);
-    });
-  };
-  add_cam_set("/v1/campaigns/{id}/perturbation-cams", &api::perturbation_cam_requests, true);
-  add_cam_set("/v1/campaigns/{id}/confirmation-cams", &api::confirmation_cam_requests, false);
+      [r](const auto& req, auto& res, const auto& m) { r->identify(req, res, m); });
+  add("POST", "/v1/campaigns/{id}/perturbation-cams", Access::kWrite, [r](const auto& req, auto& res, const auto& m) {
+    r->post_cam_set(req, res, m, &api::perturbation_cam_requests, true);
+  });
+  add("POST", "/v1/campaigns/{id}/confirmation-cams", Access::kWrite, [r](const auto& req, auto& res, const auto& m) {
+    r->post_cam_set(req, res, m, &api::confirmation_cam_requests, false);
+  });
 }
 
 }  // namespace cyclo::service
