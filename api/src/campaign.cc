@@ -143,28 +143,34 @@ json record_thrust_warnings(const json& reduction, double model_thrust_n) {
 }
 
 CampaignRun read_campaign_run(const json& case_request, const json& body, const Limits& limits,
-                              const CalibrationLookup& lookup, const json& default_calibration) {
+                              const CalibrationLookup& lookup, const json& default_calibration, const std::string& base) {
   CampaignRun run;
-  Reader root(body);
-  if (!root.has("kind")) throw FieldError(code::kMissingField, "/kind", "baseline, perturbation, optimum or other", "absent");
+  Reader root(body, base);
+  if (!root.has("kind")) throw FieldError(code::kMissingField, root.pointer_of("kind"), "baseline, perturbation, optimum or other", "absent");
   run.kind = *run_kind(root.string("kind", "", {"baseline", "perturbation", "optimum", "other"}));
-  // The inputs, read as the case's performance request would read them (pointers /hhc/...).
+  // The inputs, read as the case's performance request would read them (pointers <base>/hhc/...).
   const json* hhc = root.raw("hhc");
   run.hhc = json::array();
-  const PerformanceRequest perf = decode_performance_request(case_with(case_request, hhc ? *hhc : json::array()), limits);
+  const PerformanceRequest perf = [&] {
+    const json merged = case_with(case_request, hhc ? *hhc : json::array());
+    Reader r(merged, base);
+    PerformanceRequest p = decode_case(r, limits);
+    r.finish();
+    return p;
+  }();
   for (const auto& h : perf.rotor_case.harmonics) run.hhc.push_back(encode_hhc_input(h));
   if (root.has("cam_id")) run.cam_id = root.string("cam_id", "");
   const bool has_v = root.has("vibration"), has_r = root.has("reduction");
-  if (has_v && has_r) throw FieldError(code::kConflict, "/reduction", "either vibration or reduction", "both");
+  if (has_v && has_r) throw FieldError(code::kConflict, root.pointer_of("reduction"), "either vibration or reduction", "both");
   if (!has_v && !has_r)
-    throw FieldError(code::kMissingField, "/vibration", "the measured vibration {z} or a reduction request", "absent");
+    throw FieldError(code::kMissingField, root.pointer_of("vibration"), "the measured vibration {z} or a reduction request", "absent");
   std::optional<Reader> vib;
   json reduction_request;
   if (has_v) {
     vib.emplace(root.object("vibration"));
   } else {
     const json* r = root.raw("reduction");
-    if (!r->is_object()) throw FieldError(code::kWrongType, "/reduction", "a reduction request object", brief(*r, 64));
+    if (!r->is_object()) throw FieldError(code::kWrongType, root.pointer_of("reduction"), "a reduction request object", brief(*r, 64));
     reduction_request = *r;
     // The record was measured on the campaign's rotor, in its air, and is corrected with its calibration,
     // unless the request says otherwise.
@@ -203,13 +209,14 @@ CampaignRun read_campaign_run(const json& case_request, const json& body, const 
   root.finish();
   run.warnings = json::array();
   if (!vib) {
-    run.reduction = with_pointer_prefix("/reduction", [&] { return run_reduction(reduction_request, limits, lookup); });
+    const std::string reduction_ptr = root.pointer_of("reduction");
+    run.reduction = run_reduction(reduction_request, limits, lookup, reduction_ptr);
     // Plausibility against the campaign (README: record plausibility): the speed refuses, the force warns.
-    check_record_speed(run.reduction, model.rpm, "/reduction/record/units/time");
+    check_record_speed(run.reduction, model.rpm, reduction_ptr + "/record/units/time");
     run.warnings = record_thrust_warnings(run.reduction, model.thrust_n);
     run.vibration = run.reduction.at("vibration");
     if (run.vibration.at("labels") != labels)
-      throw FieldError(code::kInvalidValue, "/reduction/reduction/vibration_harmonics", "the model's vibration labels " + labels.dump(),
+      throw FieldError(code::kInvalidValue, reduction_ptr + "/reduction/vibration_harmonics", "the model's vibration labels " + labels.dump(),
                        run.vibration.at("labels").dump());
   }
   return run;

@@ -60,30 +60,29 @@ Eigen::VectorXd run_inputs(const json& hhc, const std::vector<int>& hs, const st
 }  // namespace
 
 CampaignControllerSettings decode_campaign_controller(const json& settings, const json& case_request,
-                                                      const json& harmonics, const Limits& limits) {
+                                                      const json& harmonics, const Limits& limits,
+                                                      const std::string& base) {
   const PerformanceRequest perf = decode_performance_request(case_request, limits);
   const std::vector<int> hs = harmonic_vector(harmonics);
   CampaignControllerSettings s;
-  Reader root(settings);
+  Reader root(settings, base);
   s.start = root.string("start", "model_matrix", {"model_matrix", "perturbations"}) == "model_matrix"
                 ? hhc::Start::kModelMatrix
                 : hhc::Start::kPerturbations;
   // The controller members are the settings' own (one object): read them from a copy without "start".
   json rest = settings;
   rest.erase("start");
-  decode_controller_settings(Reader(rest), s.options, perf.rotor_case, limits, &hs);
+  decode_controller_settings(Reader(rest, base), s.options, perf.rotor_case, limits, &hs);
   std::string why;
   if (!s.options.IsValid(4 * perf.rotor_case.model.vibration_harmonic_count, &why))
-    throw FieldError(code::kInvalidValue, "", "valid controller settings", why, why);
+    throw FieldError(code::kInvalidValue, base, "valid controller settings", why, why);
   return s;
 }
 
 json run_campaign_controller(const json& case_request, const json& harmonics, const json& settings,
                              const std::vector<CampaignRunRef>& runs, const IdentificationParams& params,
                              const Limits& limits, const CamCutter& cut) {
-  CampaignControllerSettings s = with_pointer_prefix("/controller", [&] {
-    return decode_campaign_controller(settings, case_request, harmonics, limits);
-  });
+  CampaignControllerSettings s = decode_campaign_controller(settings, case_request, harmonics, limits, "/controller");
   const PerformanceRequest perf = decode_performance_request(case_request, limits);
   const std::vector<int>& hs = s.options.harmonics;
   const int nz = 4 * perf.rotor_case.model.vibration_harmonic_count;

@@ -221,15 +221,18 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits) {
   return req;
 }
 
-json run_sensitivity(const json& body, const Limits& limits) {
-  const SensitivityRequest req = decode_sensitivity_request(body, limits);
-  const auto& c = req.performance.rotor_case;
-  const rotor::RotorModel model(c);
+SensitivityResult run_sensitivity(const SensitivityRequest& req, const Limits& limits) {
+  const rotor::RotorModel model(req.performance.rotor_case);
   const hhc::RotorResponse response(model, req.options.harmonics,
                                     {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
-  const hhc::SensitivitySummary s = hhc::compute_sensitivity(response, req.options);
+  hhc::SensitivitySummary s = hhc::compute_sensitivity(response, req.options);
   charge(limits);
-  const rotor::PerformanceResult base = model.evaluate();
+  return {req, std::move(s), model.evaluate()};
+}
+
+json encode_sensitivity(const SensitivityResult& r) {
+  const SensitivityRequest& req = r.request;
+  const hhc::SensitivitySummary& s = r.summary;
   json matrix = json::array();
   for (Eigen::Index i = 0; i < s.matrix.rows(); ++i) {
     json row = json::array();
@@ -245,14 +248,17 @@ json run_sensitivity(const json& body, const Limits& limits) {
   out["rows"] = s.rows;
   out["columns"] = s.columns;
   out["matrix"] = matrix;
-  out["baseline"] = encode_state(base, req.performance, c.harmonics);
+  out["baseline"] = encode_state(r.baseline, req.performance, req.performance.rotor_case.harmonics);
   out["statistics"] = statistics(s.work, s.wall_time_s);
   require_finite(out);
   return out;
 }
 
-json run_optimisation(const json& body, const Limits& limits) {
-  const OptimisationRequest req = decode_optimisation_request(body, limits);
+json run_sensitivity(const json& body, const Limits& limits) {
+  return encode_sensitivity(run_sensitivity(decode_sensitivity_request(body, limits), limits));
+}
+
+OptimisationResult run_optimisation(const OptimisationRequest& req, const Limits& limits) {
   const auto& c = req.performance.rotor_case;
   const auto& op = req.options;
   const rotor::RotorModel model(c);
@@ -271,19 +277,28 @@ json run_optimisation(const json& body, const Limits& limits) {
                        "baseline thrust " + format_number(b.mean.thrust_n) + " N");
     }
   }
-  const hhc::OptimisationSummary s = hhc::optimise(response, op);
-
+  OptimisationResult r{req, hhc::optimise(response, op), {}, {}, {}};
   // Baseline and optimised as the performance operation reports them (cold re-runs).
   charge(limits);
   charge(limits);
-  const rotor::PerformanceResult base = model.evaluate();
-  const std::vector<rotor::HarmonicInput> inputs = response.inputs(s.u);
-  const rotor::PerformanceResult opt = model.evaluate(response.schedule(s.u));
+  r.baseline = model.evaluate();
+  r.inputs = response.inputs(r.summary.u);
+  r.optimised = model.evaluate(response.schedule(r.summary.u));
+  return r;
+}
+
+json encode_optimisation(const OptimisationResult& r) {
+  const auto& req = r.request;
+  const auto& c = req.performance.rotor_case;
+  const auto& op = req.options;
+  const hhc::OptimisationSummary& s = r.summary;
+  const rotor::PerformanceResult& base = r.baseline;
+  const rotor::PerformanceResult& opt = r.optimised;
   const Eigen::VectorXd wz = op.output_weights.size() ? op.output_weights : Eigen::VectorXd::Ones(base.vibration.z.size());
   const Eigen::VectorXd zref = op.reference_z.size() ? op.reference_z : Eigen::VectorXd::Zero(base.vibration.z.size());
   auto residual = [&](const std::vector<double>& zv) {
-    const Eigen::VectorXd r = zref - Eigen::Map<const Eigen::VectorXd>(zv.data(), static_cast<Eigen::Index>(zv.size()));
-    return r.dot(wz.cwiseProduct(r));
+    const Eigen::VectorXd d = zref - Eigen::Map<const Eigen::VectorXd>(zv.data(), static_cast<Eigen::Index>(zv.size()));
+    return d.dot(wz.cwiseProduct(d));
   };
   const double r_base = residual(base.vibration.z), r_opt = residual(opt.vibration.z);
 
@@ -293,10 +308,10 @@ json run_optimisation(const json& body, const Limits& limits) {
   out["status"] = hhc::to_string(s.status);
   out["message"] = s.message;
   json in = json::array();
-  for (const auto& h : inputs) in.push_back(encode_hhc_input(h));
+  for (const auto& h : r.inputs) in.push_back(encode_hhc_input(h));
   out["inputs"] = in;
   out["baseline"] = encode_state(base, req.performance, c.harmonics);
-  out["optimised"] = encode_state(opt, req.performance, merged_schedule(c, inputs));
+  out["optimised"] = encode_state(opt, req.performance, merged_schedule(c, r.inputs));
   out["objective"] = {{"definition", "J = U^T Wz U + u^T Wu u, U = z_ref - z"},
                       {"baseline_j", r_base},
                       {"optimised_j", r_opt},
@@ -330,17 +345,25 @@ json run_optimisation(const json& body, const Limits& limits) {
   return out;
 }
 
-json run_sweep(const json& body, const Limits& limits, const std::function<void(double)>& progress,
-               const std::atomic<bool>* cancel) {
-  const SweepRequest req = decode_sweep_request(body, limits);
-  const auto& c = req.performance.rotor_case;
-  const rotor::RotorModel model(c);
+json run_optimisation(const json& body, const Limits& limits) {
+  return encode_optimisation(run_optimisation(decode_optimisation_request(body, limits), limits));
+}
+
+SweepResult run_sweep(const SweepRequest& req, const Limits& limits, const std::function<void(double)>& progress,
+                      const std::atomic<bool>* cancel) {
+  const rotor::RotorModel model(req.performance.rotor_case);
   hhc::SweepOptions options = req.options;
   options.budget = limits.budget;
-  const hhc::SweepSummary s = hhc::run_sweep(model, options, progress, cancel);
+  hhc::SweepSummary s = hhc::run_sweep(model, options, progress, cancel);
   charge(limits);
-  const rotor::PerformanceResult base = model.evaluate();
+  return {req, std::move(s), model.evaluate()};
+}
 
+json encode_sweep(const SweepResult& r) {
+  const SweepRequest& req = r.request;
+  const hhc::SweepSummary& s = r.summary;
+  const auto& c = req.performance.rotor_case;
+  const rotor::PerformanceResult& base = r.baseline;
   json out;
   out["status"] = s.cancelled ? "cancelled" : "completed";
   out["definitions"] = {{"j", "J = z^T z"},
@@ -386,6 +409,11 @@ json run_sweep(const json& body, const Limits& limits, const std::function<void(
   out["statistics"] = st;
   require_finite(out);
   return out;
+}
+
+json run_sweep(const json& body, const Limits& limits, const std::function<void(double)>& progress,
+               const std::atomic<bool>* cancel) {
+  return encode_sweep(run_sweep(decode_sweep_request(body, limits), limits, progress, cancel));
 }
 
 }  // namespace cyclo::api

@@ -17,7 +17,9 @@ long long evaluations_of(const json& document) {
   return 1;
 }
 
-Answer answer(json document) {
+}  // namespace
+
+Answer answer_of(json document) {
   Answer a;
   a.model_evaluations = evaluations_of(document);
   if (document.contains("status") && document["status"] == "cancelled") a.status = Status::kCancelled;
@@ -25,25 +27,39 @@ Answer answer(json document) {
   return a;
 }
 
-}  // namespace
-
 const std::vector<Operation>& operations() {
   static const std::vector<Operation> list = {
-      {"performance", [](const json& b, const Limits& l) { (void)decode_performance_request(b, l); },
-       [](const json& b, const Context& c) { return answer(run_performance(b, c.limits)); }},
-      {"sensitivity", [](const json& b, const Limits& l) { (void)decode_sensitivity_request(b, l); },
-       [](const json& b, const Context& c) { return answer(run_sensitivity(b, c.limits)); }},
-      {"optimisation", [](const json& b, const Limits& l) { (void)decode_optimisation_request(b, l); },
-       [](const json& b, const Context& c) { return answer(run_optimisation(b, c.limits)); }},
-      {"sweep", [](const json& b, const Limits& l) { (void)decode_sweep_request(b, l); },
-       [](const json& b, const Context& c) { return answer(run_sweep(b, c.limits, c.progress, c.cancel)); }},
-      {"reduction", {}, [](const json& b, const Context& c) { return answer(run_reduction(b, c.limits, c.calibrations)); }},
-      {"calibration", {}, [](const json& b, const Context& c) { return answer(run_calibration(b, c.limits)); }},
-      {"identification", {}, [](const json& b, const Context& c) { return answer(run_identification(b, c.limits)); }},
+      make_operation<PerformanceRequest, PerformanceAnswer>(
+          "performance", {[](const json& b, const Context& c) { return decode_performance_request(b, c.limits); },
+                          [](const PerformanceRequest& p, const Context& c) { return run_performance(p, c.limits); },
+                          encode_performance_answer}),
+      make_operation<SensitivityRequest, SensitivityResult>(
+          "sensitivity", {[](const json& b, const Context& c) { return decode_sensitivity_request(b, c.limits); },
+                          [](const SensitivityRequest& p, const Context& c) { return run_sensitivity(p, c.limits); },
+                          encode_sensitivity}),
+      make_operation<OptimisationRequest, OptimisationResult>(
+          "optimisation", {[](const json& b, const Context& c) { return decode_optimisation_request(b, c.limits); },
+                           [](const OptimisationRequest& p, const Context& c) { return run_optimisation(p, c.limits); },
+                           encode_optimisation}),
+      make_operation<SweepRequest, SweepResult>(
+          "sweep", {[](const json& b, const Context& c) { return decode_sweep_request(b, c.limits); },
+                    [](const SweepRequest& p, const Context& c) { return run_sweep(p, c.limits, c.progress, c.cancel); },
+                    encode_sweep}),
+      make_operation<ReductionRequest, ReductionResult>(
+          "reduction",
+          {[](const json& b, const Context& c) { return decode_reduction_request(b, c.limits, c.calibrations); },
+           [](const ReductionRequest& p, const Context&) { return run_reduction(p); }, encode_reduction_result}),
+      // Not yet split into typed steps: each wraps its decode, run and encode in one function.
+      {"calibration", {}, [](const json& b, const Context& c) { return answer_of(run_calibration(b, c.limits)); }},
+      make_operation<IdentificationRequest, IdentificationResult>(
+          "identification",
+          {[](const json& b, const Context& c) { return decode_identification_request(b, c.limits); },
+           [](const IdentificationRequest& p, const Context& c) { return run_identification(p, c.limits); },
+           encode_identification}),
       {"campaign_simulation", [](const json& b, const Limits& l) { (void)decode_simulation_request(b, l); },
-       [](const json& b, const Context& c) { return answer(run_simulation(b, c.limits, c.progress, c.cancel)); }},
+       [](const json& b, const Context& c) { return answer_of(run_simulation(b, c.limits, c.progress, c.cancel)); }},
       {"aerofoil_response", [](const json& b, const Limits& l) { validate_aerofoil_response(b, l); },
-       [](const json& b, const Context& c) { return answer(run_aerofoil_response(b, c.limits)); }},
+       [](const json& b, const Context& c) { return answer_of(run_aerofoil_response(b, c.limits)); }},
   };
   return list;
 }

@@ -424,13 +424,20 @@ void charge(const Limits& limits) {
   if (limits.budget) limits.budget->charge();
 }
 
-json run_performance(const json& body, const Limits& limits) {
-  const PerformanceRequest req = decode_performance_request(body, limits);
-  const rotor::RotorModel model(req.rotor_case);
+PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits) {
+  const rotor::RotorModel model(request.rotor_case);
   charge(limits);
-  json out = encode_performance(model.evaluate(), req);
+  return {request, model.evaluate()};
+}
+
+json encode_performance_answer(const PerformanceAnswer& a) {
+  json out = encode_performance(a.result, a.request);
   require_finite(out);
   return out;
+}
+
+json run_performance(const json& body, const Limits& limits) {
+  return encode_performance_answer(run_performance(decode_performance_request(body, limits), limits));
 }
 
 }  // namespace cyclo::api

@@ -118,12 +118,6 @@ json encode_harmonic(const rig::HarmonicEstimate& h) {
           {"cosine_ci95", h.cosine_ci95}, {"amplitude_ci95", h.amplitude_ci95}};
 }
 
-struct DecodedRecord {
-  rig::Record record;
-  bool csv = false;
-  std::string pointer;
-};
-
 DecodedRecord decode_record_doc(Reader r, bool with_rotation) {
   DecodedRecord d;
   d.pointer = r.pointer();
@@ -260,14 +254,8 @@ json encode_table(const rig::TransferFunction& h, const char* source) {
   return {{"source", source}, {"min_hz", h.min_hz()}, {"max_hz", h.max_hz()}, {"near_resonance_hz", flagged}, {"points", pts}};
 }
 
-// The transfer functions of a reduction's "calibration": inline ({fx, fy, mz}) or a stored one by name.
-struct Calibration {
-  std::optional<rig::TransferFunction> axis[3];
-  json name;  // the stored calibration's name, or null when inline
-};
-
-Calibration decode_calibration(Reader& root, const CalibrationLookup& lookup) {
-  Calibration cal;
+ReductionCalibration decode_calibration(Reader& root, const CalibrationLookup& lookup) {
+  ReductionCalibration cal;
   const json* c = root.raw("calibration");
   if (!c) return cal;
   const std::string ptr = root.pointer_of("calibration");
@@ -332,17 +320,19 @@ json run_calibration(const json& body, const Limits&, bool name_required) {
   return out;
 }
 
-json run_reduction(const json& body, const Limits& limits, const CalibrationLookup& lookup) {
-  Reader root(body);
-  rotor::RotorGeometry g;
+ReductionRequest decode_reduction_request(const json& body, const Limits& limits, const CalibrationLookup& lookup,
+                                          const std::string& base) {
+  ReductionRequest q;
+  Reader root(body, base);
+  rotor::RotorGeometry& g = q.rotor;
   decode_rotor(root.object("rotor"), g, limits);  // a stored aerofoil's name resolves here too
-  rotor::AirProperties air;
-  const bool air_given = root.has("air");
-  decode_air(root.object("air"), air);
-  rig::ReductionOptions opt;
-  int vibration_k = 4;
+  q.air_given = root.has("air");
+  decode_air(root.object("air"), q.air);
+  rig::ReductionOptions& opt = q.options;
+  int& vibration_k = q.vibration_harmonics;
   {
     Reader o = root.object("reduction");
+    const std::string bins_ptr = o.pointer_of("bins"), harmonics_ptr = o.pointer_of("harmonics");
     opt.bins = o.integer("bins", opt.bins, {.min = 36, .max = 7200});
     opt.harmonics = o.integer("harmonics", opt.harmonics, {.min = 1, .max = 64});
     opt.min_revolutions = o.integer("min_revolutions", opt.min_revolutions, {.min = 1, .max = 100000});
@@ -350,21 +340,30 @@ json run_reduction(const json& body, const Limits& limits, const CalibrationLook
     vibration_k = o.integer("vibration_harmonics", vibration_k, {.min = 1, .max = 8});
     o.finish();
     if (2 * opt.harmonics >= opt.bins)
-      throw FieldError(code::kOutOfRange, "/reduction/bins", "more than twice the harmonics (" + std::to_string(2 * opt.harmonics) + ")",
+      throw FieldError(code::kOutOfRange, bins_ptr, "more than twice the harmonics (" + std::to_string(2 * opt.harmonics) + ")",
                        std::to_string(opt.bins));
     if (vibration_k * g.blade_count > opt.harmonics)
-      throw FieldError(code::kOutOfRange, "/reduction/harmonics",
+      throw FieldError(code::kOutOfRange, harmonics_ptr,
                        "at least vibration_harmonics x blade_count = " + std::to_string(vibration_k * g.blade_count),
                        std::to_string(opt.harmonics));
   }
-  if (!root.has("record")) throw FieldError(code::kMissingField, "/record", "a record object", "absent");
-  const DecodedRecord rec = decode_record_doc(root.object("record"), true);
-  std::optional<DecodedRecord> before, after;
-  if (auto t = root.optional_object("tare_before")) before = decode_record_doc(*t, false);
-  if (auto t = root.optional_object("tare_after")) after = decode_record_doc(*t, false);
-  const Calibration calibration = decode_calibration(root, lookup);
-  const auto& cal = calibration.axis;
+  if (!root.has("record")) throw FieldError(code::kMissingField, root.pointer_of("record"), "a record object", "absent");
+  q.record = decode_record_doc(root.object("record"), true);
+  if (auto t = root.optional_object("tare_before")) q.tare_before = decode_record_doc(*t, false);
+  if (auto t = root.optional_object("tare_after")) q.tare_after = decode_record_doc(*t, false);
+  q.calibration = decode_calibration(root, lookup);
+  q.calibration_pointer = root.pointer_of("calibration");
   root.finish();
+  return q;
+}
+
+ReductionResult run_reduction(const ReductionRequest& q) {
+  const rotor::RotorGeometry& g = q.rotor;
+  const rig::ReductionOptions& opt = q.options;
+  const int vibration_k = q.vibration_harmonics;
+  const DecodedRecord& rec = q.record;
+  const std::optional<DecodedRecord>& before = q.tare_before;
+  const std::optional<DecodedRecord>& after = q.tare_after;
 
   auto tare = [](const std::optional<DecodedRecord>& d, rig::TareRecord* out) -> const rig::TareRecord* {
     if (!d) return nullptr;
@@ -404,6 +403,33 @@ json run_reduction(const json& body, const Limits& limits, const CalibrationLook
                            format_number(kMinSamplesPerPeriod * top_hz) + " Hz or more)");
   }
 
+  ReductionResult out{q, red, {}};
+  // The calibration's corrections, per channel given one.
+  const rig::ChannelReduction* ch[3] = {&red.fx, &red.fy, &red.mz};
+  const char* names[3] = {"fx", "fy", "mz"};
+  for (int k = 0; k < 3; ++k) {
+    if (!q.calibration.axis[k]) continue;
+    try {
+      out.corrected[k] = rig::correct(ch[k]->harmonics, red.rpm_mean / 60.0, *q.calibration.axis[k]);
+    } catch (const std::domain_error& e) {
+      const std::string& cal_ptr = q.calibration_pointer;
+      throw FieldError(code::kInfeasible, q.calibration.name.is_null() ? pointer_child(cal_ptr, names[k]) : cal_ptr,
+                       std::string("a ") + names[k] + " transfer function covering n f_rev for n = 1.." + std::to_string(opt.harmonics),
+                       e.what());
+    }
+  }
+  return out;
+}
+
+json encode_reduction_result(const ReductionResult& result) {
+  const ReductionRequest& q = result.request;
+  const rig::Reduction& red = result.reduction;
+  const rotor::RotorGeometry& g = q.rotor;
+  const rotor::AirProperties& air = q.air;
+  const bool air_given = q.air_given;
+  const int vibration_k = q.vibration_harmonics;
+  const auto& cal = q.calibration.axis;
+  const auto& calibration = q.calibration;
   const double rho = air.density_kg_m3();
   const double omega = 2 * rotor::kPi * red.rpm_mean / 60.0;
   const double fref = rotor::force_reference_n(rho, g, omega);
@@ -439,15 +465,7 @@ json run_reduction(const json& body, const Limits& limits, const CalibrationLook
     channels[names[k]] = {{"unit", units[k]}, {"harmonics", hs},
                           {"phase_average", {{"azimuth_deg", azimuth_deg}, {"mean", ch[k]->mean}, {"scatter", ch[k]->scatter}}}};
     if (cal[k]) {
-      const auto c = [&] {
-        try {
-          return rig::correct(ch[k]->harmonics, red.rpm_mean / 60.0, *cal[k]);
-        } catch (const std::domain_error& e) {
-          throw FieldError(code::kInfeasible, calibration.name.is_null() ? std::string("/calibration/") + names[k] : "/calibration",
-                           std::string("a ") + names[k] + " transfer function covering n f_rev for n = 1.." + std::to_string(opt.harmonics),
-                           e.what());
-        }
-      }();
+      const std::vector<rig::CorrectedHarmonic>& c = *result.corrected[k];
       json cs = json::array();
       for (std::size_t i = 0; i < c.size(); ++i) {
         const auto& h = c[i];
@@ -478,6 +496,10 @@ json run_reduction(const json& body, const Limits& limits, const CalibrationLook
                       {"source", (cal[0] && cal[1]) ? "corrected" : "measured"}};
   require_finite(out);
   return out;
+}
+
+json run_reduction(const json& body, const Limits& limits, const CalibrationLookup& lookup, const std::string& base) {
+  return encode_reduction_result(run_reduction(decode_reduction_request(body, limits, lookup, base)));
 }
 
 namespace {
@@ -548,7 +570,7 @@ Eigen::VectorXd read_reference_z(Reader& r, const std::vector<std::string>& labe
   return zref;
 }
 
-json run_identification(const json& body, const Limits& limits) {
+IdentificationRequest decode_identification_request(const json& body, const Limits& limits) {
   Reader root(body);
   IdentificationRequest req;
   req.performance = decode_case(root, limits);
@@ -568,27 +590,57 @@ json run_identification(const json& body, const Limits& limits) {
   req.compare_model = id.boolean("compare_model", true);
   id.finish();
   root.finish();
-  return identify(req, limits, "/identification/runs");
+  return req;
 }
 
-json identify(const IdentificationRequest& req, const Limits& limits, const std::string& runs_pointer) {
+json run_identification(const json& body, const Limits& limits) {
+  return identify(decode_identification_request(body, limits), limits, "/identification/runs");
+}
+
+IdentificationResult run_identification(const IdentificationRequest& req, const Limits& limits,
+                                        const std::string& runs_pointer) {
   const PerformanceRequest& perf = req.performance;
   const std::vector<int>& harmonics = req.harmonics;
   const rotor::RotorModel model(perf.rotor_case);
-  const auto labels = model.vibration_labels();
-  const int m = int(labels.size());
+  IdentificationResult r;
+  r.request = req;
+  r.labels = model.vibration_labels();
+  const int m = int(r.labels.size());
   const Eigen::VectorXd& z0 = req.baseline_z;
-  const Eigen::VectorXd& zref = req.reference_z;
-  const std::vector<rig::IdentificationRun>& runs = req.runs;
-  const bool compare = req.compare_model;
-  const rig::Identification ident = [&] {
+  r.identification = [&] {
     try {
-      return rig::identify(z0, runs);
+      return rig::identify(z0, req.runs);
     } catch (const std::invalid_argument& e) {
       throw FieldError(code::kInfeasible, runs_pointer, "independent perturbations, at least one per input", e.what());
     }
   }();
-  const std::vector<std::string> columns = hhc::input_labels(harmonics);  // 3s, 3c, ... (the core's)
+  const Eigen::MatrixXd& T = r.identification.T;
+  // Single step on the identified matrix: the core's (hhc::single_step_inputs), unweighted, minimum-norm
+  // least squares, rank tolerance 1e-10 of the largest singular value.
+  const Eigen::VectorXd u = hhc::single_step_inputs(T, z0, req.reference_z, Eigen::VectorXd::Ones(m),
+                                                    Eigen::VectorXd::Zero(T.cols()), 1e-10, &r.rank);
+  r.predicted_z = z0 + T * u;
+  for (std::size_t q = 0; q < harmonics.size(); ++q) r.inputs.push_back({harmonics[q], u(2 * q), u(2 * q + 1)});
+  if (req.compare_model) {
+    hhc::SensitivityOptions so;
+    so.harmonics = harmonics;
+    so.scheme = hhc::Scheme::kExact;
+    const hhc::RotorResponse response(model, harmonics, {.budget = limits.budget});
+    r.model_sensitivity = hhc::compute_sensitivity(response, so);
+    std::vector<rotor::HarmonicInput> all = perf.rotor_case.harmonics;
+    all.insert(all.end(), r.inputs.begin(), r.inputs.end());
+    charge(limits);
+    r.model_at_single_step = model.evaluate(all).vibration;
+  }
+  return r;
+}
+
+json encode_identification(const IdentificationResult& r) {
+  const int m = int(r.labels.size());
+  const rig::Identification& ident = r.identification;
+  const Eigen::VectorXd& z0 = r.request.baseline_z;
+  const Eigen::VectorXd& zref = r.request.reference_z;
+  const std::vector<std::string> columns = hhc::input_labels(r.request.harmonics);  // 3s, 3c, ... (the core's)
   auto per_degree = [&](const Eigen::MatrixXd& T) {
     json rows = json::array();
     for (int i = 0; i < T.rows(); ++i) {
@@ -599,48 +651,35 @@ json identify(const IdentificationRequest& req, const Limits& limits, const std:
     return rows;
   };
   json out;
-  out["rows"] = labels;
+  out["rows"] = r.labels;
   out["columns"] = columns;
   out["matrix"] = per_degree(ident.T);
   out["fit"] = {{"runs", ident.runs}, {"residual_rms", ident.residual_rms},
                 {"residual_norm", std::vector<double>(ident.residual_norm.data(), ident.residual_norm.data() + ident.residual_norm.size())},
                 {"condition_number", ident.condition_number}};
-  // Single step on the identified matrix: the core's (hhc::single_step_inputs), unweighted, minimum-norm
-  // least squares, rank tolerance 1e-10 of the largest singular value.
-  int rank = 0;
-  const Eigen::VectorXd u = hhc::single_step_inputs(ident.T, z0, zref, Eigen::VectorXd::Ones(m), Eigen::VectorXd::Zero(ident.T.cols()),
-                                                    1e-10, &rank);
-  const Eigen::VectorXd zpred = z0 + ident.T * u;
-  std::vector<rotor::HarmonicInput> inputs;
   json in = json::array();
-  for (std::size_t q = 0; q < harmonics.size(); ++q) {
-    inputs.push_back({harmonics[q], u(2 * q), u(2 * q + 1)});
-    in.push_back(encode_hhc_input(inputs.back()));
-  }
+  for (const auto& h : r.inputs) in.push_back(encode_hhc_input(h));
+  const Eigen::VectorXd& zpred = r.predicted_z;
   const double j0 = (z0 - zref).squaredNorm(), jp = (zpred - zref).squaredNorm();
   out["single_step"] = {{"inputs", in},
                         {"predicted_z", std::vector<double>(zpred.data(), zpred.data() + m)},
                         {"baseline_j", j0}, {"predicted_j", jp},
                         {"reduction", {{"j", j0 > 0 ? 1 - jp / j0 : 0.0}, {"v", j0 > 0 ? 1 - std::sqrt(jp / j0) : 0.0}}},
-                        {"rank", rank}};
-  if (compare) {
-    hhc::SensitivityOptions so;
-    so.harmonics = harmonics;
-    so.scheme = hhc::Scheme::kExact;
-    const hhc::RotorResponse response(model, harmonics, {.budget = limits.budget});
-    const hhc::SensitivitySummary s = hhc::compute_sensitivity(response, so);
+                        {"rank", r.rank}};
+  if (r.model_sensitivity) {
+    const hhc::SensitivitySummary& s = *r.model_sensitivity;
     const double rel = s.matrix.norm() > 0 ? (ident.T - s.matrix).norm() / s.matrix.norm() : 0.0;
-    std::vector<rotor::HarmonicInput> all = perf.rotor_case.harmonics;
-    all.insert(all.end(), inputs.begin(), inputs.end());
-    charge(limits);
-    const auto predicted = model.evaluate(all);
     out["model"] = {{"matrix", per_degree(s.matrix)},
                     {"relative_difference", rel},
                     {"baseline_z", std::vector<double>(s.baseline.z.data(), s.baseline.z.data() + m)},
-                    {"at_single_step", encode_vibration(predicted.vibration)}};
+                    {"at_single_step", encode_vibration(*r.model_at_single_step)}};
   }
   require_finite(out);
   return out;
+}
+
+json identify(const IdentificationRequest& req, const Limits& limits, const std::string& runs_pointer) {
+  return encode_identification(run_identification(req, limits, runs_pointer));
 }
 
 }  // namespace cyclo::api

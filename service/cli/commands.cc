@@ -85,9 +85,7 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   // A controller drives the identification as it does a stored campaign's (PUT /v1/campaigns/{id}/controller).
   const api::json controller = root.has("controller") ? *root.raw("controller") : api::json(nullptr);
   if (!controller.is_null())
-    (void)api::with_pointer_prefix("/controller", [&] {
-      return api::decode_campaign_controller(controller, head.case_request, head.harmonics);
-    });
+    (void)api::decode_campaign_controller(controller, head.case_request, head.harmonics, {}, "/controller");
   if (!root.has("runs")) throw api::FieldError(api::code::kMissingField, "/runs", "the campaign's runs, a baseline first", "absent");
   const api::json& runs = root.array("runs", 1000);
   root.finish();
@@ -97,9 +95,8 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string ptr = api::pointer_index("/runs", i);
     if (!opt.quiet) std::cerr << "cyclo campaign: run " << i + 1 << " of " << runs.size() << "\n";
-    const api::CampaignRun run = api::with_pointer_prefix(ptr, [&] {
-      return api::read_campaign_run(head.case_request, runs[i], {}, {}, calibration ? *calibration : api::json(nullptr));
-    });
+    const api::CampaignRun run =
+        api::read_campaign_run(head.case_request, runs[i], {}, {}, calibration ? *calibration : api::json(nullptr), ptr);
     refs.push_back({ptr.substr(1), run.kind, run.hhc, run.vibration.at("z")});
     api::json doc = {{"run", ptr.substr(1)}, {"kind", api::to_string(run.kind)}, {"hhc", run.hhc},
                      {"cam_id", run.cam_id ? api::json(*run.cam_id) : api::json(nullptr)}, {"reduced", !run.reduction.is_null()},

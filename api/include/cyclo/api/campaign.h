@@ -85,9 +85,10 @@ json record_thrust_warnings(const json& reduction, double model_thrust_n);
 
 /// Reads a run document of the campaign with `case_request`. `default_calibration` (a name or an inline
 /// calibration, or null) corrects its record unless the reduction gives its own; `lookup` finds named
-/// ones. Errors point into the run document.
+/// ones. Errors point into the run document, read at `base` (its pointer in a larger document: "/runs/3").
 CampaignRun read_campaign_run(const json& case_request, const json& run, const Limits& limits = {},
-                              const CalibrationLookup& lookup = {}, const json& default_calibration = nullptr);
+                              const CalibrationLookup& lookup = {}, const json& default_calibration = nullptr,
+                              const std::string& base = "");
 
 /// A stored or listed run as identification needs it.
 struct CampaignRunRef {
@@ -146,17 +147,5 @@ std::vector<CamSetItem> perturbation_cam_requests(const json& case_request, cons
 /// `body` is {harmonic, phase_deg, amplitudes_deg, cam?}.
 std::vector<CamSetItem> confirmation_cam_requests(const json& case_request, const json& harmonics, const json& body,
                                                   const Limits& limits = {});
-
-/// Runs f; a request error inside it is re-raised with its pointer under `prefix` (the member of the
-/// caller's document that f read as a whole document).
-template <class F>
-auto with_pointer_prefix(const std::string& prefix, F&& f) -> decltype(f()) {
-  try {
-    return f();
-  } catch (const FieldError& e) {
-    if (e.code == code::kInvalidJson) throw;
-    throw FieldError(e.code, prefix + e.pointer, e.expected, e.got, e.detail);
-  }
-}
 
 }  // namespace cyclo::api

@@ -26,9 +26,11 @@ struct CampaignControllerSettings {
   hhc::Start start = hhc::Start::kModelMatrix;
 };
 
-/// Reads and checks the settings against the campaign's case and harmonics; errors point into `settings`.
+/// Reads and checks the settings against the campaign's case and harmonics; errors point into `settings`, read
+/// at `base` (its pointer in a larger document: a campaign file's "/controller").
 CampaignControllerSettings decode_campaign_controller(const json& settings, const json& case_request,
-                                                      const json& harmonics, const Limits& limits = {});
+                                                      const json& harmonics, const Limits& limits = {},
+                                                      const std::string& base = "");
 
 /// The controller's step for a campaign's runs: {"controller": {identification, update, start, status,
 /// runs_used, control_runs, measured_j, estimate, next}, "cam"?}. Errors point at /runs/k of `runs`; with

@@ -39,6 +39,35 @@ SensitivityRequest decode_sensitivity_request(const json& body, const Limits& li
 OptimisationRequest decode_optimisation_request(const json& body, const Limits& limits = {});
 SweepRequest decode_sweep_request(const json& body, const Limits& limits = {});
 
+// The typed steps (api/operations.h): run on decoded parameters, then encode the result.
+struct SensitivityResult {
+  SensitivityRequest request;
+  hhc::SensitivitySummary summary;
+  rotor::PerformanceResult baseline;
+};
+SensitivityResult run_sensitivity(const SensitivityRequest& request, const Limits& limits);
+json encode_sensitivity(const SensitivityResult& result);
+
+struct OptimisationResult {
+  OptimisationRequest request;
+  hhc::OptimisationSummary summary;
+  std::vector<rotor::HarmonicInput> inputs;     ///< the optimised inputs
+  rotor::PerformanceResult baseline, optimised;  ///< cold re-runs, as the performance operation reports them
+};
+OptimisationResult run_optimisation(const OptimisationRequest& request, const Limits& limits);
+json encode_optimisation(const OptimisationResult& result);
+
+struct SweepResult {
+  SweepRequest request;
+  hhc::SweepSummary summary;
+  rotor::PerformanceResult baseline;
+};
+SweepResult run_sweep(const SweepRequest& request, const Limits& limits,
+                      const std::function<void(double fraction)>& progress, const std::atomic<bool>* cancel);
+json encode_sweep(const SweepResult& result);
+
+// The three steps at once (decode, run, encode).
+
 /// POST /v1/sensitivity: rows, columns, matrix (per degree), baseline, statistics.
 json run_sensitivity(const json& body, const Limits& limits = {});
 

@@ -1,7 +1,13 @@
-// The operations the CLI and the service share, in one table (in the manner of OSRM's plugins): each takes
-// its request document, decodes it into its typed parameters (errors with their JSON pointers), runs the core
-// and encodes its answer. A front end picks an operation by name and hands it a Context; it decodes nothing
-// itself. `cyclo performance` and POST /v1/performance run the same entry.
+// The operations the CLI and the service share, in one table (in the manner of OSRM's plugins). Each is
+// three typed steps:
+//
+//   decode(json, context)    -> its parameters (every bad field a FieldError with its JSON pointer), from the
+//                               context's limits (and a reduction's stored calibrations)
+//   run(parameters, context) -> its typed result (the core's answer)
+//   encode(result)           -> its document
+//
+// A front end picks an operation by name and hands it a Context; it decodes nothing itself. `cyclo performance`
+// and POST /v1/performance run the same entry, through the same three steps.
 //
 //   const api::Answer a = api::operation("performance").run(body, {.limits = limits});
 //   a.document  // the PerformanceResponse;  a.model_evaluations  // for the service's metrics
@@ -35,12 +41,38 @@ struct Answer {
   long long model_evaluations = 1;  ///< as the document's statistics report them (one when it reports none)
 };
 
+/// One operation's three steps, typed.
+template <class Params, class Result>
+struct Steps {
+  std::function<Params(const json& body, const Context& context)> decode;
+  std::function<Result(const Params& params, const Context& context)> run;
+  std::function<json(const Result& result)> encode;
+};
+
+/// An operation as the front ends see it: its steps composed.
 struct Operation {
   const char* name = "";  ///< the CLI's command and the service's metric label
-  /// Decodes the request and nothing more (before a job is queued: a bad request is refused at once).
+  /// decode() and nothing more (before a job is queued: a bad request is refused at once).
   std::function<void(const json& body, const Limits& limits)> validate;
+  /// encode(run(decode(body))).
   std::function<Answer(const json& body, const Context& context)> run;
 };
+
+/// The answer of an encoded document (its status and model evaluations read from it).
+Answer answer_of(json document);
+
+template <class Params, class Result>
+Operation make_operation(const char* name, Steps<Params, Result> steps) {
+  Operation op;
+  op.name = name;
+  op.validate = [decode = steps.decode](const json& body, const Limits& limits) {
+    (void)decode(body, Context{.limits = limits});
+  };
+  op.run = [steps](const json& body, const Context& context) {
+    return answer_of(steps.encode(steps.run(steps.decode(body, context), context)));
+  };
+  return op;
+}
 
 /// performance, sensitivity, optimisation, sweep, reduction, calibration, identification, campaign_simulation,
 /// aerofoil_response.

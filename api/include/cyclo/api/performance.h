@@ -81,6 +81,15 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
 /// infinity would reach the client as null): no answer, stored or sent, carries one.
 void require_finite(const json& result);
 
+/// The typed steps (api/operations.h): the evaluation on decoded parameters, and its document.
+struct PerformanceAnswer {
+  PerformanceRequest request;
+  rotor::PerformanceResult result;
+};
+PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits);
+/// encode_performance, refused (require_finite) when a number is not finite.
+json encode_performance_answer(const PerformanceAnswer& answer);
+
 /// Runs a performance request end to end (decode, evaluate, encode).
 json run_performance(const json& body, const Limits& limits = {});
 

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "cyclo/api/performance.h"
+#include "cyclo/hhc/sensitivity.h"
 #include "cyclo/rig/calibration.h"
 #include "cyclo/rig/identification.h"
 #include "cyclo/rig/reduction.h"
@@ -51,12 +52,50 @@ json run_calibration(const json& body, const Limits& limits = {}, bool name_requ
 /// Finds a stored calibration by name: its "axes" object, or nullopt when there is none of that name.
 using CalibrationLookup = std::function<std::optional<json>(const std::string& name)>;
 
+/// A decoded record with where it came from (its pointer; CSV text or arrays), for errors found later.
+struct DecodedRecord {
+  rig::Record record;
+  bool csv = false;
+  std::string pointer;
+};
+
+/// The transfer functions of a reduction's "calibration": inline ({fx, fy, mz}) or a stored one by name.
+struct ReductionCalibration {
+  std::optional<rig::TransferFunction> axis[3];
+  json name;  ///< the stored calibration's name, or null when inline
+};
+
+/// The reduction's typed steps (api/operations.h).
+struct ReductionRequest {
+  rotor::RotorGeometry rotor;
+  rotor::AirProperties air;
+  bool air_given = false;
+  rig::ReductionOptions options;
+  int vibration_harmonics = 4;
+  DecodedRecord record;
+  std::optional<DecodedRecord> tare_before, tare_after;
+  ReductionCalibration calibration;
+  std::string calibration_pointer;
+};
+struct ReductionResult {
+  ReductionRequest request;
+  rig::Reduction reduction;
+  std::optional<std::vector<rig::CorrectedHarmonic>> corrected[3];  ///< fx, fy, mz: with a calibration of that axis
+};
+ReductionRequest decode_reduction_request(const json& body, const Limits& limits = {}, const CalibrationLookup& lookup = {},
+                                          const std::string& base = "");
+/// The reduction, its sample-rate check and the calibration's corrections (errors at the request's pointers).
+ReductionResult run_reduction(const ReductionRequest& request);
+json encode_reduction_result(const ReductionResult& result);
+
 /// POST /v1/reductions and `cyclo reduce`: revolutions, speed statistics, per-channel mean, phase-averaged
 /// curve and scatter, harmonics with 95 % half-widths, coefficients with the measured air, the vibration
 /// vector z (labels as the model's), and, with a calibration, the corrected harmonics. "calibration" is
 /// inline ({fx, fy, mz} transfer functions) or the name of a stored one, found with `lookup` (without a
-/// lookup, as in the CLI, a name is an error that says so).
-json run_reduction(const json& body, const Limits& limits = {}, const CalibrationLookup& lookup = {});
+/// lookup, as in the CLI, a name is an error that says so). Errors point into `body` read at `base` (the
+/// document's own pointer when it is a member of another: a campaign run's "/reduction").
+json run_reduction(const json& body, const Limits& limits = {}, const CalibrationLookup& lookup = {},
+                   const std::string& base = "");
 
 /// POST /v1/identifications and `cyclo identify`: the sensitivity matrix from perturbation runs (least
 /// squares, residuals, condition number), the model's matrix beside it, and the single-step inputs.
@@ -72,7 +111,24 @@ struct IdentificationRequest {
   Eigen::VectorXd reference_z;               ///< zeros when not given
   bool compare_model = true;
 };
+IdentificationRequest decode_identification_request(const json& body, const Limits& limits = {});
+/// The operation's typed result: the fit, the single step on the identified matrix (inputs, predicted z, rank)
+/// and, with compare_model, the model's matrix and its vibration at the single-step inputs.
+struct IdentificationResult {
+  IdentificationRequest request;
+  std::vector<std::string> labels;  ///< the model's z labels
+  rig::Identification identification;
+  std::vector<rotor::HarmonicInput> inputs;  ///< the single step
+  Eigen::VectorXd predicted_z;
+  int rank = 0;
+  std::optional<hhc::SensitivitySummary> model_sensitivity;
+  std::optional<rotor::Vibration> model_at_single_step;
+};
 /// The operation on decoded parameters: too few or collinear runs are 422 infeasible at `runs_pointer`.
+IdentificationResult run_identification(const IdentificationRequest& request, const Limits& limits,
+                                        const std::string& runs_pointer = "/identification/runs");
+json encode_identification(const IdentificationResult& result);
+/// Both at once.
 json identify(const IdentificationRequest& request, const Limits& limits, const std::string& runs_pointer);
 /// One run {hhc, z} (errors under r's pointer): inputs at the identified harmonics only.
 rig::IdentificationRun read_identification_run(Reader r, const std::vector<int>& harmonics, const std::vector<std::string>& labels);
