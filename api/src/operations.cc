@@ -56,8 +56,11 @@ const std::vector<Operation>& operations() {
           {[](const json& b, const Context& c) { return decode_identification_request(b, c.limits); },
            [](const IdentificationRequest& p, const Context& c) { return run_identification(p, c.limits); },
            encode_identification}),
-      {"campaign_simulation", [](const json& b, const Limits& l) { (void)decode_simulation_request(b, l); },
-       [](const json& b, const Context& c) { return answer_of(run_simulation(b, c.limits, c.progress, c.cancel)); }},
+      make_operation<SimulationRequest, SimulationResult>(
+          "campaign_simulation",
+          {[](const json& b, const Context& c) { return decode_simulation_request(b, c.limits); },
+           [](const SimulationRequest& p, const Context& c) { return run_simulation(p, c.limits, c.progress, c.cancel); },
+           encode_simulation}),
       {"aerofoil_response", [](const json& b, const Limits& l) { validate_aerofoil_response(b, l); },
        [](const json& b, const Context& c) { return answer_of(run_aerofoil_response(b, c.limits)); }},
   };

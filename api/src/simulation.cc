@@ -130,10 +130,12 @@ void decode_rig(Reader r, hhc::RigOptions& rig, const rotor::PerformanceCase& pl
   r.finish();
 }
 
-json inputs_doc(const hhc::RotorResponse& response, const Eigen::VectorXd& u) {
+// u as inputs at the controller's harmonics (sine then cosine per harmonic, as hhc::RotorResponse::inputs).
+json inputs_doc(const std::vector<int>& harmonics, const Eigen::VectorXd& u) {
   json a = json::array();
   if (u.size() == 0) return a;
-  for (const auto& h : response.inputs(u)) a.push_back(encode_hhc_input(h));
+  for (std::size_t k = 0; k < harmonics.size(); ++k)
+    a.push_back(encode_hhc_input({harmonics[k], u[2 * k], u[2 * k + 1]}));
   return a;
 }
 
@@ -144,12 +146,12 @@ json levels_doc(const std::array<int, 3>& v) {
   return {{"50", or_null(v[0])}, {"90", or_null(v[1])}, {"99", or_null(v[2])}};
 }
 
-json campaign_doc(const hhc::CampaignSimulation& s, const hhc::RotorResponse& response) {
+json campaign_doc(const hhc::CampaignSimulation& s, const std::vector<int>& harmonics) {
   json runs = json::array();
   for (const auto& r : s.runs) {
     runs.push_back({{"kind", hhc::to_string(r.kind)},
-                    {"inputs", inputs_doc(response, r.u_commanded)},
-                    {"applied_inputs", inputs_doc(response, r.u_applied)},
+                    {"inputs", inputs_doc(harmonics, r.u_commanded)},
+                    {"applied_inputs", inputs_doc(harmonics, r.u_applied)},
                     {"j_measured", r.j_measured},
                     {"v_measured", r.v_measured},
                     {"j_true", r.j_true},
@@ -270,9 +272,8 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
   return req;
 }
 
-json run_simulation(const json& body, const Limits& limits, const std::function<void(double)>& progress,
-                    const std::atomic<bool>* cancel) {
-  const SimulationRequest req = decode_simulation_request(body, limits);
+SimulationResult run_simulation(const SimulationRequest& req, const Limits& limits,
+                                const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
   const rotor::RotorModel plant_model(req.plant.rotor_case), controller_model(req.controller_model.rotor_case);
   const std::vector<int>& hs = req.options.controller.harmonics;
   const hhc::RotorResponse plant(plant_model, hs, {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
@@ -284,32 +285,47 @@ json run_simulation(const json& body, const Limits& limits, const std::function<
     if (!progress) return {};
     return [&progress, from, width](double f) { progress(from + width * std::clamp(f, 0.0, 1.0)); };
   };
-  json out;
-  out["units"] = {{"z", "force coefficient (MODEL 8)"}, {"force_reference_n", plant_model.force_reference_n()}};
-  out["labels"] = plant_model.vibration_labels();
-  bool cancelled = false;
-  long long evaluations = 0;
+  SimulationResult r;
+  r.request = req;
+  r.force_reference_n = plant_model.force_reference_n();
+  r.labels = plant_model.vibration_labels();
   if (req.seeds > 1) {
     hhc::MonteCarloOptions mc;
     mc.seeds = req.seeds;
     mc.first_seed = req.options.seed;
     mc.threads = std::max(1, limits.sweep_threads);
-    const hhc::MonteCarloSummary m = hhc::monte_carlo_campaigns(plant, controller, req.options, mc, part(0, share), cancel);
-    out["monte_carlo"] = monte_carlo_doc(m);
-    cancelled = m.cancelled;
+    r.monte_carlo = hhc::monte_carlo_campaigns(plant, controller, req.options, mc, part(0, share), cancel);
+    r.cancelled = r.monte_carlo->cancelled;
   }
-  if (!cancelled) {
-    const hhc::CampaignSimulation s = hhc::simulate_campaign(plant, controller, req.options, part(share, 1 - share), cancel);
-    out["campaign"] = campaign_doc(s, plant);
-    out["campaign"]["seed"] = req.options.seed;
-    cancelled = s.status == hhc::LoopStatus::kCancelled;
+  if (!r.cancelled) {
+    r.campaign = hhc::simulate_campaign(plant, controller, req.options, part(share, 1 - share), cancel);
+    r.cancelled = r.campaign->status == hhc::LoopStatus::kCancelled;
+  }
+  if (progress && !r.cancelled) progress(1.0);
+  return r;
+}
+
+json encode_simulation(const SimulationResult& r) {
+  json out;
+  out["units"] = {{"z", "force coefficient (MODEL 8)"}, {"force_reference_n", r.force_reference_n}};
+  out["labels"] = r.labels;
+  long long evaluations = 0;
+  if (r.monte_carlo) out["monte_carlo"] = monte_carlo_doc(*r.monte_carlo);
+  if (r.campaign) {
+    const hhc::CampaignSimulation& s = *r.campaign;
+    out["campaign"] = campaign_doc(s, r.request.options.controller.harmonics);
+    out["campaign"]["seed"] = r.request.options.seed;
     evaluations = s.plant_work.solves + s.controller_work.solves;
   }
-  out["status"] = cancelled ? "cancelled" : "done";
+  out["status"] = r.cancelled ? "cancelled" : "done";
   out["statistics"] = {{"model_evaluations", std::max<long long>(1, evaluations)}};
-  if (progress && !cancelled) progress(1.0);
   require_finite(out);
   return out;
+}
+
+json run_simulation(const json& body, const Limits& limits, const std::function<void(double)>& progress,
+                    const std::atomic<bool>* cancel) {
+  return encode_simulation(run_simulation(decode_simulation_request(body, limits), limits, progress, cancel));
 }
 
 }  // namespace cyclo::api

@@ -18,6 +18,9 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "cyclo/api/performance.h"
 #include "cyclo/hhc/campaign_simulation.h"
@@ -42,6 +45,20 @@ void decode_controller_settings(Reader o, hhc::ControllerOptions& options, const
                                 const Limits& limits, const std::vector<int>* harmonics);
 
 SimulationRequest decode_simulation_request(const json& body, const Limits& limits = {});
+
+/// The typed steps (api/operations.h): the Monte Carlo summary (more than one seed) and the first seed's campaign,
+/// then their document.
+struct SimulationResult {
+  SimulationRequest request;
+  double force_reference_n = 0;
+  std::vector<std::string> labels;
+  std::optional<hhc::MonteCarloSummary> monte_carlo;
+  std::optional<hhc::CampaignSimulation> campaign;  ///< absent when the Monte Carlo part was cancelled
+  bool cancelled = false;
+};
+SimulationResult run_simulation(const SimulationRequest& request, const Limits& limits,
+                                const std::function<void(double)>& progress, const std::atomic<bool>* cancel);
+json encode_simulation(const SimulationResult& result);
 
 /// Runs the campaign of the first seed (per run: inputs, measured and true J and V, the prediction, the matrix
 /// error; totals) and, for more than one seed, the Monte Carlo summary (median and 90th percentile of the cams
