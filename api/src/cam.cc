@@ -1,4 +1,5 @@
 #include "cyclo/api/cam.h"
+#include "cyclo/api/issues.h"
 
 #include <openssl/evp.h>
 
@@ -96,40 +97,30 @@ json encode_cam_loads(const camgen::CamLoads& l, const camgen::CamLoadOptions& o
 }
 
 void decode_cam(Reader cam, camgen::CamOptions& o, bool* draft, camgen::CamLoadOptions* loads) {
-  o.bearing_od_mm = cam.number("bearing_od_mm", o.bearing_od_mm, {.min = 0, .max = 100, .min_exclusive = true});
-  o.clearance_mm = cam.number("clearance_mm", o.clearance_mm, {.min = 0, .max = 5});
-  o.groove_depth_mm = cam.number("groove_depth_mm", o.groove_depth_mm, {.min = 0, .max = 200, .min_exclusive = true});
-  o.plate_thickness_mm = cam.number("plate_thickness_mm", o.plate_thickness_mm, {.min = 0, .max = 200, .min_exclusive = true});
-  if (auto v = cam.optional_number("outer_diameter_mm", {.min = 0, .max = 5000, .min_exclusive = true})) o.outer_diameter_mm = *v;
-  if (auto v = cam.optional_number("bore_diameter_mm", {.min = 0, .max = 5000, .min_exclusive = true})) o.bore_diameter_mm = *v;
+  // The contract's upper limits here; positive sizes, the groove within the plate, the bore within the outer
+  // diameter and the chord-tolerance and pressure-angle ranges are CamOptions::validate's.
+  o.bearing_od_mm = cam.number("bearing_od_mm", o.bearing_od_mm, {.max = 100});
+  o.clearance_mm = cam.number("clearance_mm", o.clearance_mm, {.max = 5});
+  o.groove_depth_mm = cam.number("groove_depth_mm", o.groove_depth_mm, {.max = 200});
+  o.plate_thickness_mm = cam.number("plate_thickness_mm", o.plate_thickness_mm, {.max = 200});
+  if (auto v = cam.optional_number("outer_diameter_mm", {.max = 5000})) o.outer_diameter_mm = *v;
+  if (auto v = cam.optional_number("bore_diameter_mm", {.max = 5000})) o.bore_diameter_mm = *v;
   if (auto b = cam.optional_object("bolts")) {
     o.bolts.count = b->integer("count", o.bolts.count, {.min = 0, .max = 64});
     o.bolts.diameter_mm = b->number("diameter_mm", o.bolts.diameter_mm, {.min = 0, .max = 100, .min_exclusive = true});
-    if (auto v = b->optional_number("pitch_circle_mm", {.min = 0, .max = 5000, .min_exclusive = true})) {
+    if (auto v = b->optional_number("pitch_circle_mm", {.max = 5000})) {
       o.bolts.pitch_circle_mm = *v;
     }
     b->finish();
   }
-  o.min_wall_mm = cam.number("min_wall_mm", o.min_wall_mm, {.min = 0, .max = 100, .min_exclusive = true});
-  o.chord_tolerance_mm = cam.number("chord_tolerance_mm", o.chord_tolerance_mm, {.min = 1e-4, .max = 1});
-  o.pressure_angle_limit_deg =
-      cam.number("pressure_angle_limit_deg", o.pressure_angle_limit_deg, {.min = 0, .max = 90, .min_exclusive = true, .max_exclusive = true});
+  o.min_wall_mm = cam.number("min_wall_mm", o.min_wall_mm, {.max = 100});
+  o.chord_tolerance_mm = cam.number("chord_tolerance_mm", o.chord_tolerance_mm);
+  o.pressure_angle_limit_deg = cam.number("pressure_angle_limit_deg", o.pressure_angle_limit_deg);
   o.pressure_angle_warning_deg = std::min(o.pressure_angle_warning_deg, o.pressure_angle_limit_deg);
   *draft = cam.boolean("draft", false);
   decode_cam_loads(cam, *loads);
   cam.finish();
-  if (!(o.groove_depth_mm < o.plate_thickness_mm)) {
-    throw FieldError(code::kOutOfRange, cam.pointer_of("groove_depth_mm"),
-                     "a groove shallower than the plate thickness " + format_number(o.plate_thickness_mm) + " mm",
-                     format_number(o.groove_depth_mm));
-  }
-  if (o.outer_diameter_mm && o.bore_diameter_mm && !(*o.bore_diameter_mm < *o.outer_diameter_mm)) {
-    throw FieldError(code::kConflict, cam.pointer_of("bore_diameter_mm"),
-                     "a bore smaller than the outer diameter " + format_number(*o.outer_diameter_mm) + " mm",
-                     format_number(*o.bore_diameter_mm));
-  }
-  std::string why;
-  if (!o.IsValid(&why)) throw FieldError(code::kInvalidValue, cam.pointer(), "valid cam options", "", why);
+  require_valid(o.validate(), cam.pointer());
 }
 
 json encode_options(const camgen::CamOptions& o, bool draft) {

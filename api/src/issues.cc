@@ -40,7 +40,9 @@ std::string issue_pointer(const rotor::FieldIssue& issue, const std::string& bas
 }
 
 FieldError field_error(const rotor::FieldIssue& issue, const std::string& base) {
-  const char* c = issue.kind == rotor::Violation::kInvalid ? code::kInvalidValue : code::kOutOfRange;
+  const char* c = issue.kind == rotor::Violation::kInvalid    ? code::kInvalidValue
+                  : issue.kind == rotor::Violation::kConflict ? code::kConflict
+                                                               : code::kOutOfRange;
   return FieldError(c, issue_pointer(issue, base), issue.expected, issue.got);
 }
 

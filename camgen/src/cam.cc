@@ -59,33 +59,53 @@ const char* to_string(Severity s) {
   return "?";
 }
 
-bool CamOptions::IsValid(std::string* why) const {
-  auto fail = [why](std::string m) {
-    if (why) *why = std::move(m);
-    return false;
+rotor::Validation CamOptions::validate() const {
+  using rotor::FieldIssue;
+  using rotor::quote;
+  const auto fail = [](std::vector<std::string> path, std::string expected, double got, std::string message,
+                       rotor::Violation kind = rotor::Violation::kOutOfRange) {
+    return FieldIssue{std::move(path), std::move(expected), quote(got), std::move(message), kind};
   };
-  if (!(bearing_od_mm > 0)) return fail("bearing OD must be > 0 mm");
-  if (!(clearance_mm >= 0)) return fail("clearance must be >= 0 mm");
-  if (!(plate_thickness_mm > 0)) return fail("plate thickness must be > 0 mm");
+  if (!(bearing_od_mm > 0)) return fail({"bearing_od_mm"}, "a number > 0 (mm)", bearing_od_mm, "bearing OD must be > 0 mm");
+  if (!(clearance_mm >= 0)) return fail({"clearance_mm"}, "a number >= 0 (mm)", clearance_mm, "clearance must be >= 0 mm");
+  if (!(plate_thickness_mm > 0))
+    return fail({"plate_thickness_mm"}, "a number > 0 (mm)", plate_thickness_mm, "plate thickness must be > 0 mm");
   if (!(groove_depth_mm > 0 && groove_depth_mm < plate_thickness_mm)) {
-    return fail(fmt("groove depth must lie in (0, plate thickness %.3g) mm", plate_thickness_mm));
+    return fail({"groove_depth_mm"}, "a groove shallower than the plate thickness " + quote(plate_thickness_mm) + " mm (and > 0)",
+                groove_depth_mm, fmt("groove depth must lie in (0, plate thickness %.3g) mm", plate_thickness_mm));
   }
-  if (!(min_wall_mm > 0)) return fail("minimum wall must be > 0 mm");
-  if (!(chord_tolerance_mm >= 1e-4 && chord_tolerance_mm <= 1.0)) return fail("chord tolerance must lie in [1e-4, 1] mm");
-  if (!(pressure_angle_limit_deg > 0 && pressure_angle_limit_deg < 90)) return fail("pressure-angle limit must lie in (0, 90) deg");
+  if (!(min_wall_mm > 0)) return fail({"min_wall_mm"}, "a number > 0 (mm)", min_wall_mm, "minimum wall must be > 0 mm");
+  if (!(chord_tolerance_mm >= 1e-4 && chord_tolerance_mm <= 1.0))
+    return fail({"chord_tolerance_mm"}, "a number in [0.0001, 1] (mm)", chord_tolerance_mm, "chord tolerance must lie in [1e-4, 1] mm");
+  if (!(pressure_angle_limit_deg > 0 && pressure_angle_limit_deg < 90))
+    return fail({"pressure_angle_limit_deg"}, "a number in (0, 90) (deg)", pressure_angle_limit_deg,
+                "pressure-angle limit must lie in (0, 90) deg");
   if (!(pressure_angle_warning_deg > 0 && pressure_angle_warning_deg <= pressure_angle_limit_deg)) {
-    return fail("pressure-angle warning must lie in (0, limit] deg");
+    return fail({"pressure_angle_warning_deg"}, "a number in (0, pressure_angle_limit_deg] (deg)", pressure_angle_warning_deg,
+                "pressure-angle warning must lie in (0, limit] deg");
   }
-  if (outer_diameter_mm && !(*outer_diameter_mm > 0)) return fail("outer diameter must be > 0 mm");
-  if (bore_diameter_mm && !(*bore_diameter_mm > 0)) return fail("bore diameter must be > 0 mm");
+  if (outer_diameter_mm && !(*outer_diameter_mm > 0))
+    return fail({"outer_diameter_mm"}, "a number > 0 (mm)", *outer_diameter_mm, "outer diameter must be > 0 mm");
+  if (bore_diameter_mm && !(*bore_diameter_mm > 0))
+    return fail({"bore_diameter_mm"}, "a number > 0 (mm)", *bore_diameter_mm, "bore diameter must be > 0 mm");
   if (outer_diameter_mm && bore_diameter_mm && !(*bore_diameter_mm < *outer_diameter_mm)) {
-    return fail("bore diameter must be smaller than the outer diameter");
+    return fail({"bore_diameter_mm"}, "a bore smaller than the outer diameter " + quote(*outer_diameter_mm) + " mm",
+                *bore_diameter_mm, "bore diameter must be smaller than the outer diameter", rotor::Violation::kConflict);
   }
-  if (bolts.count < 0) return fail("bolt count must be >= 0");
-  if (bolts.count > 0 && !(bolts.diameter_mm > 0)) return fail("bolt hole diameter must be > 0 mm");
-  if (bolts.pitch_circle_mm && !(*bolts.pitch_circle_mm > 0)) return fail("bolt pitch circle must be > 0 mm");
-  if (!(notch_width_mm > 0 && notch_depth_mm > 0)) return fail("notch width and depth must be > 0 mm");
-  return true;
+  if (bolts.count < 0) return fail({"bolts", "count"}, "an integer >= 0", bolts.count, "bolt count must be >= 0");
+  if (bolts.count > 0 && !(bolts.diameter_mm > 0))
+    return fail({"bolts", "diameter_mm"}, "a number > 0 (mm)", bolts.diameter_mm, "bolt hole diameter must be > 0 mm");
+  if (bolts.pitch_circle_mm && !(*bolts.pitch_circle_mm > 0))
+    return fail({"bolts", "pitch_circle_mm"}, "a number > 0 (mm)", *bolts.pitch_circle_mm, "bolt pitch circle must be > 0 mm");
+  if (!(notch_width_mm > 0)) return fail({"notch_width_mm"}, "a number > 0 (mm)", notch_width_mm, "notch width and depth must be > 0 mm");
+  if (!(notch_depth_mm > 0)) return fail({"notch_depth_mm"}, "a number > 0 (mm)", notch_depth_mm, "notch width and depth must be > 0 mm");
+  return std::nullopt;
+}
+
+bool CamOptions::IsValid(std::string* why) const {
+  const rotor::Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 bool CamResult::passed() const {

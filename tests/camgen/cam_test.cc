@@ -60,6 +60,29 @@ void expect_valid_solid(const CamResult& r) {
   EXPECT_NEAR(m.analytic_volume_mm3, plate - pocket, 1e-6 * plate);
 }
 
+// Invalid options name their field by its path from the options (cyclo/rotor/validation.h), with what was
+// expected and what was given; a bore at or past the outer diameter is a conflict between the two.
+TEST(Cam, InvalidOptionsNameTheirField) {
+  CamOptions o;
+  EXPECT_FALSE(o.validate());
+  o.groove_depth_mm = o.plate_thickness_mm;  // a groove through the plate
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "groove_depth_mm");
+  EXPECT_EQ(o.validate()->got, "10");
+  o = CamOptions{};
+  o.outer_diameter_mm = 100, o.bore_diameter_mm = 120;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "bore_diameter_mm");
+  EXPECT_EQ(o.validate()->kind, rotor::Violation::kConflict);
+  o = CamOptions{};
+  o.bolts.count = 2, o.bolts.diameter_mm = 0;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "bolts.diameter_mm");
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "bolt hole diameter must be > 0 mm");
+}
+
 TEST(Cam, BaselineSolidIsClosedOutwardAndHasTheAnalyticVolume) {
   const CamResult r = generate_cam(schedule(40.0), CamOptions{}, 600.0);
   EXPECT_TRUE(r.passed());

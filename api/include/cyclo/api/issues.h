@@ -18,7 +18,7 @@ namespace cyclo::api {
 /// a case's rpm -> operating_point/rpm).
 std::string issue_pointer(const rotor::FieldIssue& issue, const std::string& base);
 
-/// The FieldError of an issue (out_of_range or invalid_value) at its pointer under `base`.
+/// The FieldError of an issue (out_of_range, invalid_value or conflicting_fields) at its pointer under `base`.
 FieldError field_error(const rotor::FieldIssue& issue, const std::string& base);
 
 /// Throws field_error(*v, base) when there is an issue.

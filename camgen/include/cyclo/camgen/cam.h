@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "cyclo/rotor/validation.h"
 #include "cyclo/rotor/kinematics.h"
 
 namespace cyclo::camgen {
@@ -58,7 +59,10 @@ struct CamOptions {
   double notch_width_mm = 3.0;        ///< index notch at psi = 0
   double notch_depth_mm = 2.0;
 
-  /// False with a reason for options no part can have (negative sizes, a pocket through the plate...).
+  /// The first field no part can have (negative sizes, a pocket through the plate...), by its path from the
+  /// options ("groove_depth_mm", "bolts.diameter_mm"; cyclo/rotor/validation.h).
+  rotor::Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
 };
 

@@ -18,6 +18,7 @@ namespace cyclo::rotor {
 enum class Violation {
   kOutOfRange,  ///< a number outside what the model can take (or not finite)
   kInvalid,     ///< a value with no meaning there (an empty model name, an entry listed twice)
+  kConflict,    ///< a value that contradicts another field (a bore wider than the plate)
 };
 
 struct FieldIssue {
