@@ -360,7 +360,14 @@ json case_with_mass_moment(const json& case_request, double mass_moment_kg_m, co
   json& model = c["model"];
   if (!model.is_object()) model = json::object();
   model["hub_loads"] = "total";
-  with_pointer_prefix(pointer, [&] { return decode_performance_request(c, limits); });
+  // The case with the identified blade is the service's, not the client's: a fault in it is the mass moment's.
+  try {
+    decode_performance_request(c, limits);
+  } catch (const FieldError& e) {
+    throw FieldError(e.code, pointer, e.expected, e.got,
+                     "the case with the identified mass moment is invalid at " + e.pointer + ": " +
+                         (e.detail.empty() ? std::string(e.what()) : e.detail));
+  }
   return c;
 }
 

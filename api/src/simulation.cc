@@ -344,7 +344,7 @@ json run_simulation_chunk(const json& body, long index, const Limits& limits, co
                                       {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
   if (index == n - 1) {  // the reported campaign of the first seed
     const hhc::CampaignSimulation s = hhc::simulate_campaign(plant, controller, req.options, progress, cancel);
-    json c = campaign_doc(s, plant);
+    json c = campaign_doc(s, hs);
     c["seed"] = req.options.seed;
     return {{"campaign", c},
             {"cancelled", s.status == hhc::LoopStatus::kCancelled},

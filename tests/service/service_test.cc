@@ -769,7 +769,7 @@ TEST(CamLoadsRoute, ACamStoredWithoutLoadsAnswers404WithTheReason) {
   const auto dir = temp_dir("loads-route");
   const std::string id = new_ulid();
   {
-    Store s(dir);
+    SqliteStore s(dir);
     s.put_cam({id, now_rfc3339(), json{{"cam", json::object()}}, json{{"passed", true}, {"format", "cyclo-cam"}},
                std::string(84, '\0'), "0\nSECTION", "<svg/>", "<svg/>"});
   }
