@@ -5,6 +5,8 @@
 #   docker/install-deps.sh image-build   what compiling the two shipped binaries needs (the image's build stage:
 #                                        no test tools, no browser, no Node.js, no load generator)
 #   docker/install-deps.sh runtime       the shared libraries the binaries load, and curl (the image's runtime stage)
+#   docker/install-deps.sh postgres-image  PostgreSQL's server (docker/postgres/Dockerfile, compose profile scaled)
+#   docker/install-deps.sh lb-image      nginx and curl (docker/lb/Dockerfile, the load balancer of that profile)
 # The README's dependency table says why each package is here; keep the two in step.
 set -euo pipefail
 
@@ -34,6 +36,7 @@ test_pkgs=(
   wrk                      # HTTP load benchmark (tests/bench/load.sh)
   python3 curl jq          # the example clients in examples/ and their test
   debootstrap debian-archive-keyring podman buildah  # the container test: debian:12 base made locally, image built
+  python3-yaml docker-compose  # the deployment files' test (tests/container/deploy_test.py): YAML, compose's own check
 )
 # Running the binaries: every package one of whose shared libraries cyclo or cyclo-service loads (ldd; the
 # before-stop check compares), except libc6, libstdc++6, libgcc-s1 and zlib1g, which every Debian 12 system
@@ -48,12 +51,22 @@ runtime_pkgs=(
   curl                     # the container's health check
 )
 
-usage() { sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//' >&2; }
+# The two other images of docker/compose.yaml's profile "scaled", on the same Debian 12 base.
+postgres_image_pkgs=(
+  postgresql-15            # the server of the PostgreSQL store (its Dockerfile stops the package making a cluster)
+)
+lb_image_pkgs=(
+  nginx-light curl         # the load balancer in front of the replicas, and its health check
+)
+
+usage() { sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//' >&2; }
 node=no
 case "${1:-}" in
   "") pkgs=("${image_build_pkgs[@]}" "${test_pkgs[@]}"); node=yes ;;
   image-build) pkgs=("${image_build_pkgs[@]}") ;;
   runtime) pkgs=("${runtime_pkgs[@]}") ;;
+  postgres-image) pkgs=("${postgres_image_pkgs[@]}") ;;
+  lb-image) pkgs=("${lb_image_pkgs[@]}") ;;
   -h|--help) usage; exit 0 ;;
   *) echo "install-deps: unknown set '$1'" >&2; usage; exit 2 ;;
 esac

@@ -5,3 +5,10 @@
 add_test(NAME container.image COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(container.image PROPERTIES TIMEOUT 3600 SKIP_RETURN_CODE 77 COST 10000
                      ENVIRONMENT "CYCLO_BIN=${CMAKE_BINARY_DIR}/bin")
+
+# The deployment files without a container runtime: docker/compose.yaml (a compose implementation's own check
+# where one is installed, and a structural check), the Kubernetes manifests in docker/k8s/ and the README's
+# "Scaling" section (deploy_test.py says what is checked).
+find_program(PYTHON3 python3 REQUIRED)
+add_test(NAME container.deploy COMMAND ${PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(container.deploy PROPERTIES TIMEOUT 120 ENVIRONMENT "CYCLO_BIN=${CMAKE_BINARY_DIR}/bin")
