@@ -6,6 +6,9 @@
 # service then runs from the image with its own entrypoint, user and volume (buildah run, chroot isolation,
 # the host's network) on a free loopback port, and answers /healthz, a performance request and a cam order
 # whose STL is downloaded and checked. With CYCLO_BIN set, the image's answer is compared with the host build's.
+# Then two containers from the image run as replicas on one PostgreSQL (Debian's server on the host, the tests'
+# throw-away cluster tests/pg/cluster.sh): a cam and a sweep written through one are read through the other
+# (tests/container/replicas.sh), and neither writes into the image's file system outside /data and /tmp.
 #
 # Cache, kept between runs under CYCLO_CONTAINER_CACHE (default /var/cache/cyclo-container):
 #   base-KEY.tar   the debootstrapped root file system; KEY hashes the debootstrap version, the mirror and this
@@ -56,11 +59,17 @@ bah() { buildah "${store[@]}" "$@"; }
 bah rm --all >/dev/null 2>&1 || true
 
 work=$(mktemp -d)
-ctr="" svc_pid="" run_pid=""
+ctr="" svc_pid="" run_pid="" pgdir=""
+declare -a rep_ctr=() rep_svc=() rep_run=()
 cleanup() {
-  if [ -n "$svc_pid" ] && kill -0 "$svc_pid" 2>/dev/null; then kill -KILL "$svc_pid" 2>/dev/null || true; fi
-  if [ -n "$run_pid" ] && kill -0 "$run_pid" 2>/dev/null; then kill -KILL "$run_pid" 2>/dev/null || true; wait "$run_pid" 2>/dev/null || true; fi
-  [ -z "$ctr" ] || bah rm "$ctr" >/dev/null 2>&1 || true
+  for p in "$svc_pid" "${rep_svc[@]}"; do
+    if [ -n "$p" ] && kill -0 "$p" 2>/dev/null; then kill -KILL "$p" 2>/dev/null || true; fi
+  done
+  for p in "$run_pid" "${rep_run[@]}"; do
+    if [ -n "$p" ] && kill -0 "$p" 2>/dev/null; then kill -KILL "$p" 2>/dev/null || true; wait "$p" 2>/dev/null || true; fi
+  done
+  for c in "$ctr" "${rep_ctr[@]}"; do [ -z "$c" ] || bah rm "$c" >/dev/null 2>&1 || true; done
+  [ -z "$pgdir" ] || "$src/tests/pg/cluster.sh" stop "$pgdir" >/dev/null 2>&1 || true
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -213,4 +222,67 @@ svc_pid=""
 [ "$status" -eq 0 ] || fail "cyclo-service exited $status on SIGTERM"
 grep -q '"stopped"' "$work/service.log" || fail "cyclo-service did not log its stop"
 log "run: stopped cleanly on SIGTERM"
-log "PASSED in $(( $(now) - t_start )) s (image build $t_build s)"
+
+# ---- two replicas from the image on one PostgreSQL ----
+# PostgreSQL is Debian's server on the host, outside the image: the tests' throw-away cluster (tests/pg/cluster.sh,
+# trust on loopback), with a database of its own. Two containers from the image run the entrypoint with
+# CYCLO_DATABASE pointing at it (the host's network, so 127.0.0.1 is the host's); replicas.sh then writes through
+# one and reads through the other.
+t_rep=$(now)
+pgdir=$(mktemp -d /tmp/cyclo-image-pg.XXXXXX)
+"$src/tests/pg/cluster.sh" start "$pgdir" > "$work/cluster.log" 2>&1 ||
+  { cat "$work/cluster.log"; log "FAILED: the PostgreSQL cluster did not start"; exit 1; }
+admin=$(cat "$pgdir/uri")
+psql -X -q -v ON_ERROR_STOP=1 -d "$admin" -c 'CREATE DATABASE cyclo_image_test' > "$work/psql.log" 2>&1 ||
+  { cat "$work/psql.log"; log "FAILED: CREATE DATABASE"; exit 1; }
+uri=${admin%/*}/cyclo_image_test
+log "replicas: PostgreSQL $(psql -X -At -d "$uri" -c 'SHOW server_version') on the host, database cyclo_image_test"
+for r in 0 1; do
+  rep_ctr[$r]=$(bah from --pull-never --name "cyclo-container-test-$$-replica$r" "$image")
+  bah run --isolation chroot --network host -e "CYCLO_DATABASE=$uri" "${rep_ctr[$r]}" -- \
+    "${entrypoint[@]}" --bind 127.0.0.1 --port 0 2> "$work/replica$r.log" &
+  rep_run[$r]=$!
+done
+declare -a rep_port=()
+for r in 0 1; do
+  for _ in $(seq 1 600); do
+    rep_port[$r]=$(grep -m1 '"message":"listening"' "$work/replica$r.log" | jq -r .port 2>/dev/null || true)
+    [ -n "${rep_port[$r]}" ] && break
+    kill -0 "${rep_run[$r]}" 2>/dev/null || break
+    sleep 0.1
+  done
+  [ -n "${rep_port[$r]}" ] || { cat "$work/replica$r.log"; log "FAILED: replica $r from the image did not start on PostgreSQL"; exit 1; }
+  for p in $(descendants "${rep_run[$r]}"); do [ "$(cat /proc/"$p"/comm 2>/dev/null)" = cyclo-service ] && rep_svc[$r]=$p; done
+  [ -n "${rep_svc[$r]}" ] || { log "FAILED: no cyclo-service process under buildah run ${rep_run[$r]}"; exit 1; }
+  [ "$(stat -c %u /proc/"${rep_svc[$r]}")" = 10001 ] || { log "FAILED: replica $r runs as uid $(stat -c %u /proc/"${rep_svc[$r]}")"; exit 1; }
+done
+log "replicas: two containers from the image listening on 127.0.0.1:${rep_port[0]} and 127.0.0.1:${rep_port[1]} as $user, started in $(( $(now) - t_rep )) s"
+"$src/tests/container/replicas.sh" "http://127.0.0.1:${rep_port[0]}" "http://127.0.0.1:${rep_port[1]}" "$work/replicas" ||
+  { for r in 0 1; do echo "--- replica $r log"; tail -20 "$work/replica$r.log"; done; log "FAILED: two replicas on one PostgreSQL"; exit 1; }
+# What each replica used: its peak resident memory (the Kubernetes manifest's requests and limits, README).
+for r in 0 1; do
+  log "replicas: replica $r peak resident memory $(awk '/^VmHWM/ {print $2 " " $3}' /proc/"${rep_svc[$r]}"/status)"
+done
+for r in 0 1; do kill -TERM "${rep_svc[$r]}"; done
+for r in 0 1; do
+  status=0; wait "${rep_run[$r]}" || status=$?
+  rep_svc[$r]=""
+  [ "$status" -eq 0 ] || { tail -20 "$work/replica$r.log"; log "FAILED: replica $r exited $status on SIGTERM"; exit 1; }
+  grep -q '"stopped"' "$work/replica$r.log" || { log "FAILED: replica $r did not log its stop"; exit 1; }
+done
+# A read-only root file system (docker/k8s/deployment.yaml) needs the service to write nothing in the image's
+# file system but its data directory (a volume here) and /tmp: the containers' own layers must hold nothing else
+# (buildah's run keeps its own files under /run).
+for r in 0 1; do
+  layer=$(jq -r --arg n "cyclo-container-test-$$-replica$r" '.[] | select(.names[0] == $n) | .layer' \
+          "$cache/storage/overlay-containers/containers.json")
+  [ -n "$layer" ] && [ -d "$cache/storage/overlay/$layer/diff" ] || { log "FAILED: no layer for replica $r's container"; exit 1; }
+  written=$(cd "$cache/storage/overlay/$layer/diff" && find . -mindepth 1 -not -path './run' -not -path './run/*' \
+            -not -path './tmp' -not -path './tmp/*' | head -20)
+  [ -z "$written" ] || { log "FAILED: replica $r wrote into the image's file system: $written"; exit 1; }
+done
+"$src/tests/pg/cluster.sh" stop "$pgdir" >/dev/null 2>&1 || { log "FAILED: stopping the PostgreSQL cluster"; exit 1; }
+pgdir=""
+t_rep=$(( $(now) - t_rep ))
+log "replicas: both stopped cleanly on SIGTERM, nothing written outside /data and /tmp, the cluster removed ($t_rep s for the two-replica part)"
+log "PASSED in $(( $(now) - t_start )) s (image build $t_build s, two replicas on PostgreSQL $t_rep s)"
