@@ -20,7 +20,8 @@
 // campaign's controller (campaigns.controller, JSON; null for the batch identification). Version 7 stores each
 // cam's 3MF package (cams.threemf, NULL for a draft without a mesh and for cams stored before it). Version 8
 // adds stored aerofoils (tables unique by name, never changed once stored). Version 9 adds a cam's label and
-// notes.
+// notes. Version 10 adds job chunks with their leases (job_chunks; jobs.chunk_count, owner, replicas) for the
+// queue several replicas share on PostgreSQL (pg_queue.h).
 //
 // Quota (set_quota): a write that would take the store's used_bytes() past the quota throws StoreFull and
 // changes nothing; what used_bytes() measures is each backend's (its header). Small bookkeeping writes (job
@@ -75,6 +76,7 @@ struct JobRecord {
   json request;
   json result;  ///< null unless succeeded
   json error;   ///< null unless failed: {code, message}
+  json replicas;  ///< a chunked job's share per replica [{replica, chunks, points}] (schema 10); null: one process
 };
 
 /// A stored campaign: the case (a performance request without hhc) and the identified harmonics.
@@ -157,7 +159,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 9;
+  static constexpr int kSchemaVersion = 10;
 
   Store() = default;
   virtual ~Store() = default;
