@@ -26,8 +26,9 @@ spec:
         app.kubernetes.io/component: service
     spec:
       automountServiceAccountToken: false
-      # SIGTERM first: in-flight requests finish, the chunks a replica holds go back to the queue when their
-      # leases lapse. 30 s as in compose's stop_grace_period, plus the readiness probe's period.
+      # SIGTERM first: in-flight requests finish and the job chunks the replica runs go back to the queue at
+      # once (a SIGKILL's go back when their leases, --lease-s 30 s, lapse). 30 s as in compose's
+      # stop_grace_period, plus the readiness probe's period.
       terminationGracePeriodSeconds: 40
       securityContext:
         runAsNonRoot: true
@@ -89,13 +90,17 @@ spec:
             periodSeconds: 5
             timeoutSeconds: 3
             failureThreshold: 2
+          # /healthz reads the store's schema version, so it fails (500) while PostgreSQL is unreachable: the
+          # readiness probe then takes the replica out of the Service, which is right, and the liveness probe
+          # would restart it, which does not help (a replica reconnects by itself when the server is back).
+          # Hence liveness tolerates 3 minutes of failures before a restart.
           livenessProbe:
             httpGet:
               path: /healthz
               port: http
             periodSeconds: 20
             timeoutSeconds: 5
-            failureThreshold: 3
+            failureThreshold: 9
           resources:
             requests:
               cpu: "1"

@@ -7,8 +7,8 @@
 #   1. both answer /healthz on the same store schema, and say their store is PostgreSQL;
 #   2. a cam ordered through A is listed through B, its record is the same through both, and its STL and 3MF
 #      downloaded through B are byte for byte those downloaded through A;
-#   3. a sweep of 2,000 points submitted to A is followed through B to its end, and its result read through B
-#      is the one read through A; the replicas' shares of its points are printed where the job reports them.
+#   3. a sweep of 2,000 points submitted to A is followed through B to its end, its result read through B is
+#      the one read through A, and the job's "replicas" says both worked it (each a share, 2,000 points in all).
 # Exit status 0 when every check passed; the first failure is printed with the answer it got.
 set -euo pipefail
 export LC_ALL=C
@@ -80,11 +80,11 @@ cmp -s <(jq -S .result "$work/job.a") <(jq -S .result "$work/job.b") || fail "sw
 # Each harmonic's grid: rows the amplitudes, columns the phases; every point once.
 points=$(jq '[.result.harmonics[] | (.j | length) * (.j[0] | length)] | add' "$work/job.b")
 [ "$points" = 2000 ] || fail "sweep $job's result holds $points grid points, expected 2000"
-shares=$(jq -c '[.. | objects | select(has("replica") and (has("points") or has("chunks")))] | map({replica, points, chunks})' "$work/job.b")
 log "sweep $job submitted to A, followed through B: succeeded in $t_sweep ms, result identical through both, $points points"
-if [ "$shares" != "[]" ]; then
-  log "sweep $job's shares per replica: $shares"
-else
-  log "sweep $job reports no per-replica share (worked in the process that took it)"
-fi
+# The shared queue's report of who worked it: [{"replica", "chunks", "points"}, ...], the points adding up to the
+# grid's, two replicas each with a share.
+shares=$(jq -c '.replicas // [] | map({replica, chunks, points})' "$work/job.b")
+jq -e '(.replicas | length) == 2 and all(.replicas[]; .points > 0) and ([.replicas[].points] | add) == 2000' \
+  "$work/job.b" >/dev/null || fail "sweep $job was not worked by both replicas, 2000 points in all: replicas $shares"
+log "sweep $job worked by both replicas: $shares"
 log "PASSED"
