@@ -64,7 +64,9 @@ add_library(cyclo_service
   src/job_plan.cc
   src/jobs.cc
   src/metrics.cc
+  src/open_store.cc
   src/pg_queue.cc
+  src/pg_store.cc
   src/router.cc
   src/routes/aerofoils.cc
   src/routes/calibrations.cc
@@ -72,10 +74,8 @@ add_library(cyclo_service
   src/routes/cams.cc
   src/routes/jobs.cc
   src/routes/model.cc
-  src/pg_store.cc
   src/server.cc
   src/sqlite_store.cc
-  src/store.cc
 )
 add_library(cyclo::service ALIAS cyclo_service)
 target_include_directories(cyclo_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -205,18 +205,27 @@ void Connection::fail(pg_result* r, const std::string& what) {
   throw Error(state, scrub("pg " + what + (state.empty() ? "" : " [" + state + "]") + ": " + message));
 }
 
-Result Connection::exec(const std::string& sql, const std::vector<Param>& params) {
+Result Connection::exec(const std::string& sql, const std::vector<Param>& params) { return run(sql, params, 0); }
+Result Connection::exec_binary(const std::string& sql, const std::vector<Param>& params) { return run(sql, params, 1); }
+
+Result Connection::run(const std::string& sql, const std::vector<Param>& params, int result_format) {
   if (!c_) throw Error("08003", "pg: no connection");
   std::vector<const char*> values(params.size());
   std::vector<int> lengths(params.size()), formats(params.size());
   for (std::size_t i = 0; i < params.size(); ++i) {
     const Param& p = params[i];
+    // libpq reads a text parameter up to its first NUL, and PostgreSQL text cannot hold one anyway: refuse it
+    // rather than store a shorter text.
+    if (p.kind() == Param::Kind::kText && p.value().find('\0') != std::string::npos) {
+      throw Error("22021", "pg: parameter $" + std::to_string(i + 1) +
+                               " holds the character U+0000, which PostgreSQL text cannot store");
+    }
     values[i] = p.kind() == Param::Kind::kNull ? nullptr : p.value().data();
     lengths[i] = static_cast<int>(p.value().size());
     formats[i] = p.kind() == Param::Kind::kBinary ? 1 : 0;
   }
   pg_result* r = PQexecParams(c_, sql.c_str(), static_cast<int>(params.size()), nullptr, values.data(), lengths.data(),
-                              formats.data(), 0);
+                              formats.data(), result_format);
   const ExecStatusType st = r ? PQresultStatus(r) : PGRES_FATAL_ERROR;
   if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) fail(r, "query");
   return Result(r);

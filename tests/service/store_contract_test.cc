@@ -396,6 +396,34 @@ TEST_P(StoreContract, JobsAndTheirCounts) {
   EXPECT_EQ(s.job_counts(), want);
 }
 
+// U+0000 in a name: SQLite stores it as given; PostgreSQL text cannot hold it, so the write is refused (422
+// invalid_value) and nothing stored -- never a shorter name.
+TEST_P(StoreContract, ANulInANameIsKeptOrRefusedNeverCut) {
+  Store& s = *store_;
+  CampaignRecord c = make_campaign(std::string("rig\0A", 5));
+  if (postgres()) {
+    try {
+      s.put_campaign(c);
+      FAIL() << "stored";
+    } catch (const api::OperationError& e) {
+      EXPECT_EQ(e.refusal, api::Refusal::kUnprocessable);
+      EXPECT_EQ(e.code, "invalid_value");
+    }
+    EXPECT_FALSE(s.campaign(c.id));
+  } else {
+    s.put_campaign(c);
+    EXPECT_EQ(s.campaign(c.id)->name, c.name);
+  }
+  AerofoilRecord a{new_ulid(), "n18", now_rfc3339(), std::string("tun\0nel", 7), json::object(), "text", json::object()};
+  if (postgres()) {
+    EXPECT_THROW(s.put_aerofoil(a), api::OperationError);
+    EXPECT_FALSE(s.aerofoil("n18"));
+  } else {
+    s.put_aerofoil(a);
+    EXPECT_EQ(s.aerofoil("n18")->description, a.description);
+  }
+}
+
 // What a restart does to jobs left queued or running: SQLite, whose one process owns the file, marks them
 // failed (interrupted); PostgreSQL, shared by replicas, leaves them to the job queue's leases.
 TEST_P(StoreContract, JobsLeftRunningOnReopen) {
@@ -413,14 +441,15 @@ TEST_P(StoreContract, JobsLeftRunningOnReopen) {
   }
 }
 
-// Several threads writing at once (on PostgreSQL each with its own store, as replicas would): every write is
-// stored once, whole, and the entries appended to one campaign are numbered without gaps or repeats.
+// Several threads writing at once (on PostgreSQL two share one store, whose pool gives each a connection,
+// and two have stores of their own, as other replicas would): every write is stored once, whole, and the
+// entries appended to one campaign are numbered without gaps or repeats.
 TEST_P(StoreContract, ConcurrentWritersLoseNothing) {
   constexpr int kThreads = 4, kEach = 8;
   const CampaignRecord campaign = make_campaign();
   store_->put_campaign(campaign);
   std::vector<std::unique_ptr<Store>> replicas;
-  for (int t = 0; t < kThreads; ++t) replicas.push_back(postgres() ? open() : nullptr);
+  for (int t = 0; t < kThreads; ++t) replicas.push_back(postgres() && t >= 2 ? open() : nullptr);
   std::atomic<int> failures{0};
   std::vector<std::thread> threads;
   std::vector<std::vector<std::string>> written(kThreads);
@@ -526,6 +555,33 @@ TEST(PgStore, SchemaHasTheSqliteStoresTablesAndColumns) {
   std::filesystem::remove_all(dir);
 }
 
+// The store's pool: a call waiting on a lock (here the quota's, held by another session) does not hold up the
+// store's other calls, which run on other connections.
+TEST(PgStore, ACallWaitingOnALockDoesNotHoldUpTheOthers) {
+  const std::string uri = test::pg::fresh_database("pool");
+  PgStore s(uri);
+  s.set_quota(1u << 30);
+  pg::Connection other(uri);
+  pg::advisory_lock(other, PgStore::kQuotaLock);
+  const CamRecord c = make_cam();
+  std::thread writer([&] { s.put_cam(c); });  // waits for the quota's lock
+  bool waiting = false;
+  for (int i = 0; i < 1000 && !waiting; ++i) {
+    waiting = other.exec("SELECT count(*) FROM pg_locks WHERE locktype = 'advisory' AND NOT granted").int64(0, 0) > 0;
+    if (!waiting) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(waiting) << "the writer never waited for the lock";
+  EXPECT_EQ(s.cam_count(), 0);  // answered while the writer waits
+  EXPECT_FALSE(s.cam(c.id));
+  pg::advisory_unlock(other, PgStore::kQuotaLock);
+  writer.join();
+  EXPECT_EQ(s.cam_count(), 1);
+  EXPECT_LE(other.exec("SELECT count(*) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid() "
+                       "AND backend_type = 'client backend'")
+                .int64(0, 0),
+            PgStore::kConnections);
+}
+
 // A session the server ends (a restart, an administrator) is opened again at the next call.
 TEST(PgStore, ReconnectsAfterTheServerEndsItsSession) {
   const std::string uri = test::pg::fresh_database("reconnect");
@@ -533,12 +589,29 @@ TEST(PgStore, ReconnectsAfterTheServerEndsItsSession) {
   const CamRecord c = make_cam();
   s.put_cam(c);
   pg::Connection admin(uri);
-  const long long ended = admin.exec(
-      "SELECT count(pg_terminate_backend(pid)) FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid()")
-                              .int64(0, 0);
-  EXPECT_EQ(ended, 1);
+  const char* const others =
+      "FROM pg_stat_activity WHERE datname = current_database() AND pid <> pg_backend_pid() AND backend_type = 'client backend'";
+  const long long ended = admin.exec(std::string("SELECT count(pg_terminate_backend(pid)) ") + others).int64(0, 0);
+  EXPECT_EQ(ended, 1);  // the store's one connection
+  // pg_terminate_backend only signals: wait until the session is gone, so that the next call meets a dead one.
+  for (int i = 0; i < 1000 && admin.exec(std::string("SELECT count(*) ") + others).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(admin.exec(std::string("SELECT count(*) ") + others).int64(0, 0), 0);
   EXPECT_EQ(s.cam_count(), 1);
   EXPECT_EQ(*s.cam_file(c.id, CamFile::kStl), c.stl);
+  // What the store saw on its dead session, seen directly: the call fails as a lost connection (08006).
+  pg::Connection raw(uri);
+  const std::string pid = raw.exec("SELECT pg_backend_pid()").text(0, 0);
+  admin.exec("SELECT pg_terminate_backend($1::int)", {pid});
+  for (int i = 0; i < 1000 && admin.exec("SELECT count(*) FROM pg_stat_activity WHERE pid = $1::int", {pid}).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  try {
+    raw.exec("SELECT 1");
+    FAIL() << "a terminated session answered";
+  } catch (const pg::Error& e) {
+    EXPECT_TRUE(e.connection_lost()) << e.sqlstate() << " " << e.what();
+  }
+  EXPECT_FALSE(raw.ok());
 }
 
 // Errors name the database without its password; a wrong --database value is refused before anything opens.
