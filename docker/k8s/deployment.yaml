@@ -101,10 +101,13 @@ spec:
             periodSeconds: 20
             timeoutSeconds: 5
             failureThreshold: 9
+          # The container test measured 23-26 MB peak resident memory per replica (a cam of 5,020 triangles, a
+          # 2,000-point sweep); the limit leaves room for the largest cams (75,000 triangles) and sweeps, which
+          # were not measured.
           resources:
             requests:
               cpu: "1"
-              memory: 512Mi
+              memory: 256Mi
             limits:
               cpu: "2"
               memory: 2Gi
