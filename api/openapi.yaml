@@ -540,7 +540,10 @@ paths:
   /healthz:
     get:
       operationId: health
-      summary: Liveness and store check (always open)
+      summary: Readiness (always open) - serving, and the store answering
+      description: |
+        503 with `"status": "unavailable"` while the store cannot be reached (PostgreSQL down or restarting): a
+        balancer or a readiness probe sends nothing to this replica then. A liveness probe asks /livez instead.
       security: []
       responses:
         '200':
@@ -548,6 +551,38 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
+        '503':
+          description: |
+            The store cannot be reached (`"status": "unavailable"`, with the reason), or the service is overloaded
+            (a problem document, as for every operation). Retry after the Retry-After seconds.
+          headers:
+            Retry-After: {description: Seconds., schema: {type: integer}}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/HealthUnavailable'}
+            application/problem+json:
+              schema: {$ref: '#/components/schemas/Problem'}
+  /livez:
+    get:
+      operationId: liveness
+      summary: Liveness (always open) - the process answers, whatever the store does
+      description: |
+        Never touches the store, so a database outage does not make a liveness probe restart every replica.
+      security: []
+      responses:
+        '200':
+          description: The process is alive.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [status, uptime_s]
+                additionalProperties: false
+                properties:
+                  status: {type: string, const: ok}
+                  uptime_s: {type: number}
         '400': {$ref: '#/components/responses/BadRequest'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
@@ -1251,7 +1286,8 @@ components:
     Overloaded:
       description: |
         Every compute slot is busy and the wait queue is full, or every connection worker is held (then only
-        /healthz is answered): code overloaded. The client's address has --max-connections-per-address
+        /healthz and /livez are answered): code overloaded. The store (PostgreSQL) cannot be reached now:
+        store_unavailable. The client's address has --max-connections-per-address
         connections open: too_many_connections. The service is stopping: shutting_down. Retry after the
         Retry-After seconds.
       headers:
@@ -2578,6 +2614,15 @@ components:
         status: {type: string, const: ok}
         schema_version: {type: integer, description: The store's schema version.}
         store: {type: string, enum: [sqlite, postgresql], description: "The store's backend (--database)."}
+        uptime_s: {type: number}
+    HealthUnavailable:
+      type: object
+      required: [status, store, reason, uptime_s]
+      additionalProperties: false
+      properties:
+        status: {type: string, const: unavailable}
+        store: {type: string, enum: [sqlite, postgresql]}
+        reason: {type: string, description: Why the store did not answer (the database's password never shown).}
         uptime_s: {type: number}
     RecordUnits:
       type: object

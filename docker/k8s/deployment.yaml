@@ -90,17 +90,17 @@ spec:
             periodSeconds: 5
             timeoutSeconds: 3
             failureThreshold: 2
-          # /healthz reads the store's schema version, so it fails (500) while PostgreSQL is unreachable: the
-          # readiness probe then takes the replica out of the Service, which is right, and the liveness probe
-          # would restart it, which does not help (a replica reconnects by itself when the server is back).
-          # Hence liveness tolerates 3 minutes of failures before a restart.
+          # /healthz answers 503 while PostgreSQL is unreachable: the readiness probe then takes the replica out
+          # of the Service. Liveness asks /livez, which never touches the store, so a database outage does not
+          # restart every replica (each reconnects by itself when the server is back); it fails only when the
+          # process stops answering.
           livenessProbe:
             httpGet:
-              path: /healthz
+              path: /livez
               port: http
             periodSeconds: 20
             timeoutSeconds: 5
-            failureThreshold: 9
+            failureThreshold: 3
           # The container test measured 23-26 MB peak resident memory per replica (a cam of 5,020 triangles, a
           # 2,000-point sweep); the limit leaves room for the largest cams (75,000 triangles) and sweeps, which
           # were not measured.

@@ -145,6 +145,8 @@ std::string json_or_empty(const json& j) { return j.is_null() ? std::string() : 
                               "a text of this request holds the character U+0000, which the store (PostgreSQL) cannot "
                               "hold; nothing was stored");
   }
+  if (e.connection_lost())  // the server is down or unreachable (class 08): temporary; the client retries
+    throw StoreUnavailable(std::string("the database cannot be reached now; retry later (") + e.what() + ")");
   if (e.sqlstate() == "53100") throw StoreFull(std::string("the disk holding the PostgreSQL database is full (") + e.what() + ")");
   throw StoreError(e.what());
 }
@@ -206,7 +208,13 @@ std::unique_ptr<pg::Connection> PgStore::acquire() {
   ++open_;
   lock.unlock();
   try {
-    return std::make_unique<pg::Connection>(connect(uri_));
+    try {
+      auto c = std::make_unique<pg::Connection>(uri_);
+      c->exec_script("SET client_encoding TO 'UTF8'");
+      return c;
+    } catch (const pg::Error& e) {
+      rethrow(e);  // a server that went away since the start is unavailable, not an internal error
+    }
   } catch (...) {
     lock.lock();
     --open_;

@@ -195,9 +195,9 @@ httplib::Server::HandlerResponse Service::Impl::pre_route(const httplib::Request
   t_ctx.route = "unmatched";
   res.set_header("X-Request-Id", t_ctx.id);
   try {
-    if (current_connection().reserve && !((req.method == "GET" || req.method == "HEAD") && req.path == "/healthz")) {
+    if (current_connection().reserve && !((req.method == "GET" || req.method == "HEAD") && (req.path == "/healthz" || req.path == "/livez"))) {
       HttpError e(503, "overloaded",
-                  "every connection worker is busy; only /healthz is answered until one is free; retry later");
+                  "every connection worker is busy; only /healthz and /livez are answered until one is free; retry later");
       e.retry_after_s = 1;
       throw e;
     }
@@ -381,9 +381,21 @@ void Service::Impl::add_routes() {
       res.set_content(std::string(a.body), std::string(a.content_type));
     });
   }
+  // /healthz: ready to serve, the store answering (503 while it cannot be reached: a balancer or a readiness
+  // probe sends nothing here then). /livez: the process answers, whatever the store does (a liveness probe: a
+  // database outage must not restart every replica).
   add("GET", "/healthz", Access::kOpen, [this](const auto&, auto& res, const auto&) {
     const double up = std::chrono::duration<double>(Clock::now() - started).count();
-    send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"store", store.backend()}, {"uptime_s", up}});
+    try {
+      send_json(res, 200, {{"status", "ok"}, {"schema_version", store.schema_version()}, {"store", store.backend()}, {"uptime_s", up}});
+    } catch (const std::exception& e) {
+      res.set_header("Retry-After", "5");
+      send_json(res, 503, {{"status", "unavailable"}, {"store", store.backend()}, {"reason", e.what()}, {"uptime_s", up}});
+    }
+  });
+  add("GET", "/livez", Access::kOpen, [this](const auto&, auto& res, const auto&) {
+    const double up = std::chrono::duration<double>(Clock::now() - started).count();
+    send_json(res, 200, {{"status", "ok"}, {"uptime_s", up}});
   });
   add("GET", "/metrics", Access::kRead, [this](const auto&, auto& res, const auto&) {
     res.set_content(metrics.render(gauges()), "text/plain; version=0.0.4; charset=utf-8");

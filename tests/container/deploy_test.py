@@ -329,10 +329,12 @@ def k8s_manifests(docs, compose):
     tp = svc['spec']['ports'][0].get('targetPort')
     if tp not in ports and tp not in ports.values():
         p.append(f'Service: targetPort {tp!r} is not a port of the container')
-    for probe in ('readinessProbe', 'livenessProbe', 'startupProbe'):
+    # Readiness (and start-up) on /healthz, which fails while the store is unreachable; liveness on /livez, which
+    # never touches the store (a database outage must not restart every replica).
+    for probe, path in (('readinessProbe', '/healthz'), ('livenessProbe', '/livez'), ('startupProbe', '/healthz')):
         g = (c.get(probe) or {}).get('httpGet') or {}
-        if g.get('path') != '/healthz' or (g.get('port') not in ports and g.get('port') not in ports.values()):
-            p.append(f'Deployment: {probe} is not an HTTP GET of /healthz on the container\'s port')
+        if g.get('path') != path or (g.get('port') not in ports and g.get('port') not in ports.values()):
+            p.append(f'Deployment: {probe} is not an HTTP GET of {path} on the container\'s port')
     res = c.get('resources') or {}
     for k in ('cpu', 'memory'):
         req, lim = (res.get('requests') or {}).get(k), (res.get('limits') or {}).get(k)

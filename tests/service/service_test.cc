@@ -21,9 +21,12 @@
 #include "cyclo/service/server.h"
 #include "cyclo/service/store.h"
 #include "cyclo/hhc/response.h"
+#include "http_get.h"
 
 namespace cyclo::service {
 namespace {
+
+using test_http::http_get;
 
 std::filesystem::path temp_dir(const std::string& name) {
   auto p = std::filesystem::temp_directory_path() / ("cyclo-service-test-" + name + "-" + new_ulid());
@@ -743,25 +746,6 @@ TEST(Store, QuotaAndDeletingCams) {
   std::filesystem::remove_all(dir);
 }
 
-// One HTTP/1.1 GET over loopback: the status line and headers, then the body.
-std::string http_get(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return {};
-  }
-  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
-  (void)!::write(fd, req.data(), req.size());
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
-  ::close(fd);
-  return out;
-}
 
 // GET /v1/cams/{id}/loads.svg draws the plot from the stored manifest's loads; a cam stored before manifests
 // carried them (one written here straight into the store) answers 404 saying so, and an unknown cam 404 "no cam".

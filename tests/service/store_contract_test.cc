@@ -17,7 +17,9 @@
 #include "cyclo/service/pg.h"
 #include "cyclo/service/pg_store.h"
 #include "cyclo/service/sqlite_store.h"
+#include "cyclo/service/server.h"
 #include "cyclo/service/store.h"
+#include "http_get.h"
 
 namespace cyclo::service {
 namespace {
@@ -612,6 +614,76 @@ TEST(PgStore, ReconnectsAfterTheServerEndsItsSession) {
     EXPECT_TRUE(e.connection_lost()) << e.sqlstate() << " " << e.what();
   }
   EXPECT_FALSE(raw.ok());
+}
+
+// A database that cannot be reached (here: it stops accepting connections and its sessions are ended, as in a
+// restart or an outage) makes a call fail as temporary (StoreUnavailable: 503 store_unavailable, Retry-After),
+// not as an internal error; once it is back the same store answers again.
+TEST(PgStore, AnUnreachableDatabaseIsUnavailableAndComesBack) {
+  const std::string uri = test::pg::fresh_database("outage");
+  const std::string name = uri.substr(uri.rfind('/') + 1);
+  PgStore s(uri);
+  const CamRecord c = make_cam();
+  s.put_cam(c);
+  pg::Connection admin(test::pg::cluster_uri());
+  const std::string others = "FROM pg_stat_activity WHERE datname = '" + name + "' AND backend_type = 'client backend'";
+  admin.exec("ALTER DATABASE \"" + name + "\" ALLOW_CONNECTIONS false");
+  admin.exec("SELECT count(pg_terminate_backend(pid)) " + others);
+  for (int i = 0; i < 1000 && admin.exec("SELECT count(*) " + others).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  try {
+    s.cam_count();
+    FAIL() << "a database refusing connections answered";
+  } catch (const StoreUnavailable& e) {
+    EXPECT_EQ(e.refusal, api::Refusal::kUnavailable);
+    EXPECT_EQ(e.code, "store_unavailable");
+    ASSERT_TRUE(e.retry_after_s.has_value());
+    EXPECT_GT(*e.retry_after_s, 0);
+  }
+  admin.exec("ALTER DATABASE \"" + name + "\" ALLOW_CONNECTIONS true");
+  EXPECT_EQ(s.cam_count(), 1);
+  EXPECT_EQ(*s.cam_file(c.id, CamFile::kStl), c.stl);
+}
+
+// The service on a database that cannot be reached: /healthz answers 503 "unavailable" (a readiness probe takes
+// the replica out), /livez 200 (a liveness probe does not restart it), a store call 503 store_unavailable with a
+// Retry-After; when the database is back, /healthz is 200 again.
+TEST(PgStore, TheServiceIsNotReadyButAliveWhileItsDatabaseIsDown) {
+  const std::string uri = test::pg::fresh_database("health");
+  const std::string name = uri.substr(uri.rfind('/') + 1);
+  const auto dir = std::filesystem::temp_directory_path() / ("cyclo-health-" + new_ulid());
+  Config config;
+  config.data_dir = dir.string();
+  config.database = uri;
+  config.port = 0;
+  config.threads = 2;
+  Service service(config);
+  const int port = service.bind();
+  std::thread server([&] { service.serve(); });
+  const std::string up = test_http::http_get(port, "/healthz");
+  pg::Connection admin(test::pg::cluster_uri());
+  const std::string others = "FROM pg_stat_activity WHERE datname = '" + name + "' AND backend_type = 'client backend'";
+  admin.exec("ALTER DATABASE \"" + name + "\" ALLOW_CONNECTIONS false");
+  admin.exec("SELECT count(pg_terminate_backend(pid)) " + others);
+  for (int i = 0; i < 1000 && admin.exec("SELECT count(*) " + others).int64(0, 0) > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::string down = test_http::http_get(port, "/healthz");
+  const std::string live = test_http::http_get(port, "/livez");
+  const std::string cams = test_http::http_get(port, "/v1/cams");
+  admin.exec("ALTER DATABASE \"" + name + "\" ALLOW_CONNECTIONS true");
+  const std::string back = test_http::http_get(port, "/healthz");
+  service.stop();
+  server.join();
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(up.rfind("HTTP/1.1 200", 0), 0u) << up;
+  EXPECT_EQ(down.rfind("HTTP/1.1 503", 0), 0u) << down;
+  EXPECT_NE(down.find("\"status\":\"unavailable\""), std::string::npos) << down;
+  EXPECT_NE(down.find("Retry-After: 5"), std::string::npos) << down;
+  EXPECT_EQ(live.rfind("HTTP/1.1 200", 0), 0u) << live;
+  EXPECT_EQ(cams.rfind("HTTP/1.1 503", 0), 0u) << cams;
+  EXPECT_NE(cams.find("store_unavailable"), std::string::npos) << cams;
+  EXPECT_NE(cams.find("Retry-After: 5"), std::string::npos) << cams;
+  EXPECT_EQ(back.rfind("HTTP/1.1 200", 0), 0u) << back;
 }
 
 // Errors name the database without its password; a wrong --database value is refused before anything opens.

@@ -155,6 +155,16 @@ class StoreFull : public api::OperationError {
   explicit StoreFull(const std::string& detail) : api::OperationError(api::Refusal::kStoreFull, "store_full", detail) {}
 };
 
+/// A call refused because the database cannot be reached now (PostgreSQL down or restarting, the network
+/// between): temporary, nothing was written; 503 store_unavailable with a Retry-After.
+class StoreUnavailable : public api::OperationError {
+ public:
+  explicit StoreUnavailable(const std::string& detail)
+      : api::OperationError(api::Refusal::kUnavailable, "store_unavailable", detail) {
+    retry_after_s = 5;
+  }
+};
+
 /// What delete_cam did.
 enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
