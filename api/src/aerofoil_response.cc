@@ -18,15 +18,6 @@ using rotor::kRadPerDeg;
 
 constexpr std::size_t kMaxSamples = 1000000;
 
-struct Request {
-  bool dynamic = true;
-  rotor::DynamicStallOptions options;
-  rotor::Aerofoil aerofoil;
-  double chord_m = 0.05;
-  int substeps = 1;
-  rotor::AerofoilTimeSeries series;
-};
-
 rotor::Aerofoil decode_aerofoil_member(Reader& root, const Limits& limits) {
   const json* a = root.raw("aerofoil");
   if (!a) return rotor::default_aerofoil();
@@ -159,9 +150,11 @@ rotor::AerofoilTimeSeries decode_time_series(Reader t, double chord, double nu, 
   return s;
 }
 
-Request decode(const json& body, const Limits& limits) {
+}  // namespace
+
+AerofoilResponseRequest decode_aerofoil_response_request(const json& body, const Limits& limits) {
   Reader root(body);
-  Request q;
+  AerofoilResponseRequest q;
   q.dynamic = root.string("aerodynamics", "dynamic_stall", {"dynamic_stall", "quasi_steady_table"}) == "dynamic_stall";
   if (auto d = root.optional_object("dynamic_stall")) {
     if (!q.dynamic)
@@ -219,6 +212,8 @@ Request decode(const json& body, const Limits& limits) {
   return q;
 }
 
+namespace {
+
 json column(const std::vector<double>& v, double scale = 1.0) {
   json a = json::array();
   for (double x : v) a.push_back(x * scale);
@@ -227,10 +222,39 @@ json column(const std::vector<double>& v, double scale = 1.0) {
 
 }  // namespace
 
-void validate_aerofoil_response(const json& body, const Limits& limits) { (void)decode(body, limits); }
+void validate_aerofoil_response(const json& body, const Limits& limits) { (void)decode_aerofoil_response_request(body, limits); }
 
-json run_aerofoil_response(const json& body, const Limits& limits) {
-  const Request q = decode(body, limits);
+AerofoilResponseResult run_aerofoil_response(const AerofoilResponseRequest& q, const Limits& limits) {
+  AerofoilResponseResult r{q, {}, {}, {}, 0, {}};
+  const auto& s = q.series;
+  const std::size_t n = s.time_s.size();
+  charge(limits);
+  if (!q.dynamic) {
+    r.cl.resize(n), r.cd.resize(n), r.cm.resize(n);
+    const rotor::AerofoilLookup table(q.aerofoil);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto c = table.lookup(s.alpha_34_rad[i], s.reynolds[i]);
+      r.cl[i] = c.cl, r.cd[i] = c.cd, r.cm[i] = c.cm;
+      r.reynolds_clamped_samples += c.reynolds_clamped != 0;
+    }
+    return r;
+  }
+  std::unique_ptr<rotor::DynamicStallModel> model;
+  try {
+    model = std::make_unique<rotor::DynamicStallModel>(q.aerofoil, q.chord_m, q.options);
+  } catch (const std::invalid_argument& e) {
+    throw FieldError(code::kInvalidValue, "/aerofoil", "an aerofoil with a table usable for dynamic stall", e.what());
+  }
+  try {
+    r.samples = rotor::run_time_series(*model, s, q.substeps);
+  } catch (const std::invalid_argument& e) {
+    throw FieldError(code::kInvalidValue, "/time_series", "a valid time series", e.what());
+  }
+  return r;
+}
+
+json encode_aerofoil_response(const AerofoilResponseResult& r) {
+  const AerofoilResponseRequest& q = r.request;
   const auto& s = q.series;
   const std::size_t n = s.time_s.size();
   json series = {{"time_s", column(s.time_s)},
@@ -239,29 +263,11 @@ json run_aerofoil_response(const json& body, const Limits& limits) {
                  {"speed_m_s", column(s.speed_m_s)},
                  {"pitch_rate_deg_s", column(s.pitch_rate_rad_s, kDegPerRad)},
                  {"reynolds", column(s.reynolds)}};
-  std::vector<double> cl(n), cd(n), cm(n);
-  long clamped = 0;
-  charge(limits);
-  if (!q.dynamic) {
-    const rotor::AerofoilLookup table(q.aerofoil);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto c = table.lookup(s.alpha_34_rad[i], s.reynolds[i]);
-      cl[i] = c.cl, cd[i] = c.cd, cm[i] = c.cm;
-      clamped += c.reynolds_clamped != 0;
-    }
-  } else {
-    std::unique_ptr<rotor::DynamicStallModel> model;
-    try {
-      model = std::make_unique<rotor::DynamicStallModel>(q.aerofoil, q.chord_m, q.options);
-    } catch (const std::invalid_argument& e) {
-      throw FieldError(code::kInvalidValue, "/aerofoil", "an aerofoil with a table usable for dynamic stall", e.what());
-    }
-    std::vector<rotor::DriverSample> out;
-    try {
-      out = rotor::run_time_series(*model, s, q.substeps);
-    } catch (const std::invalid_argument& e) {
-      throw FieldError(code::kInvalidValue, "/time_series", "a valid time series", e.what());
-    }
+  std::vector<double> cl = r.cl, cd = r.cd, cm = r.cm;
+  long clamped = r.reynolds_clamped_samples;
+  if (q.dynamic) {
+    const std::vector<rotor::DriverSample>& out = r.samples;
+    cl.assign(n, 0.0), cd.assign(n, 0.0), cm.assign(n, 0.0);
     std::vector<double> cn(n), cc(n), ae(n), f(n), fst(n), w(n), x1(n), x2(n), x3(n), x4(n), x5(n);
     json vortex = json::array();
     for (std::size_t i = 0; i < n; ++i) {
@@ -308,6 +314,10 @@ json run_aerofoil_response(const json& body, const Limits& limits) {
   }
   require_finite(out);
   return out;
+}
+
+json run_aerofoil_response(const json& body, const Limits& limits) {
+  return encode_aerofoil_response(run_aerofoil_response(decode_aerofoil_response_request(body, limits), limits));
 }
 
 }  // namespace cyclo::api

@@ -5,6 +5,7 @@
 
 #include "cyclo/api/aerofoil_response.h"
 #include "cyclo/api/hhc.h"
+#include "cyclo/api/rig.h"
 #include "cyclo/api/simulation.h"
 
 namespace cyclo::api {
@@ -49,8 +50,9 @@ const std::vector<Operation>& operations() {
           "reduction",
           {[](const json& b, const Context& c) { return decode_reduction_request(b, c.limits, c.calibrations); },
            [](const ReductionRequest& p, const Context&) { return run_reduction(p); }, encode_reduction_result}),
-      // Not yet split into typed steps: each wraps its decode, run and encode in one function.
-      {"calibration", {}, [](const json& b, const Context& c) { return answer_of(run_calibration(b, c.limits)); }},
+      make_operation<CalibrationRequest, CalibrationRequest>(
+          "calibration", {[](const json& b, const Context& c) { return decode_calibration_request(b, c.limits); },
+                          [](const CalibrationRequest& p, const Context&) { return p; }, encode_calibration}),
       make_operation<IdentificationRequest, IdentificationResult>(
           "identification",
           {[](const json& b, const Context& c) { return decode_identification_request(b, c.limits); },
@@ -61,8 +63,11 @@ const std::vector<Operation>& operations() {
           {[](const json& b, const Context& c) { return decode_simulation_request(b, c.limits); },
            [](const SimulationRequest& p, const Context& c) { return run_simulation(p, c.limits, c.progress, c.cancel); },
            encode_simulation}),
-      {"aerofoil_response", [](const json& b, const Limits& l) { validate_aerofoil_response(b, l); },
-       [](const json& b, const Context& c) { return answer_of(run_aerofoil_response(b, c.limits)); }},
+      make_operation<AerofoilResponseRequest, AerofoilResponseResult>(
+          "aerofoil_response",
+          {[](const json& b, const Context& c) { return decode_aerofoil_response_request(b, c.limits); },
+           [](const AerofoilResponseRequest& p, const Context& c) { return run_aerofoil_response(p, c.limits); },
+           encode_aerofoil_response}),
   };
   return list;
 }

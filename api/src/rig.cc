@@ -288,36 +288,45 @@ ReductionCalibration decode_calibration(Reader& root, const CalibrationLookup& l
 
 }  // namespace
 
-json run_calibration(const json& body, const Limits&, bool name_required) {
+CalibrationRequest decode_calibration_request(const json& body, const Limits&, bool name_required) {
   Reader root(body);
-  json out;
+  CalibrationRequest q;
   if (name_required && !root.has("name"))
     throw FieldError(code::kMissingField, "/name", "the calibration's name (1-64 of A-Z a-z 0-9 . _ -)", "absent");
   if (root.has("name")) {
     const std::string name = root.string("name", "");
     if (!valid_calibration_name(name))
       throw FieldError(code::kInvalidValue, "/name", "1 to 64 of A-Z a-z 0-9 . _ -, starting with a letter or digit", json(name).dump());
-    out["name"] = name;
-  } else {
-    out["name"] = nullptr;
+    q.name = name;
   }
-  const std::string description = root.string("description", "");
-  if (description.size() > 2000)
-    throw FieldError(code::kOutOfRange, "/description", "at most 2000 characters", std::to_string(description.size()) + " characters");
-  out["description"] = description;
-  json axes = json::object();
+  q.description = root.string("description", "");
+  if (q.description.size() > 2000)
+    throw FieldError(code::kOutOfRange, "/description", "at most 2000 characters", std::to_string(q.description.size()) + " characters");
   for (const char* axis : kAxes) {
     if (auto t = root.optional_object(axis)) {
       const char* source = t->has("shaker") ? "shaker" : "table";
-      axes[axis] = encode_table(decode_transfer_function(*t), source);
+      q.axes.push_back({axis, source, decode_transfer_function(*t)});
     }
   }
   root.finish();
-  if (axes.empty())
+  if (q.axes.empty())
     throw FieldError(code::kMissingField, "/fx", "a transfer function for at least one axis (fx, fy, mz)", "none");
+  return q;
+}
+
+json encode_calibration(const CalibrationRequest& q) {
+  json out;
+  out["name"] = q.name ? json(*q.name) : json(nullptr);
+  out["description"] = q.description;
+  json axes = json::object();
+  for (const auto& a : q.axes) axes[a.axis] = encode_table(a.transfer_function, a.source.c_str());
   out["axes"] = axes;
   require_finite(out);
   return out;
+}
+
+json run_calibration(const json& body, const Limits& limits, bool name_required) {
+  return encode_calibration(decode_calibration_request(body, limits, name_required));
 }
 
 ReductionRequest decode_reduction_request(const json& body, const Limits& limits, const CalibrationLookup& lookup,

@@ -20,8 +20,34 @@
 #pragma once
 
 #include "cyclo/api/performance.h"
+#include "cyclo/rotor/dynamic_stall.h"
+
+#include <vector>
 
 namespace cyclo::api {
+
+/// The decoded request: the aerodynamics, the aerofoil, the chord and the time series (degrees resolved to radians).
+struct AerofoilResponseRequest {
+  bool dynamic = true;  ///< dynamic_stall; false: quasi_steady_table
+  rotor::DynamicStallOptions options;
+  rotor::Aerofoil aerofoil;
+  double chord_m = 0.05;
+  int substeps = 1;
+  rotor::AerofoilTimeSeries series;
+};
+
+/// What the run gives: per sample C_L, C_D, C_M (quasi-steady table) or the model's outputs and states (dynamic stall).
+struct AerofoilResponseResult {
+  AerofoilResponseRequest request;
+  std::vector<double> cl, cd, cm;       ///< quasi_steady_table only
+  long reynolds_clamped_samples = 0;    ///< quasi_steady_table only (dynamic stall: counted from the samples)
+  std::vector<rotor::DriverSample> samples;  ///< dynamic_stall only
+};
+
+/// The typed steps (api/operations.h): decode (every bad field a FieldError), run, encode.
+AerofoilResponseRequest decode_aerofoil_response_request(const json& body, const Limits& limits = {});
+AerofoilResponseResult run_aerofoil_response(const AerofoilResponseRequest& request, const Limits& limits = {});
+json encode_aerofoil_response(const AerofoilResponseResult& result);
 
 /// Decodes the whole request (every bad field a FieldError) without running it.
 void validate_aerofoil_response(const json& body, const Limits& limits = {});

@@ -48,6 +48,20 @@ bool valid_calibration_name(const std::string& name);
 /// is what the service stores, and it can be given inline as a reduction's "calibration".
 /// With `name_required` (the service, which stores it under its name) a body without "name" is 422 at /name.
 json run_calibration(const json& body, const Limits& limits = {}, bool name_required = false);
+/// Its typed steps (api/operations.h). A calibration's transfer functions are built as it is decoded (tables
+/// read, shaker records reduced), so its run step returns them as they are and the encoder writes the answer.
+struct CalibrationRequest {
+  std::optional<std::string> name;
+  std::string description;
+  struct Axis {
+    std::string axis;    ///< fx, fy, mz
+    std::string source;  ///< table or shaker
+    rig::TransferFunction transfer_function;
+  };
+  std::vector<Axis> axes;  ///< in the order fx, fy, mz; at least one
+};
+CalibrationRequest decode_calibration_request(const json& body, const Limits& limits = {}, bool name_required = false);
+json encode_calibration(const CalibrationRequest& calibration);
 
 /// Finds a stored calibration by name: its "axes" object, or nullopt when there is none of that name.
 using CalibrationLookup = std::function<std::optional<json>(const std::string& name)>;
