@@ -1116,10 +1116,10 @@ paths:
             schema: {$ref: '#/components/schemas/AerofoilRequest'}
             example:
               name: naca0018-re40k
-              description: Sheldahl and Klimas 1981, Re 40 000
+              description: Sheldahl and Klimas 1981, Re 40 000 (every 10-15 deg of their table)
               format: csv
               reynolds: 40000
-              text: "alpha_deg,cl,cd\n0,0,0.0214\n10,0.7,0.05\n20,0.6,0.3\n45,0.9,0.9\n90,0,1.8\n135,-0.7,1.1\n160,-0.7,0.3\n170,-0.6,0.1\n180,0,0.02\n"
+              text: "alpha_deg,cl,cd\n0,0,0.0214\n10,0.2108,0.062\n20,0.3236,0.282\n30,0.855,0.57\n45,1.05,1.075\n60,0.875,1.47\n75,0.5,1.735\n90,0.09,1.8\n105,-0.32,1.7\n120,-0.67,1.465\n135,-0.93,1.085\n150,-0.77,0.575\n160,-0.635,0.32\n170,-0.85,0.14\n180,0,0.025\n"
       responses:
         '201':
           description: Stored; Location names it.

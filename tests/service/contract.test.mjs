@@ -668,3 +668,40 @@ test('the access log is one JSON object per request', () => {
     for (const k of ['time', 'method', 'path', 'status', 'bytes', 'duration_ms', 'request_id']) assert.ok(k in e, k);
   }
 });
+
+// Every request example in the contract is one the service takes: what a reader copies from api/openapi.yaml
+// works as it stands (a stored name gets a suffix so that the example's name is free on this shared service).
+test('every request example in api/openapi.yaml is accepted as it stands', async () => {
+  const {contract} = await import('./lib/harness.mjs');
+  const example = (p, m) => contract.paths[p][m].requestBody.content['application/json'].example;
+  const accept = async (m, p, url, body) => {
+    const r = await call(m.toUpperCase(), url, {body});
+    assert.ok([200, 201, 202].includes(r.status), `${m.toUpperCase()} ${p}: the contract's example got ${r.status} ${r.text.slice(0, 400)}`);
+    assertContract(m.toUpperCase(), p, r);
+    if (r.status === 202) {
+      const done = await waitJob(svc.base, r.json.id, {timeoutMs: 300000});
+      assert.equal(done.json.state, 'succeeded', `${p}: the example's job ${JSON.stringify(done.json.error)}`);
+    }
+    return r;
+  };
+  const unique = (body) => ('name' in body ? {...body, name: `${body.name}-${Date.now().toString(36)}`} : body);
+  let cam, campaign;
+  for (const [p, ops] of Object.entries(contract.paths)) {
+    if (p.includes('{')) continue;
+    for (const [m, op] of Object.entries(ops)) {
+      const body = op?.requestBody?.content?.['application/json']?.example;
+      if (body === undefined) continue;
+      const r = await accept(m, p, p, p === '/v1/calibrations' || p === '/v1/aerofoils' ? unique(body) : body);
+      if (p === '/v1/cams') cam = r.json;
+      if (p === '/v1/campaigns') campaign = r.json;
+    }
+  }
+  assert.ok(cam && campaign, 'the contract has examples for POST /v1/cams and POST /v1/campaigns');
+  await accept('patch', '/v1/cams/{id}', `/v1/cams/${cam.id}`, example('/v1/cams/{id}', 'patch'));
+  await accept('put', '/v1/campaigns/{id}/controller', `/v1/campaigns/${campaign.id}/controller`,
+               example('/v1/campaigns/{id}/controller', 'put'));
+  await accept('post', '/v1/campaigns/{id}/perturbation-cams', `/v1/campaigns/${campaign.id}/perturbation-cams`,
+               example('/v1/campaigns/{id}/perturbation-cams', 'post'));
+  await accept('post', '/v1/campaigns/{id}/confirmation-cams', `/v1/campaigns/${campaign.id}/confirmation-cams`,
+               example('/v1/campaigns/{id}/confirmation-cams', 'post'));
+});
