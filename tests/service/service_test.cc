@@ -266,6 +266,32 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
   std::filesystem::remove_all(dir);
 }
 
+// Turns the SQLite store in `dir` back into what a binary of schema `version` wrote: each migration above it
+// undone, newest first (one entry per migration, so a new one is one line here, not an edit of every test).
+void roll_back_to(const std::filesystem::path& dir, int version) {
+  static const std::map<int, const char*> undo = {
+      {10, "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
+           "ALTER TABLE jobs DROP COLUMN replicas;"},
+      {9, "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label;"},
+      {8, "DROP TABLE aerofoils;"},
+      {7, "ALTER TABLE cams DROP COLUMN threemf;"},
+      {6, "ALTER TABLE campaigns DROP COLUMN controller;"},
+      {5, "DROP TABLE campaign_cams;"},
+      {4, "DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model;"},
+      {3, "DROP TABLE calibrations; ALTER TABLE campaigns DROP COLUMN calibration;"},
+  };
+  ASSERT_EQ(undo.rbegin()->first, Store::kSchemaVersion) << "a new migration needs its undo step here";
+  std::string sql;
+  for (int v = Store::kSchemaVersion; v > version; --v) sql += std::string(undo.at(v)) + " ";
+  sql += "UPDATE schema_version SET version = " + std::to_string(version) + ";";
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
+  const std::string why = sqlite3_errmsg(db);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << why;
+}
+
 // A database written by a version-1 binary (cams and jobs only) opens, migrates to campaigns and runs,
 // and keeps its cams.
 TEST(Store, MigratesAVersion1DatabaseToCampaigns) {
@@ -367,19 +393,7 @@ TEST(Store, MigratesAVersion2DatabaseToCalibrations) {
     CampaignRecord c{campaign_id, now_rfc3339(), "old rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
     s.put_campaign(c);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-        
-        "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
-        "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; DROP TABLE calibrations; "
-        "ALTER TABLE campaigns DROP COLUMN calibration; UPDATE schema_version SET version = 2;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 2));
   SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   ASSERT_TRUE(s.campaign(campaign_id));
@@ -420,18 +434,7 @@ TEST(Store, MigratesAVersion3DatabaseToStoredPredictions) {
     s.put_campaign(c);
     s.put_run(old_run);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; ALTER TABLE campaigns DROP COLUMN controller; "
-                       "DROP TABLE campaign_cams; DROP INDEX runs_by_cam; ALTER TABLE runs DROP COLUMN model; "
-                       "UPDATE schema_version SET version = 3;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 3));
   SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   const auto missing = s.runs_without_model();
@@ -462,17 +465,7 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
     SqliteStore s(dir);
     s.put_campaign(c);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; "
-                       "ALTER TABLE campaigns DROP COLUMN controller; UPDATE schema_version SET version = 5;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 5));
   const json settings = {{"identification", "kalman"}, {"measurement_sd", 1e-4}};
   {
     SqliteStore s(dir);
@@ -502,16 +495,7 @@ TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
     s.put_cam(old_cam);
     s.put_campaign(c);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; ALTER TABLE cams DROP COLUMN threemf; UPDATE schema_version SET version = 6;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 6));
   SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(old_cam.id, CamFile::kStl), "stl");
@@ -561,16 +545,7 @@ TEST(Store, StoredAerofoilsAreUniqueByName) {
     SqliteStore s(dir);
     s.put_cam(cam);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; DROP TABLE aerofoils; UPDATE schema_version SET version = 7;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 7));
   SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   EXPECT_EQ(*s.cam_file(cam.id, CamFile::kThreeMf), "3mf");
@@ -609,15 +584,7 @@ TEST(Store, MigratesAVersion9DatabaseToJobChunks) {
     s.put_job(job);
     s.update_job(job.id, "succeeded", 1.0, json{{"status", "completed"}}, nullptr);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; UPDATE schema_version SET version = 9;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 9));
   {
     SqliteStore s(dir);
     EXPECT_EQ(s.schema_version(), 10);
@@ -648,17 +615,7 @@ TEST(Store, MigratesAVersion8DatabaseToCamLabels) {
     SqliteStore s(dir);
     s.put_cam(old_cam);
   }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open((dir / "cyclo.db").string().c_str(), &db), SQLITE_OK);
-    const char* down =
-        "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
-        "ALTER TABLE jobs DROP COLUMN replicas; "
-         "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label; "
-                       "UPDATE schema_version SET version = 8;";
-    ASSERT_EQ(sqlite3_exec(db, down, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    sqlite3_close(db);
-  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 8));
   SqliteStore s(dir);
   EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
   ASSERT_TRUE(s.cam(old_cam.id));
