@@ -316,6 +316,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     const auto idle = reserve ? head : milliseconds(keep_alive_timeout_sec_ * 1000);
     for (std::size_t left = reserve ? 1 : keep_alive_max_count_; left > 0; --left) {
       bool readable = strm.buffered();
+      bool shed = false;
       const bool sheddable = !readable && !reserve;
       if (sheddable) idle_.enter();
       for (const auto start = Clock::now(); !readable && svr_sock_ != INVALID_SOCKET && Clock::now() - start < idle;) {
@@ -324,14 +325,22 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
           readable = r > 0;
           break;
         }
-        if (!reserve && idle_.should_close()) break;  // a new connection needs this worker
+        if (!reserve && idle_.should_close()) {  // a new connection needs this worker
+          // A request the client sent on this connection since the last poll is served (as the connection's
+          // last, with Connection: close) rather than thrown away by the close, which the client would see
+          // as a reset or a hang-up. What arrives after the close's FIN is the race every HTTP/1.1 server
+          // closing an idle connection has (RFC 9112 9.3.1: the client retries).
+          shed = true;
+          readable = wait_fd(sock, POLLIN, 0) > 0;
+          break;
+        }
       }
       if (sheddable) idle_.leave();
       if (!readable) break;
       strm.begin_request(head, whole);
       bool closed = false;
       try {
-        ret = process_request(strm, left == 1, closed, nullptr);
+        ret = process_request(strm, left == 1 || shed, closed, nullptr);
       } catch (...) {
         ret = false;
       }
@@ -342,7 +351,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
                    " s (--read-timeout-s)",
                false);
       }
-      if (!ret || closed || t_connection.close_after) break;
+      if (!ret || closed || t_connection.close_after || shed) break;
     }
     release(remote);
   }
