@@ -269,6 +269,73 @@ DmstUpdateInfo DmstInflow::update(std::span<const T> x, std::span<const DmstForc
   return info;
 }
 
+namespace {
+
+// The positive root of c v^2 - a v - b = 0 (c > 0, a <= 0), 0 when b <= 0; written without cancellation, and with
+// the finite slope dv/db = 1 / (2 c v - a) at b = 0 when a < 0.
+double momentum_root(double c, double a, double b) {
+  if (!(b > 0.0)) return 0.0;
+  return 2.0 * b / (std::sqrt(a * a + 4.0 * c * b) - a);
+}
+
+}  // namespace
+
+DmstUpdateInfo DmstInflow::update_from_loads(std::span<const double> x, const DmstTubeLoads<double>& loads,
+                                             std::span<double> g) const {
+  const std::vector<double> zero(2 * g_.tube_pairs, 0.0);
+  return linearised_update(x, loads, zero, g);
+}
+
+DmstUpdateInfo DmstInflow::linearised_update(std::span<const double> x, const DmstTubeLoads<double>& loads,
+                                             std::span<const double> slope, std::span<double> g) const {
+  check_state(x);
+  const int n = g_.tube_pairs;
+  if (g.size() != x.size()) throw std::invalid_argument("DMST inflow: g and x sizes differ");
+  if (static_cast<int>(slope.size()) != 2 * n) {
+    throw std::invalid_argument(fmt("DMST inflow: %g load slopes given, expected one per window (2 n = %g)",
+                                    double(slope.size()), 2.0 * n));
+  }
+  if (static_cast<int>(loads.upstream_n.size()) != n || static_cast<int>(loads.downstream_n.size()) != n) {
+    throw std::invalid_argument("DMST inflow: tube loads do not match the tube count");
+  }
+  DmstUpdateInfo info;
+  const double psi_t = x[direction_index()];
+  const double thrust = std::hypot(loads.mean_fx_n, loads.mean_fy_n);
+  if (thrust <= g_.zero_thrust_n) {
+    info.zero_thrust = true;
+    for (int i = 0; i < 2 * n; ++i) g[i] = 0.0;
+    g[direction_index()] = psi_t;
+    return info;
+  }
+  for (int k = 0; k < n; ++k) {
+    const double c = 2.0 * g_.density_kg_m3 * area_[k];
+    const double a_u = std::min(slope[k], 0.0), a_d = std::min(slope[2 * n - 1 - k], 0.0);
+    const double vu0 = x[upstream_index(k)], vd0 = 2.0 * x[upstream_index(k)] + x[downstream_index(k)];
+    const double b_u = loads.upstream_n[k] - a_u * vu0;    // each half's linearised load at V = 0
+    const double b_d = loads.downstream_n[k] - a_d * vd0;
+    double vu = 0.0, vd = 0.0;
+    if (b_u + b_d > 0.0) {  // the tube's net load at rest pushes the air along the mean flow (loads fall as V grows)
+      vu = momentum_root(c, a_u, b_u);                      // c V_u^2 = T_u(V_u), or 0 when T_u(0) <= 0
+      info.unloaded_upstream_halves += b_u > 0.0 ? 0 : 1;
+      // s = V_d - V_u from the tube's momentum, c s^2 = T_u(V_u) + T_d(V_u + s)
+      const double s = momentum_root(c, a_d, b_u + a_u * vu + b_d + a_d * vu);
+      if (vu <= s) {
+        vd = vu + s;
+      } else {  // the downstream half loads against the flow: V_u capped at s, V_d = 2 s, c s^2 = T_u(s) + T_d(2 s)
+        const double sc = momentum_root(c, a_u + 2.0 * a_d, b_u + b_d);
+        vu = sc, vd = 2.0 * sc;
+        ++info.unsolvable_tubes;
+      }
+    } else {
+      ++info.unloaded_upstream_halves;
+    }
+    g[upstream_index(k)] = vu;
+    g[downstream_index(k)] = vd - 2.0 * vu;
+  }
+  g[direction_index()] = psi_t + wrap_pi<double>(std::atan2(loads.mean_fy_n, loads.mean_fx_n) - psi_t);
+  return info;
+}
+
 template <typename T>
 void DmstInflow::residual(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> r) const {
   check_state(x);

@@ -9,15 +9,24 @@
 // Both are generic in the scalar, so the HHC layer's implicit-function-theorem derivatives apply unchanged.
 //
 // Solve (double): start from the state that uniform loading gives at the thrust of one revolution in still air
-// (DmstInflow::uniform_start), or from a converged state of the same size (warm start); iterate
-// x <- x + lambda (g(x) - x) (lambda = ModelOptions::inflow_relaxation); where the residual stops shrinking
-// (four iterations without a 10 % decrease of the best residual), Newton on the momentum residuals themselves
-// (DmstInflow::residual, smooth where a tube's thrust changes sign, unlike g's square root) with their exact Jacobian
-// (forward-mode passes), a trust region (a quarter of the largest induction, 0.1 rad of axis) and backtracking; a
-// Newton step that cannot decrease the residual hands back to the relaxed iteration. Stopping rule, MODEL 5's applied to the field: the
-// largest change of an induction below inflow_tolerance of the largest induction, and of the axis below
-// inflow_tolerance rad. Reported: iterations, residuals, the orbit-mean inflow speed and its direction.
+// (DmstInflow::uniform_start), or from a converged state of the same size (warm start). Each iteration computes one
+// revolution at x and from its window loads both g(x) (the stopping rule) and DmstInflow::linearised_update, the
+// tube rule solved with each window's load linearised in its own velocity: where a half's load changes sign g's
+// square root has an infinite slope and a relaxed x <- x + lambda (g - x) oscillates about that tube (at 36 tubes,
+// 40 deg, tube 26's upstream half: dT/dV = -3.2e-3 N s/m against 2 rho A V = 7.8e-4, a local slope of g of -4);
+// the linearised update's slope there is finite. The load slopes dT_w/dV_w come from one extra revolution with the
+// window velocities perturbed by +-h alternately (load_slopes), measured again when the axis has moved by
+// kSlopeAxisRad. The inductions take the linearised update whole, the axis relaxed by lambda, and Anderson
+// acceleration (depth kAndersonDepth) combines the last iterates. Where that stops contracting (kStallLimit
+// iterations without a 10 % decrease of the best residual), the earlier solve takes over from the iterate: relaxed
+// iteration, then Newton on the momentum residuals (DmstInflow::residual) with their exact Jacobian (forward-mode
+// passes), a trust region (a quarter of the largest induction, 0.1 rad of axis) and backtracking. Stopping rule,
+// MODEL 5's applied to the field and the same for every path: the largest change of an induction by g below
+// inflow_tolerance of the largest induction, and of the axis below inflow_tolerance rad. Reported: iterations
+// (revolutions at the iterates), residuals, the orbit-mean inflow speed and its direction. The exact HHC
+// derivatives use g's Jacobian at the solution (implicit function theorem), whatever path reached it.
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -30,6 +39,9 @@ namespace cyclo::rotor {
 namespace {
 
 constexpr double kZeroThrustRel = 1e-12;  // of rho A_R (omega R)^2, as the uniform model
+constexpr int kAndersonDepth = 4;         // earlier iterates the accelerated step combines
+constexpr double kSlopeAxisRad = 0.2;     // the window load slopes are measured again when the axis has moved this far
+constexpr int kStallLimit = 6;            // iterations without a 10 % decrease of the best residual before Newton
 
 DmstGeometry geometry_of(const ModelContext& ctx) {
   const PerformanceCase& c = ctx.performance_case;
@@ -186,6 +198,121 @@ class DmstInflowModel final : public InflowModel<T> {
   }
 
   InflowSolution solve_double(const InflowProblem& problem, const InflowState* start) const {
+    return solve_linearised(problem, start);
+  }
+
+  /// The window loads' slopes dT_w / dV_w (N per m/s, window order) at x, from one revolution at x + h d with d = +-1
+  /// alternating from window to window: a smooth coupling between windows (the blades' lagged response to the air
+  /// at earlier azimuths, the axis) cancels between neighbours, so the response is close to the diagonal of dT/dV.
+  std::vector<double> load_slopes(const InflowProblem& p, const std::vector<double>& x, const DmstTubeLoads<double>& at,
+                                  double scale) const {
+    const int n = dmst_.tube_pairs();
+    const double h = 1e-3 * scale;
+    std::vector<double> xp(x);
+    auto sign = [](int w) { return w % 2 == 0 ? 1.0 : -1.0; };
+    for (int k = 0; k < n; ++k) {
+      const double du = h * sign(k), dd = h * sign(2 * n - 1 - k);  // windows k (upstream) and 2n - 1 - k
+      xp[dmst_.upstream_index(k)] += du;
+      xp[dmst_.downstream_index(k)] += dd - 2.0 * du;
+    }
+    AirField<double> air;
+    air_of<double>(xp, p.layout(), &air);
+    const RotorLoads<double> loads = p.loads(air);
+    const DmstTubeLoads<double> tl = dmst_.tube_loads<double>(xp, forces_of(p.layout(), loads));
+    std::vector<double> a(2 * n);
+    for (int k = 0; k < n; ++k) {
+      a[k] = (tl.upstream_n[k] - at.upstream_n[k]) / (h * sign(k));
+      a[2 * n - 1 - k] = (tl.downstream_n[k] - at.downstream_n[k]) / (h * sign(2 * n - 1 - k));
+    }
+    return a;
+  }
+
+  InflowSolution solve_linearised(const InflowProblem& problem, const InflowState* start) const {
+    InflowState st;
+    std::vector<double> x;
+    int it = 0;
+    const int m = state_size(), ax = dmst_.direction_index(), n = dmst_.tube_pairs();
+    if (start && static_cast<int>(start->state.size()) == m) {
+      x = start->state;
+    } else {
+      const RotorLoads<double> still = problem.loads(AirField<double>::uniform_field(0.0, 0.0));
+      const HubRevolution<double>& h = still.aerodynamic();
+      const double thrust = std::hypot(h.mean_fx, h.mean_fy);
+      x = dmst_.uniform_start(thrust > dmst_.geometry().zero_thrust_n ? thrust : 0.0, std::atan2(h.mean_fy, h.mean_fx));
+      ++it;
+    }
+    std::vector<double> slope(2 * n, 0.0);
+    bool have_slope = false;
+    double slope_axis = 0.0;
+    std::vector<Eigen::VectorXd> xs, fs;  // Anderson history
+    double best_norm = std::numeric_limits<double>::infinity();
+    int stalls = 0;
+
+    Step s;
+    while (it < o_.max_inflow_iterations) {
+      ++it;
+      AirField<double> air;
+      air_velocity(x, problem.layout(), &air);
+      s.loads = problem.loads(air);
+      const DmstTubeLoads<double> tl = dmst_.tube_loads<double>(x, forces_of(problem.layout(), s.loads));
+      s.g.assign(m, 0.0);
+      dmst_.update_from_loads(x, tl, s.g);
+      measure(x, &s);
+      if (converged(s)) { st.converged = true; break; }
+      if (s.norm < 0.9 * best_norm) best_norm = s.norm, stalls = 0;
+      else ++stalls;
+      if (stalls >= kStallLimit) {  // the accelerated iteration stopped contracting: Newton with the exact Jacobian
+        InflowState from;
+        from.state = x;
+        InflowSolution sol = solve_newton(problem, &from);
+        sol.state.iterations += it;
+        sol.state.newton = true;
+        return sol;
+      }
+      if (s.norm > 10.0 * best_norm) xs.clear(), fs.clear();
+      if (s.scale > 0.0 && (!have_slope || std::abs(std::remainder(x[ax] - slope_axis, 2 * kPi)) > kSlopeAxisRad)) {
+        slope = load_slopes(problem, x, tl, s.scale);
+        have_slope = true, slope_axis = x[ax];
+      }
+      std::vector<double> gl(m);
+      dmst_.linearised_update(x, tl, slope, gl);
+      Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x.data(), m), f(m);
+      for (int i = 0; i < m; ++i) f[i] = gl[i] - x[i];
+      f[ax] = std::remainder(f[ax], 2 * kPi);
+      const double w = std::max(s.scale, 1e-300);
+      f[ax] *= o_.inflow_relaxation;  // the axis relaxed as before; the inductions take the linearised update whole
+      Eigen::VectorXd next = xv + f;
+      {
+        xs.push_back(xv), fs.push_back(f);
+        if (static_cast<int>(xs.size()) > kAndersonDepth + 1) xs.erase(xs.begin()), fs.erase(fs.begin());
+        const int k = static_cast<int>(xs.size()) - 1;
+        if (k > 0) {
+          Eigen::MatrixXd dF(m, k), dX(m, k);
+          for (int j = 0; j < k; ++j) dF.col(j) = fs[j + 1] - fs[j], dX.col(j) = xs[j + 1] - xs[j];
+          Eigen::VectorXd fw = f;
+          dF.row(ax) *= w, fw[ax] *= w;
+          const Eigen::VectorXd gamma = dF.colPivHouseholderQr().solve(fw);
+          dF.row(ax) /= w;
+          if (gamma.allFinite()) next = xv + f - (dX + dF) * gamma;
+        }
+      }
+      for (int i = 0; i < m; ++i) x[i] = next[i];
+    }
+    if (!st.converged) s = evaluate(problem, x);
+    st.iterations = it;
+    st.residual_velocity = s.scale > 0.0 ? s.change / s.scale : 0.0;
+    st.residual_direction_rad = s.axis_change;
+    std::vector<double> speed(problem.layout().samples);
+    dmst_.inflow_speed<double>(x, problem.layout().grids[0].psi, speed);
+    double mean = 0.0;
+    for (double v : speed) mean += v / speed.size();
+    st.velocity_m_s = mean;
+    st.direction_rad = std::remainder(x[ax] + kPi, 2.0 * kPi);
+    st.state = std::move(x);
+    return {std::move(st), std::move(s.loads)};
+  }
+
+  InflowSolution solve_newton(const InflowProblem& problem, const InflowState* start) const {
     InflowState st;
     std::vector<double> x;
     int it = 0;

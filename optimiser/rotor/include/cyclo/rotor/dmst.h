@@ -201,6 +201,20 @@ class DmstInflow {
   template <typename T>
   DmstUpdateInfo update(std::span<const T> x, std::span<const DmstForces<T>> blades, std::span<T> g) const;
 
+  /// (b') The tube rule solved with each window's load linearised in that window's own velocity (double only):
+  /// T_w(V) = T_w + a_w (V - V_w), V_w the window's velocity at x (V_u,k upstream, V_d,k downstream) and a_w <= 0
+  /// the load's slope (N per m/s; `slope` in window order 0..2n-1 as locate(), a positive entry is taken as 0). Each
+  /// tube's two velocities are the tube rule's for those loads, in closed form (a positive root of c V^2 - a V - b
+  /// per half, c = 2 rho A_k): with every a_w = 0 this is update(); with the loads' true slopes it is a Newton step
+  /// per window that stays well conditioned where a half's load changes sign (dV/dT_w is 1 / (2 c V - a_w), finite
+  /// at V = 0, where update()'s square root has an infinite slope). Same fixed point as update(): at V = V(x) the
+  /// linearised loads are the loads. The axis entry is update()'s.
+  DmstUpdateInfo linearised_update(std::span<const double> x, const DmstTubeLoads<double>& loads,
+                                   std::span<const double> slope, std::span<double> g) const;
+
+  /// update() from tube loads already computed at x (tube_loads()), double only.
+  DmstUpdateInfo update_from_loads(std::span<const double> x, const DmstTubeLoads<double>& loads, std::span<double> g) const;
+
   /// (c) Momentum residuals: r[k] = T'_u,k - 2 rho A_k |w_u| w_u, r[n + k] = T'_d,k - 2 rho A_k |V_d| w_d (N), T' the
   /// half loads the tube rule balances (the loads themselves where both halves load the flow; 2 rho A V_u^2 and
   /// T_k - 2 rho A V_u^2 otherwise, 0 for a tube without flow), r[2n] = wrap(atan2(F_bar) - psi_T) (rad; 0 at zero
