@@ -271,11 +271,13 @@ DmstUpdateInfo DmstInflow::update(std::span<const T> x, std::span<const DmstForc
 
 namespace {
 
-// The positive root of c v^2 - a v - b = 0 (c > 0, a <= 0), 0 when b <= 0; written without cancellation, and with
-// the finite slope dv/db = 1 / (2 c v - a) at b = 0 when a < 0.
+// The largest root of c v^2 - a v - b = 0 (c > 0), 0 when there is no positive one; for a <= 0 written without
+// cancellation, with the finite slope dv/db = 1 / (2 c v - a) at b = 0 when a < 0.
 double momentum_root(double c, double a, double b) {
-  if (!(b > 0.0)) return 0.0;
-  return 2.0 * b / (std::sqrt(a * a + 4.0 * c * b) - a);
+  if (b > 0.0) return a <= 0.0 ? 2.0 * b / (std::sqrt(a * a + 4.0 * c * b) - a) : (a + std::sqrt(a * a + 4.0 * c * b)) / (2.0 * c);
+  if (a <= 0.0) return 0.0;
+  const double disc = a * a + 4.0 * c * b;
+  return disc >= 0.0 ? (a + std::sqrt(disc)) / (2.0 * c) : 0.0;
 }
 
 }  // namespace
@@ -309,8 +311,11 @@ DmstUpdateInfo DmstInflow::linearised_update(std::span<const double> x, const Dm
   }
   for (int k = 0; k < n; ++k) {
     const double c = 2.0 * g_.density_kg_m3 * area_[k];
-    const double a_u = std::min(slope[k], 0.0), a_d = std::min(slope[2 * n - 1 - k], 0.0);
     const double vu0 = x[upstream_index(k)], vd0 = 2.0 * x[upstream_index(k)] + x[downstream_index(k)];
+    // A load rising with the flow (a > 0, the drag-like force of an edge window) is taken up to a quarter of the
+    // momentum's own slope (2 c V_u upstream, 2 c s downstream), so the linearised half keeps one root near V.
+    const double a_u = std::min(slope[k], 0.5 * c * std::abs(vu0));
+    const double a_d = std::min(slope[2 * n - 1 - k], 0.5 * c * std::abs(vd0 - vu0));
     const double b_u = loads.upstream_n[k] - a_u * vu0;    // each half's linearised load at V = 0
     const double b_d = loads.downstream_n[k] - a_d * vd0;
     double vu = 0.0, vd = 0.0;

@@ -297,6 +297,11 @@ class DmstInflowModel final : public InflowModel<T> {
         }
       }
       for (int i = 0; i < m; ++i) x[i] = next[i];
+      for (int k = 0; k < n; ++k) {  // velocities stay >= 0 (the tube rule's range)
+          const int u = dmst_.upstream_index(k), d = dmst_.downstream_index(k);
+          x[u] = std::max(x[u], 0.0);
+          x[d] = std::max(x[d], -2.0 * x[u]);
+        }
     }
     if (!st.converged) s = evaluate(problem, x);
     st.iterations = it;

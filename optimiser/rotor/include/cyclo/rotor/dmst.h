@@ -203,9 +203,10 @@ class DmstInflow {
 
   /// (b') The tube rule solved with each window's load linearised in that window's own velocity (double only):
   /// T_w(V) = T_w + a_w (V - V_w), V_w the window's velocity at x (V_u,k upstream, V_d,k downstream) and a_w <= 0
-  /// the load's slope (N per m/s; `slope` in window order 0..2n-1 as locate(), a positive entry is taken as 0). Each
-  /// tube's two velocities are the tube rule's for those loads, in closed form (a positive root of c V^2 - a V - b
-  /// per half, c = 2 rho A_k): with every a_w = 0 this is update(); with the loads' true slopes it is a Newton step
+  /// the load's slope (N per m/s; `slope` in window order 0..2n-1 as locate(); a positive slope is limited to a
+  /// quarter of the momentum's, c V_u upstream and c (V_d - V_u) downstream). Each tube's two velocities are the
+  /// tube rule's for those loads, in closed form (the largest root of c V^2 - a V - b per half, c = 2 rho A_k, 0 when
+  /// none is positive): with every a_w = 0 this is update(); with the loads' true slopes it is a Newton step
   /// per window that stays well conditioned where a half's load changes sign (dV/dT_w is 1 / (2 c V - a_w), finite
   /// at V = 0, where update()'s square root has an infinite slope). Same fixed point as update(): at V = V(x) the
   /// linearised loads are the loads. The axis entry is update()'s.
