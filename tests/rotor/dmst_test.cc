@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <string>
 
 #include "cyclo/rotor/model.h"
 
@@ -286,6 +287,99 @@ TEST(Dmst, TubeRuleKeepsEachTubesMomentumWhenAHalfLoadsAgainstTheFlow) {
     const auto g = update_for_half_loads(dmst, a, b);
     EXPECT_EQ(g[0], 0.0) << a << " " << b;
     EXPECT_EQ(g[1], 0.0) << a << " " << b;
+  }
+}
+
+// The linearised update (the solve's step): with zero slopes it is update() itself; with window loads that are
+// exactly linear in the window's own velocity, T_w(V) = b_w + a_w V, one step from any state lands on the tube
+// rule's fixed point for those loads (update() there returns its argument), in every branch of the rule.
+DmstTubeLoads<double> linear_loads(const DmstInflow& dmst, std::span<const double> x, const std::vector<double>& b,
+                                   const std::vector<double>& a) {
+  const int n = dmst.tube_pairs();
+  DmstTubeLoads<double> l;
+  l.upstream_n.resize(n), l.downstream_n.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double vu = x[dmst.upstream_index(k)], vd = 2.0 * vu + x[dmst.downstream_index(k)];
+    l.upstream_n[k] = b[k] + a[k] * vu;
+    l.downstream_n[k] = b[2 * n - 1 - k] + a[2 * n - 1 - k] * vd;
+  }
+  // The mean force along the state's axis, so the axis is already the fixed point's.
+  l.mean_fx_n = std::cos(x[dmst.direction_index()]);
+  l.mean_fy_n = std::sin(x[dmst.direction_index()]);
+  return l;
+}
+
+TEST(Dmst, LinearisedUpdateWithZeroSlopesIsTheUpdate) {
+  const std::vector<double> psi = azimuths();
+  const DmstInflow dmst(bath(12));
+  const SyntheticBlade blade;
+  std::vector<double> x = dmst.uniform_start(0.6, blade.direction), speed(kSamples), fx, fy;
+  x[3] *= 0.5, x[12 + 5] *= -1.0, x[24] += 0.05;  // not a fixed point, one downstream increment negative
+  dmst.inflow_speed<double>(x, psi, speed);
+  blade.forces<double>(psi, speed, &fx, &fy);
+  const DmstForces<double> f{psi, fx, fy, kBlades};
+  std::vector<double> g(x.size()), gl(x.size());
+  const DmstUpdateInfo a = dmst.update<double>(x, {&f, 1}, g);
+  const DmstUpdateInfo b = dmst.linearised_update(x, dmst.tube_loads<double>(x, {&f, 1}), std::vector<double>(24, 0.0), gl);
+  for (std::size_t i = 0; i < x.size(); ++i) EXPECT_NEAR(gl[i], g[i], 1e-14 * (1.0 + std::abs(g[i]))) << i;
+  EXPECT_EQ(a.unloaded_upstream_halves, b.unloaded_upstream_halves);
+  EXPECT_EQ(a.unsolvable_tubes, b.unsolvable_tubes);
+  std::vector<double> wrong(3, 0.0);
+  EXPECT_THROW(dmst.linearised_update(x, dmst.tube_loads<double>(x, {&f, 1}), wrong, gl), std::invalid_argument);
+}
+
+TEST(Dmst, LinearisedUpdateLandsOnTheTubeRulesFixedPointForLinearLoads) {
+  constexpr int n = 6;
+  const DmstInflow dmst(bath(n));
+  // Window order 0..2n-1 (upstream halves of tubes 0..n-1, then downstream halves of tubes n-1..0). Per tube k,
+  // (b_u, b_d): both halves with the flow; upstream against it (unloaded first half); downstream against it (V_u
+  // capped at s); net against the flow (no flow); an upstream load at rest of 1e-9 N (where the load changes sign);
+  // both with the flow and a rising downstream load (a > 0, the edge windows').
+  const std::vector<std::pair<double, double>> rest = {{0.02, 0.03}, {-0.01, 0.03}, {0.03, -0.01}, {-0.02, 0.01}, {1e-9, 0.02}, {0.01, 0.02}};
+  const std::vector<std::pair<double, double>> slope = {{-3e-3, -5e-3}, {-3e-3, -4e-3}, {-2e-3, -2e-3}, {-1e-3, -1e-3}, {-3e-3, -5e-3}, {-2e-3, 1e-4}};
+  std::vector<double> b(2 * n), a(2 * n);
+  for (int k = 0; k < n; ++k) {
+    b[k] = rest[k].first, b[2 * n - 1 - k] = rest[k].second;
+    a[k] = slope[k].first, a[2 * n - 1 - k] = slope[k].second;
+  }
+  const double rho = AirProperties{}.density_kg_m3();
+  // The tube rule's relations at a state for the linear loads there, per tube (N; round-off of loads ~0.03 N).
+  auto check_tube = [&](const std::vector<double>& g, int k, const std::string& where) {
+    const DmstTubeLoads<double> l = linear_loads(dmst, g, b, a);
+    const double c = 2.0 * rho * dmst.tube_area_m2(k), tu = l.upstream_n[k], td = l.downstream_n[k];
+    const double vu = g[dmst.upstream_index(k)], s = g[dmst.upstream_index(k)] + g[dmst.downstream_index(k)];
+    if (!(tu + td > 0.0)) {  // no flow
+      EXPECT_EQ(vu, 0.0) << where;
+      EXPECT_EQ(s, 0.0) << where;
+      return;
+    }
+    EXPECT_NEAR(c * s * s, tu + td, 1e-14) << where;        // the tube's own momentum
+    if (tu <= 0.0) EXPECT_EQ(vu, 0.0) << where;              // a first half against the flow sees nothing
+    else if (td < 0.0 && std::abs(vu - s) < 1e-12) SUCCEED();  // capped at s (second half against the flow)
+    else EXPECT_NEAR(c * vu * vu, tu, 1e-14) << where;      // Paraschivoiu's first actuator
+  };
+  for (double start : {0.0, 0.3, 2.0}) {
+    std::vector<double> x(dmst.state_size(), start);
+    x[dmst.direction_index()] = 1.7;
+    std::vector<double> g(x.size());
+    dmst.linearised_update(x, linear_loads(dmst, x, b, a), a, g);
+    // One step lands on the fixed point of every tube whose loads fall with the flow.
+    for (int k = 0; k < 5; ++k) check_tube(g, k, "start " + std::to_string(start) + ", tube " + std::to_string(k));
+    EXPECT_EQ(g[dmst.direction_index()], 1.7);
+    // Where the upstream load at rest is 1e-9 N, the velocity is that load over the combined slope (2 c V - a ~ -a):
+    // finite, where the square-root update's slope is infinite (it gives sqrt(1e-9 N / c), 660 times more).
+    const double c4 = 2.0 * rho * dmst.tube_area_m2(4);
+    EXPECT_NEAR(g[dmst.upstream_index(4)], 1e-9 / 3e-3, 1e-4 * 1e-9 / 3e-3);
+    EXPECT_GT(std::sqrt(1e-9 / c4) / g[dmst.upstream_index(4)], 500.0);
+    EXPECT_EQ(g[dmst.upstream_index(1)], 0.0);  // tube 1's first half unloaded
+    EXPECT_EQ(g[dmst.upstream_index(3)], 0.0);  // tube 3 without flow
+    EXPECT_EQ(g[dmst.downstream_index(3)], 0.0);
+    // The rising load (tube 5) enters with its slope limited, so it takes a few more steps.
+    for (int it = 0; it < 30; ++it) {
+      x = g;
+      dmst.linearised_update(x, linear_loads(dmst, x, b, a), a, g);
+    }
+    check_tube(g, 5, "start " + std::to_string(start) + ", tube 5");
   }
 }
 
