@@ -264,9 +264,8 @@ class DmstInflowModel final : public InflowModel<T> {
       if (stalls >= kStallLimit) {  // the accelerated iteration stopped contracting: Newton with the exact Jacobian
         InflowState from;
         from.state = x;
-        InflowSolution sol = solve_newton(problem, &from);
+        InflowSolution sol = solve_newton(problem, &from, o_.max_inflow_iterations - it);
         sol.state.iterations += it;
-        sol.state.newton = true;
         return sol;
       }
       if (s.norm > 10.0 * best_norm) xs.clear(), fs.clear();
@@ -297,11 +296,11 @@ class DmstInflowModel final : public InflowModel<T> {
         }
       }
       for (int i = 0; i < m; ++i) x[i] = next[i];
-      for (int k = 0; k < n; ++k) {  // velocities stay >= 0 (the tube rule's range)
-          const int u = dmst_.upstream_index(k), d = dmst_.downstream_index(k);
-          x[u] = std::max(x[u], 0.0);
-          x[d] = std::max(x[d], -2.0 * x[u]);
-        }
+      for (int k = 0; k < n; ++k) {  // velocities stay >= 0 (the tube rule's range): V_u = w_u, V_d = 2 w_u + w_d
+        const int u = dmst_.upstream_index(k), d = dmst_.downstream_index(k);
+        x[u] = std::max(x[u], 0.0);
+        x[d] = std::max(x[d], -2.0 * x[u]);
+      }
     }
     if (!st.converged) s = evaluate(problem, x);
     st.iterations = it;
@@ -317,7 +316,9 @@ class DmstInflowModel final : public InflowModel<T> {
     return {std::move(st), std::move(s.loads)};
   }
 
-  InflowSolution solve_newton(const InflowProblem& problem, const InflowState* start) const {
+  /// The earlier solve (relaxed iteration, then Newton with the exact Jacobian), from `start`, within `budget`
+  /// iterations: the fallback where the linearised iteration stalls.
+  InflowSolution solve_newton(const InflowProblem& problem, const InflowState* start, int budget) const {
     InflowState st;
     std::vector<double> x;
     int it = 0;
@@ -338,7 +339,7 @@ class DmstInflowModel final : public InflowModel<T> {
     int stalls = 0;
     bool newton = false;
     const int m = state_size();
-    while (it < o_.max_inflow_iterations) {
+    while (it < budget) {
       ++it;
       if (!newton) {
         s = evaluate(problem, x);
