@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cyclo/api/issues.h"
 #include "cyclo/hhc/response.h"
 #include "cyclo/hhc/sensitivity.h"
 
@@ -73,9 +74,7 @@ CampaignControllerSettings decode_campaign_controller(const json& settings, cons
   json rest = settings;
   rest.erase("start");
   decode_controller_settings(Reader(rest, base), s.options, perf.rotor_case, limits, &hs);
-  std::string why;
-  if (!s.options.IsValid(4 * perf.rotor_case.model.vibration_harmonic_count, &why))
-    throw FieldError(code::kInvalidValue, base, "valid controller settings", why, why);
+  require_valid(s.options.validate(4 * perf.rotor_case.model.vibration_harmonic_count), base, settings);
   return s;
 }
 

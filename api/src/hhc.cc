@@ -1,6 +1,7 @@
 #include "cyclo/api/hhc.h"
 
 #include "cyclo/api/harmonics.h"
+#include "cyclo/api/issues.h"
 
 #include <chrono>
 #include <cmath>
@@ -126,7 +127,7 @@ OptimisationRequest decode_optimisation_request(const json& body, const Limits& 
                                   top_harmonic(c, limits));
   const std::size_t nh = op.harmonics.size();
   const std::vector<double> amax = decode_number_or_array(
-      o, "max_amplitude_deg", nh, {.min = 0, .max = limits.max_hhc_amplitude_deg, .min_exclusive = true},
+      o, "max_amplitude_deg", nh, {.max = limits.max_hhc_amplitude_deg},
       "one per harmonic");
   if (!amax.empty()) {
     op.max_amplitude_rad.clear();
@@ -142,18 +143,18 @@ OptimisationRequest decode_optimisation_request(const json& body, const Limits& 
     for (std::size_t i = 0; i < nz; ++i)
       op.reference_z[static_cast<Eigen::Index>(i)] = Reader::check_number(a[i], pointer_index(ptr, i), {});
   }
-  const std::vector<double> wz = decode_number_or_array(o, "output_weights", nz, {.min = 0, .max = 1e12},
+  const std::vector<double> wz = decode_number_or_array(o, "output_weights", nz, {.max = 1e12},
                                                         "one per z entry");
   if (!wz.empty()) op.output_weights = wz.size() == 1 ? Eigen::VectorXd::Constant(nz, wz[0]) : to_vector(wz);
   // Input weights per deg^2 in the document: u^T Wu u with u in degrees.
-  const std::vector<double> wu = decode_number_or_array(o, "input_weight_per_deg2", 2 * nh, {.min = 0, .max = 1e6},
+  const std::vector<double> wu = decode_number_or_array(o, "input_weight_per_deg2", 2 * nh, {.max = 1e6},
                                                         "one per input, sine then cosine per harmonic");
   if (!wu.empty()) op.input_weights = to_vector(wu, kDegPerRad * kDegPerRad);
   if (auto k = o.optional_object("constraints")) {
-    if (auto v = k->optional_number("min_thrust_ratio", {.min = 0, .max = 10})) op.constraints.min_thrust_ratio = *v;
-    if (auto v = k->optional_number("min_power_loading_ratio", {.min = 0, .max = 10}))
+    if (auto v = k->optional_number("min_thrust_ratio", {.max = 10})) op.constraints.min_thrust_ratio = *v;
+    if (auto v = k->optional_number("min_power_loading_ratio", {.max = 10}))
       op.constraints.min_power_loading_ratio = *v;
-    if (auto v = k->optional_number("max_abs_pitch_deg", {.min = 0, .max = 90, .min_exclusive = true}))
+    if (auto v = k->optional_number("max_abs_pitch_deg", {.max = 90}))
       op.constraints.max_abs_pitch_rad = *v * kRadPerDeg;
     k->finish();
   }
@@ -168,8 +169,8 @@ OptimisationRequest decode_optimisation_request(const json& body, const Limits& 
   }
   op.tolerance = o.number("tolerance", op.tolerance, {.min = 1e-14, .max = 1e-1});
   op.constraint_tolerance = o.number("constraint_tolerance", op.constraint_tolerance, {.min = 1e-12, .max = 1e-1});
-  op.max_iterations = o.integer("max_iterations", op.max_iterations, {.min = 1, .max = double(limits.max_optimisation_iterations)});
-  op.max_evaluations = o.integer("max_evaluations", op.max_evaluations, {.min = 1, .max = double(limits.max_optimisation_evaluations)});
+  op.max_iterations = o.integer("max_iterations", op.max_iterations, {.max = double(limits.max_optimisation_iterations)});
+  op.max_evaluations = o.integer("max_evaluations", op.max_evaluations, {.max = double(limits.max_optimisation_evaluations)});
   op.start = o.string("start", "zero", {"zero", "single_step"}) == "zero" ? hhc::StartPoint::kZero
                                                                            : hhc::StartPoint::kSingleStep;
   op.gradient = o.string("gradient", "exact", {"exact", "finite_difference"}) == "exact"
@@ -179,14 +180,16 @@ OptimisationRequest decode_optimisation_request(const json& body, const Limits& 
       o.number("finite_difference_step_deg", op.finite_difference_step_rad * kDegPerRad, {.min = 1e-6, .max = 1}) * kRadPerDeg;
   op.single_step_scheme = decode_scheme(o, "sensitivity_scheme", "exact");
   op.single_step_perturbation_rad =
-      o.number("perturbation_deg", op.single_step_perturbation_rad * kDegPerRad, {.min = 0, .max = 10, .min_exclusive = true}) *
+      o.number("perturbation_deg", op.single_step_perturbation_rad * kDegPerRad, {.max = 10}) *
       kRadPerDeg;
-  op.rank_tolerance = o.number("rank_tolerance", op.rank_tolerance, {.min = 0, .max = 1, .max_exclusive = true});
+  op.rank_tolerance = o.number("rank_tolerance", op.rank_tolerance);
   op.seed = static_cast<unsigned>(o.integer("seed", static_cast<int>(op.seed), {.min = 0, .max = 2147483647}));
   o.finish();
   root.finish();
-  std::string why;
-  if (!op.IsValid(static_cast<int>(nz), &why)) throw FieldError(code::kInvalidValue, "/optimisation", "valid options", why, why);
+  // The contract's own limits above; positive amplitudes, steps and weights, the constraints' signs and the
+  // rank tolerance are OptimisationOptions::validate's, at their pointers and in degrees.
+  require_valid(op.validate(static_cast<int>(nz)), "/optimisation",
+                body.is_object() && body.contains("optimisation") ? body.at("optimisation") : json());
   return req;
 }
 

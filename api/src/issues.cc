@@ -1,6 +1,9 @@
 #include "cyclo/api/issues.h"
 
+#include <algorithm>
+#include <cctype>
 #include <map>
+#include <numbers>
 #include <vector>
 
 namespace cyclo::api {
@@ -18,6 +21,16 @@ const std::map<std::string, std::vector<std::string>>& renames() {
       {"t_p", {"T_p"}},
       {"t_v0", {"T_V0"}},
       {"t_vl", {"T_VL"}},
+      // The HHC options (optimisation, controller, campaign simulation): angles in degrees in the documents.
+      {"max_amplitude_rad", {"max_amplitude_deg"}},
+      {"max_step_rad", {"max_step_deg"}},
+      {"max_abs_pitch_rad", {"max_abs_pitch_deg"}},
+      {"finite_difference_step_rad", {"finite_difference_step_deg"}},
+      {"single_step_perturbation_rad", {"perturbation_deg"}},
+      {"perturbation_amplitude_rad", {"start", "perturbation_deg"}},
+      {"cam_error_sd_rad", {"cam_error_deg"}},
+      {"input_weights", {"input_weight_per_deg2"}},
+      {"step_weights", {"step_weight_per_deg2"}},
   };
   return table;
 }
@@ -39,15 +52,53 @@ std::string issue_pointer(const rotor::FieldIssue& issue, const std::string& bas
   return p;
 }
 
-FieldError field_error(const rotor::FieldIssue& issue, const std::string& base) {
+std::string issue_pointer(const rotor::FieldIssue& issue, const std::string& base, const json& doc) {
+  std::string rel = issue_pointer(issue, "");
+  const auto slash = rel.rfind('/');
+  const std::string last = slash == std::string::npos ? "" : rel.substr(slash + 1);
+  if (!last.empty() && std::all_of(last.begin(), last.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    // An entry of a list the document gave as one number (one for all): the number is what was given.
+    const std::string parent = rel.substr(0, slash);
+    try {
+      const json::json_pointer jp(parent);
+      if (doc.contains(jp) && !doc.at(jp).is_array()) rel = parent;
+    } catch (const json::exception&) {
+      // A path through something that is not an object: leave the pointer as the core names it.
+    }
+  }
+  return base + rel;
+}
+
+namespace {
+
+FieldError error_at(const rotor::FieldIssue& issue, std::string pointer) {
   const char* c = issue.kind == rotor::Violation::kInvalid    ? code::kInvalidValue
                   : issue.kind == rotor::Violation::kConflict ? code::kConflict
                                                                : code::kOutOfRange;
-  return FieldError(c, issue_pointer(issue, base), issue.expected, issue.got);
+  // The documents take angles in degrees: the core's radians (or weights per rad^2) quoted in their unit.
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  std::string got = issue.got;
+  if (issue.unit == "rad") got = format_number(issue.value * kDegPerRad);
+  else if (issue.unit == "1/rad^2") got = format_number(issue.value / (kDegPerRad * kDegPerRad));
+  return FieldError(c, std::move(pointer), issue.expected, got);
+}
+
+}  // namespace
+
+FieldError field_error(const rotor::FieldIssue& issue, const std::string& base) {
+  return error_at(issue, issue_pointer(issue, base));
+}
+
+FieldError field_error(const rotor::FieldIssue& issue, const std::string& base, const json& doc) {
+  return error_at(issue, issue_pointer(issue, base, doc));
 }
 
 void require_valid(const rotor::Validation& v, const std::string& base) {
   if (v) throw field_error(*v, base);
+}
+
+void require_valid(const rotor::Validation& v, const std::string& base, const json& doc) {
+  if (v) throw field_error(*v, base, doc);
 }
 
 }  // namespace cyclo::api

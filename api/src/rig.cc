@@ -1,6 +1,7 @@
 #include "cyclo/api/rig.h"
 
 #include "cyclo/api/harmonics.h"
+#include "cyclo/api/issues.h"
 
 #include <cctype>
 #include <cmath>
@@ -341,16 +342,16 @@ ReductionRequest decode_reduction_request(const json& body, const Limits& limits
   int& vibration_k = q.vibration_harmonics;
   {
     Reader o = root.object("reduction");
-    const std::string bins_ptr = o.pointer_of("bins"), harmonics_ptr = o.pointer_of("harmonics");
+    const std::string harmonics_ptr = o.pointer_of("harmonics");
+    // The contract's own limits here (36 to 7200 bins, up to 64 harmonics); harmonics >= 1 below bins / 2 and
+    // at least one revolution are ReductionOptions::validate's.
     opt.bins = o.integer("bins", opt.bins, {.min = 36, .max = 7200});
-    opt.harmonics = o.integer("harmonics", opt.harmonics, {.min = 1, .max = 64});
-    opt.min_revolutions = o.integer("min_revolutions", opt.min_revolutions, {.min = 1, .max = 100000});
+    opt.harmonics = o.integer("harmonics", opt.harmonics, {.max = 64});
+    opt.min_revolutions = o.integer("min_revolutions", opt.min_revolutions, {.max = 100000});
     opt.max_period_deviation = o.number("max_period_deviation", opt.max_period_deviation, {.min = 0.01, .max = 1});
     vibration_k = o.integer("vibration_harmonics", vibration_k, {.min = 1, .max = 8});
     o.finish();
-    if (2 * opt.harmonics >= opt.bins)
-      throw FieldError(code::kOutOfRange, bins_ptr, "more than twice the harmonics (" + std::to_string(2 * opt.harmonics) + ")",
-                       std::to_string(opt.bins));
+    require_valid(opt.validate(), o.pointer());
     if (vibration_k * g.blade_count > opt.harmonics)
       throw FieldError(code::kOutOfRange, harmonics_ptr,
                        "at least vibration_harmonics x blade_count = " + std::to_string(vibration_k * g.blade_count),

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "cyclo/api/harmonics.h"
+#include "cyclo/api/issues.h"
 
 namespace cyclo::api {
 namespace {
@@ -31,7 +32,7 @@ Eigen::VectorXd number_or_array(Reader& r, const char* member, std::size_t size,
 }
 
 std::vector<double> deg_list(Reader& r, const char* member, std::size_t harmonics, double top) {
-  const Eigen::VectorXd v = number_or_array(r, member, harmonics, {.min = 0, .max = top, .min_exclusive = true},
+  const Eigen::VectorXd v = number_or_array(r, member, harmonics, {.max = top},
                                             "degrees, one per harmonic");
   std::vector<double> out;
   for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(v[i] * kRadPerDeg);
@@ -70,27 +71,30 @@ void decode_controller_settings(Reader o, hhc::ControllerOptions& c, const rotor
   c.max_step_rad = deg_list(o, "max_step_deg", nh, limits.max_hhc_amplitude_deg);
   if (o.has("reference_z")) c.reference_z = number_or_array(o, "reference_z", nz, {}, "one per z entry");
   if (c.reference_z.size() == 1) c.reference_z = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(nz), c.reference_z[0]);
-  c.output_weights = number_or_array(o, "output_weights", nz, {.min = 0, .max = 1e12}, "one per z entry");
+  c.output_weights = number_or_array(o, "output_weights", nz, {.max = 1e12}, "one per z entry");
+  if (c.output_weights.size() == 1)
+    c.output_weights = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(nz), c.output_weights[0]);
   // Input and step weights per deg^2 in the document (u in degrees), per rad^2 in the core.
   const double per_rad2 = kDegPerRad * kDegPerRad;
-  c.input_weights = number_or_array(o, "input_weight_per_deg2", 2 * nh, {.min = 0, .max = 1e6},
+  c.input_weights = number_or_array(o, "input_weight_per_deg2", 2 * nh, {.max = 1e6},
                                     "one per input, sine then cosine per harmonic") * per_rad2;
-  c.step_weights = number_or_array(o, "step_weight_per_deg2", 2 * nh, {.min = 0, .max = 1e6},
+  c.step_weights = number_or_array(o, "step_weight_per_deg2", 2 * nh, {.max = 1e6},
                                    "one per input, sine then cosine per harmonic") * per_rad2;
   if (o.has("measurement_sd"))
-    c.measurement_sd = number_or_array(o, "measurement_sd", nz, {.min = 0, .max = 1, .min_exclusive = true},
+    c.measurement_sd = number_or_array(o, "measurement_sd", nz, {.max = 1},
                                        "z units, one per z entry");
-  c.start_matrix_sd_fraction = o.number("start_matrix_sd_fraction", c.start_matrix_sd_fraction, {.min = 0, .max = 100});
-  c.forgetting_factor = o.number("forgetting_factor", c.forgetting_factor, {.min = 0, .max = 1, .min_exclusive = true});
-  c.process_sd_matrix_fraction = o.number("process_sd_matrix_fraction", c.process_sd_matrix_fraction, {.min = 0, .max = 10});
-  c.process_sd_z0_fraction = o.number("process_sd_z0_fraction", c.process_sd_z0_fraction, {.min = 0, .max = 10});
-  c.target_reduction_j = o.number("target_reduction_j", c.target_reduction_j,
-                                  {.min = 0, .max = 1, .min_exclusive = true, .max_exclusive = true});
-  c.stall_iterations = o.integer("stall_iterations", c.stall_iterations, {.min = 1, .max = kMaxSimulationIterations});
-  c.stall_tolerance = o.number("stall_tolerance", c.stall_tolerance, {.min = 0, .max = 1, .max_exclusive = true});
-  c.divergence_factor = o.number("divergence_factor", c.divergence_factor, {.min = 1, .max = 1e6, .min_exclusive = true});
-  c.max_iterations = o.integer("max_iterations", c.max_iterations, {.min = 1, .max = kMaxSimulationIterations});
-  c.rank_tolerance = o.number("rank_tolerance", c.rank_tolerance, {.min = 0, .max = 1, .max_exclusive = true});
+  // The contract's own upper limits here; signs, open intervals and the iteration minimums are
+  // ControllerOptions::validate's (the caller maps its issue at the member's pointer, in degrees).
+  c.start_matrix_sd_fraction = o.number("start_matrix_sd_fraction", c.start_matrix_sd_fraction, {.max = 100});
+  c.forgetting_factor = o.number("forgetting_factor", c.forgetting_factor);
+  c.process_sd_matrix_fraction = o.number("process_sd_matrix_fraction", c.process_sd_matrix_fraction, {.max = 10});
+  c.process_sd_z0_fraction = o.number("process_sd_z0_fraction", c.process_sd_z0_fraction, {.max = 10});
+  c.target_reduction_j = o.number("target_reduction_j", c.target_reduction_j);
+  c.stall_iterations = o.integer("stall_iterations", c.stall_iterations, {.max = kMaxSimulationIterations});
+  c.stall_tolerance = o.number("stall_tolerance", c.stall_tolerance);
+  c.divergence_factor = o.number("divergence_factor", c.divergence_factor, {.max = 1e6});
+  c.max_iterations = o.integer("max_iterations", c.max_iterations, {.max = kMaxSimulationIterations});
+  c.rank_tolerance = o.number("rank_tolerance", c.rank_tolerance);
   const bool forgetting_given = o.has("forgetting_factor");
   const bool process_given = o.has("process_sd_matrix_fraction") || o.has("process_sd_z0_fraction");
   o.finish();
@@ -107,8 +111,8 @@ namespace {
 
 void decode_rig(Reader r, hhc::RigOptions& rig, const rotor::PerformanceCase& plant) {
   const std::size_t nz = static_cast<std::size_t>(output_count(plant));
-  rig.measurement_sd = number_or_array(r, "measurement_sd", nz, {.min = 0, .max = 1}, "z units, one per z entry");
-  rig.cam_error_sd_rad = r.number("cam_error_deg", 0.0, {.min = 0, .max = 5}) * kRadPerDeg;
+  rig.measurement_sd = number_or_array(r, "measurement_sd", nz, {.max = 1}, "z units, one per z entry");
+  rig.cam_error_sd_rad = r.number("cam_error_deg", 0.0, {.max = 5}) * kRadPerDeg;
   if (r.has("gains")) {
     const std::string ptr = r.pointer_of("gains");
     const json& a = r.array("gains", nz / 2);
@@ -253,7 +257,7 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
                   : hhc::Start::kPerturbations;
     o.perturbation_amplitude_rad =
         s.number("perturbation_deg", o.perturbation_amplitude_rad * kDegPerRad,
-                 {.min = 0, .max = limits.max_hhc_amplitude_deg, .min_exclusive = true}) * kRadPerDeg;
+                 {.max = limits.max_hhc_amplitude_deg}) * kRadPerDeg;
     o.perturbation_both_signs = s.boolean("both_signs", o.perturbation_both_signs);
     if (o.start == hhc::Start::kModelMatrix && (s.has("perturbation_deg") || s.has("both_signs")))
       throw FieldError(code::kConflict, s.pointer_of(s.has("perturbation_deg") ? "perturbation_deg" : "both_signs"),
@@ -267,8 +271,7 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
     s.finish();
   }
   root.finish();
-  std::string why;
-  if (!o.IsValid(output_count(pc), &why)) throw FieldError(code::kInvalidValue, "/controller", "valid settings", why, why);
+  require_valid(o.validate(output_count(pc)), "", body);
   return req;
 }
 

@@ -234,6 +234,34 @@ TEST(RigCodec, MalformedRecordsAreRejectedNamingTheField) {
   }
 }
 
+// The reduction's settings: ReductionOptions::validate's issues at the member's pointer (harmonics below half the
+// bins is a conflict reported at bins), the contract's own limits (36 to 7200 bins) the decoder's.
+TEST(RigCodec, ReductionSettingsAreCheckedOnceNamingTheField) {
+  struct Case {
+    json reduction;
+    const char* pointer;
+    const char* code;
+    const char* got;
+  };
+  const std::vector<Case> cases = {
+      {{{"harmonics", 0}}, "/reduction/harmonics", code::kOutOfRange, "0"},
+      {{{"bins", 60}, {"harmonics", 30}}, "/reduction/bins", code::kConflict, "60"},
+      {{{"min_revolutions", 0}}, "/reduction/min_revolutions", code::kOutOfRange, "0"},
+      {{{"bins", 20}}, "/reduction/bins", code::kOutOfRange, "20"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.reduction.dump());
+    try {
+      run_reduction({{"record", record()}, {"reduction", c.reduction}});
+      ADD_FAILURE() << "accepted";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, c.pointer) << e.what();
+      EXPECT_EQ(e.code, c.code) << e.what();
+      EXPECT_EQ(e.got, c.got) << e.what();
+    }
+  }
+}
+
 // A campaign whose "measurements" are the model's own answers: identification then recovers the model's
 // matrix up to the nonlinearity of a 2 deg perturbation, and the single step reduces the vibration.
 TEST(RigCodec, IdentificationFromModelRunsMatchesTheModel) {

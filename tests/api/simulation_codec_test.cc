@@ -113,6 +113,44 @@ TEST(SimulationOperation, BadSettingsAreFieldErrors) {
   expect_field_error(request(R"("rig": {"noise": 1})"), "/rig/noise", code::kUnknownField);
 }
 
+// What ControllerOptions and CampaignSimulationOptions::validate refuse (the decoder keeps the contract's upper
+// limits) is a field error at the member's pointer, the given value in the request's unit as sent (degrees,
+// per deg^2), not the core's radians.
+TEST(SimulationOperation, CoreSettingIssuesAnswerAtTheFieldInTheRequestsUnits) {
+  struct Case {
+    const char* rest;
+    const char* pointer;
+    const char* got;
+  };
+  const Case cases[] = {
+      {R"("controller": {"max_amplitude_deg": -4})", "/controller/max_amplitude_deg", "-4"},
+      {R"("controller": {"harmonics": [3, 5], "max_step_deg": [1.5, -0.5]})", "/controller/max_step_deg/1", "-0.5"},
+      {R"("controller": {"step_weight_per_deg2": -0.02})", "/controller/step_weight_per_deg2", "-0.02"},
+      {R"("controller": {"input_weight_per_deg2": [0, -3]})", "/controller/input_weight_per_deg2/1", "-3"},
+      {R"("controller": {"output_weights": -1})", "/controller/output_weights", "-1"},
+      {R"("controller": {"target_reduction_j": 1})", "/controller/target_reduction_j", "1"},
+      {R"("controller": {"stall_tolerance": 1})", "/controller/stall_tolerance", "1"},
+      {R"("controller": {"divergence_factor": 1})", "/controller/divergence_factor", "1"},
+      {R"("controller": {"rank_tolerance": -1e-3})", "/controller/rank_tolerance", "-0.001"},
+      {R"("controller": {"start_matrix_sd_fraction": -1})", "/controller/start_matrix_sd_fraction", "-1"},
+      {R"("start": {"strategy": "perturbations", "perturbation_deg": -1.5})", "/start/perturbation_deg", "-1.5"},
+      {R"("rig": {"cam_error_deg": -0.1})", "/rig/cam_error_deg", "-0.1"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.rest);
+    try {
+      operation("campaign_simulation").validate(request(c.rest), {});
+      ADD_FAILURE() << "accepted";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, c.pointer) << e.what();
+      EXPECT_EQ(e.code, code::kOutOfRange) << e.what();
+      EXPECT_EQ(e.got, c.got) << e.what();
+    }
+  }
+  // One output weight for all reads as such (the controller's z has 4 per vibration harmonic).
+  EXPECT_NO_THROW(operation("campaign_simulation").validate(request(R"("controller": {"output_weights": 2})"), {}));
+}
+
 TEST(SimulationOperation, ProgressRisesToOneAndACancelEndsTheWork) {
   const json body = request(R"("rig": {"measurement_sd": 7e-4, "cam_error_deg": 0.1}, "controller": {"max_iterations": 3}, "seeds": {"count": 3})");
   std::vector<double> seen;
@@ -161,6 +199,15 @@ TEST(CampaignController, SettingsAndRunsAreCheckedWithTheirPointers) {
     }
   };
   refused(R"({"identification": "rls", "forgetting_factor": 0})", "/forgetting_factor");
+  refused(R"({"max_amplitude_deg": -1})", "/max_amplitude_deg");
+  refused(R"({"max_step_deg": [-1]})", "/max_step_deg/0");
+  try {
+    (void)decode_campaign_controller(parse_json(R"({"step_weight_per_deg2": -0.5})"), case_request, harmonics, {}, "/controller");
+    ADD_FAILURE() << "accepted a negative step weight";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/controller/step_weight_per_deg2");
+    EXPECT_EQ(e.got, "-0.5");  // per deg^2, as given (the core holds 1641.4 per rad^2)
+  }
   refused(R"({"start": "guess"})", "/start");
   refused(R"({"harmonics": [3]})", "/harmonics");
   refused(R"({"lambda": 1})", "/lambda");

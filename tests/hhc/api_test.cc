@@ -67,6 +67,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadRequest{"sweep", R"({"sweep": {"phase_count": 3600, "amplitudes_deg": {"count": 1000}}})", "/sweep", code::kOutOfRange},
         BadRequest{"sweep", R"({"sweep": {"harmonics": [0]}})", "/sweep/harmonics/0", code::kOutOfRange}));
 
+// What OptimisationOptions::validate refuses (the decoder keeps only the contract's upper limits) is a field error
+// at the member's own pointer, the given value quoted in the request's unit (degrees, per deg^2) as it was sent.
+TEST(Documents, CoreOptionIssuesAnswerAtTheFieldInTheRequestsUnits) {
+  struct Case {
+    const char* body;
+    const char* pointer;
+    const char* got;
+  };
+  const Case cases[] = {
+      {R"({"optimisation": {"max_amplitude_deg": -2.5}})", "/optimisation/max_amplitude_deg", "-2.5"},
+      {R"({"optimisation": {"harmonics": [3, 5], "max_amplitude_deg": [2, 0]}})", "/optimisation/max_amplitude_deg/1", "0"},
+      {R"({"optimisation": {"constraints": {"max_abs_pitch_deg": -30}}})", "/optimisation/constraints/max_abs_pitch_deg", "-30"},
+      {R"({"optimisation": {"perturbation_deg": -0.5}})", "/optimisation/perturbation_deg", "-0.5"},
+      {R"({"optimisation": {"input_weight_per_deg2": -0.25}})", "/optimisation/input_weight_per_deg2", "-0.25"},
+      {R"({"optimisation": {"input_weight_per_deg2": [0, 1e-3]}})", "no error", ""},
+      {R"({"optimisation": {"input_weight_per_deg2": [0, -1e-3]}})", "/optimisation/input_weight_per_deg2/1", "-0.001"},
+      {R"({"optimisation": {"output_weights": -1}})", "/optimisation/output_weights", "-1"},
+      {R"({"optimisation": {"output_weights": [1, 1, 1, -2, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1]}})", "/optimisation/output_weights/3", "-2"},
+      {R"({"optimisation": {"constraints": {"min_power_loading_ratio": -1}}})", "/optimisation/constraints/min_power_loading_ratio", "-1"},
+      {R"({"optimisation": {"rank_tolerance": 1}})", "/optimisation/rank_tolerance", "1"},
+      {R"({"optimisation": {"max_evaluations": 0}})", "/optimisation/max_evaluations", "0"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body);
+    try {
+      decode_optimisation_request(json::parse(c.body));
+      EXPECT_STREQ(c.pointer, "no error");
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, c.pointer) << e.what();
+      EXPECT_EQ(e.code, code::kOutOfRange) << e.what();
+      EXPECT_EQ(e.got, c.got) << e.what();
+      EXPECT_FALSE(e.expected.empty());
+    }
+  }
+}
+
 TEST(Documents, OptimisationResponseCarriesEveryPart) {
   const json r = run_optimisation(json::parse(R"({"optimisation": {"method": "ipopt", "harmonics": [3]}})"));
   for (const char* k : {"method", "status", "message", "inputs", "baseline", "optimised", "objective", "reduction",

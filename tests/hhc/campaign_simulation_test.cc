@@ -111,6 +111,24 @@ TEST_F(RotorCampaign, NamedPairingsDifferFromTheModelAsStated) {
   }
 }
 
+TEST(CampaignSimulation, ValidateNamesTheSettingByItsPath) {
+  CampaignSimulationOptions o;
+  EXPECT_FALSE(o.validate(4));
+  o.controller.forgetting_factor = 2;
+  ASSERT_TRUE(o.validate(4));
+  EXPECT_EQ(o.validate(4)->dotted(), "controller.forgetting_factor");
+  o = {};
+  o.perturbation_amplitude_rad = -0.01;
+  ASSERT_TRUE(o.validate(4));
+  EXPECT_EQ(o.validate(4)->dotted(), "perturbation_amplitude_rad");
+  EXPECT_EQ(o.validate(4)->unit, "rad");
+  o = {};
+  o.rig.measurement_sd = Eigen::VectorXd::Constant(4, 1e-4);
+  o.rig.measurement_sd[2] = -1;
+  ASSERT_TRUE(o.validate(4));
+  EXPECT_EQ(o.validate(4)->dotted(), "rig.measurement_sd.2");
+}
+
 TEST(CampaignSimulation, BadSettingsAreErrorsNamingTheSetting) {
   const LinearResponse plant({3}, Eigen::VectorXd::Constant(4, 0.01), Eigen::MatrixXd::Identity(4, 2) * 0.05);
   auto why = [&](const CampaignSimulationOptions& o) {

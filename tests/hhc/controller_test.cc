@@ -482,6 +482,47 @@ TEST(Controller, StoppingRule) {
   EXPECT_EQ(g.status(), LoopStatus::kIterationLimit);
 }
 
+// validate() names the member by its path; an angle keeps its unit and the given number (radians), so a front
+// end can quote it in degrees; IsValid's sentence is the message.
+TEST(Controller, ValidateNamesTheMemberAndAnAnglesUnit) {
+  ControllerOptions o = options(Identification::kRls);
+  EXPECT_FALSE(o.validate(8));
+  o.harmonics = {3, 5};
+  o.max_amplitude_rad = {0.1, -0.02};
+  auto v = o.validate(8);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "max_amplitude_rad.1");
+  EXPECT_EQ(v->unit, "rad");
+  EXPECT_EQ(v->value, -0.02);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(8, &why));
+  EXPECT_EQ(why, v->message);
+  o = options(Identification::kRls);
+  o.step_weights = Eigen::VectorXd::Constant(1, -5.0);
+  v = o.validate(8);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "step_weights.0");
+  EXPECT_EQ(v->unit, "1/rad^2");
+  o = options(Identification::kRls);
+  o.harmonics = {3, 3};
+  v = o.validate(8);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "harmonics.1");
+  EXPECT_EQ(v->kind, rotor::Violation::kInvalid);
+  o = options(Identification::kRls);
+  o.divergence_factor = 1;
+  v = o.validate(8);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "divergence_factor");
+  EXPECT_TRUE(v->unit.empty());
+  EXPECT_EQ(v->got, "1");
+  o = options(Identification::kRls);
+  o.reference_z = Eigen::VectorXd::Zero(3);
+  EXPECT_FALSE(o.validate(-1));  // sizes only against a model
+  ASSERT_TRUE(o.validate(8));
+  EXPECT_EQ(o.validate(8)->dotted(), "reference_z");
+}
+
 TEST(Controller, BadSettingsAndRunsAreErrorsThatNameThem) {
   const Plant f(random_matrix(8, 4, 7, 0.05));
   auto why = [&](ControllerOptions o) {

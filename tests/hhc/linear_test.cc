@@ -167,6 +167,33 @@ TEST(LinearStandIn, HeavyInputWeightShrinksTheSolutionContinuouslyToZero) {
   EXPECT_LT((ipopt.u - step.u).norm() / step.u.norm(), kSolverInputRelTol);
 }
 
+TEST(Options, ValidateNamesTheMemberByItsPath) {
+  OptimisationOptions o;
+  EXPECT_FALSE(o.validate(16));
+  o.constraints.max_abs_pitch_rad = -0.1;
+  auto v = o.validate(16);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "constraints.max_abs_pitch_rad");
+  EXPECT_EQ(v->unit, "rad");
+  EXPECT_EQ(v->value, -0.1);
+  o = {};
+  o.input_weights = Eigen::VectorXd::Constant(2, 1.0);
+  o.input_weights[1] = -1;
+  v = o.validate(16);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "input_weights.1");
+  EXPECT_EQ(v->unit, "1/rad^2");
+  o = {};
+  o.tolerance = 0;
+  v = o.validate(16);
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "tolerance");
+  EXPECT_TRUE(v->unit.empty());
+  std::string why;
+  EXPECT_FALSE(o.IsValid(16, &why));
+  EXPECT_EQ(why, v->message);
+}
+
 TEST(Options, InvalidOptionsAreRejectedWithAReason) {
   OptimisationOptions o;
   std::string why;

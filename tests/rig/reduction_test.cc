@@ -128,6 +128,28 @@ TEST(Reduction, TareIsSubtractedAndDriftReported) {
   EXPECT_NEAR(red.fy.overall_mean, s.mean_fy, 1e-4);
 }
 
+TEST(Reduction, OptionsNameTheField) {
+  ReductionOptions o;
+  EXPECT_FALSE(o.validate());
+  o.harmonics = 0;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "harmonics");
+  o = {};
+  o.bins = 64;
+  o.harmonics = 32;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "bins");
+  EXPECT_EQ(o.validate()->kind, rotor::Violation::kConflict);
+  EXPECT_EQ(o.validate()->got, "64");
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, o.validate()->message);
+  o = {};
+  o.max_period_deviation = 0;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "max_period_deviation");
+}
+
 TEST(Reduction, MalformedRecordsNameTheField) {
   const Record good = make(Synthetic{});
   auto expect_field = [](const Record& r, const std::string& field) {

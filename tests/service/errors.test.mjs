@@ -91,6 +91,31 @@ for (const [method, url, tpl, opts, status, code, pointer] of cases) {
   });
 }
 
+// The HHC and reduction options' own checks (the core's, once): a 422 at the field itself, the given value as
+// sent, in the request's degrees (the core holds radians).
+test('the options the core checks answer at their field, the given value in degrees', async () => {
+  const rows = [
+    ['/v1/optimisations', {optimisation: {max_amplitude_deg: -3}}, '/optimisation/max_amplitude_deg', '-3'],
+    ['/v1/optimisations', {optimisation: {harmonics: [3, 5], max_amplitude_deg: [2, -0.5]}}, '/optimisation/max_amplitude_deg/1', '-0.5'],
+    ['/v1/optimisations', {optimisation: {constraints: {max_abs_pitch_deg: -20}}}, '/optimisation/constraints/max_abs_pitch_deg', '-20'],
+    ['/v1/optimisations', {optimisation: {perturbation_deg: -1}}, '/optimisation/perturbation_deg', '-1'],
+    ['/v1/optimisations', {optimisation: {input_weight_per_deg2: -0.5}}, '/optimisation/input_weight_per_deg2', '-0.5'],
+    ['/v1/campaign-simulations', {controller: {max_amplitude_deg: -4}}, '/controller/max_amplitude_deg', '-4'],
+    ['/v1/campaign-simulations', {controller: {max_step_deg: -0.25}}, '/controller/max_step_deg', '-0.25'],
+    ['/v1/campaign-simulations', {controller: {target_reduction_j: 1}}, '/controller/target_reduction_j', '1'],
+    ['/v1/campaign-simulations', {start: {strategy: 'perturbations', perturbation_deg: -2}}, '/start/perturbation_deg', '-2'],
+    ['/v1/campaign-simulations', {rig: {cam_error_deg: -0.1}}, '/rig/cam_error_deg', '-0.1'],
+  ];
+  for (const [url, body, pointer, got] of rows) {
+    const r = await request(svc.base, 'POST', url, {body});
+    assert.equal(r.status, 422, `${url} ${JSON.stringify(body)}: ${r.text}`);
+    assert.equal(r.json.code, 'out_of_range', r.text);
+    assert.equal(r.json.pointer, pointer, r.text);
+    assert.equal(r.json.errors[0].got, got, r.text);
+    assertContract('POST', url, r);
+  }
+});
+
 test('a bad inline aerofoil table is a 422 naming the line; nothing is computed', async () => {
   const bad = [
     ['alpha_deg,cl,cd\n-180,0,0.02\n0,0.1,0.01\n-10,0,0.02\n180,0,0.02\n', /line [0-9]+/],   // unsorted, gap

@@ -95,28 +95,48 @@ double nearest_rank(std::vector<double> v, double q) {
 
 const char* to_string(Start s) { return s == Start::kModelMatrix ? "model_matrix" : "perturbations"; }
 
-bool CampaignSimulationOptions::IsValid(int outputs, std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (!controller.IsValid(outputs, why)) return false;
+rotor::Validation CampaignSimulationOptions::validate(int outputs) const {
+  using rotor::angle_issue;
+  using rotor::FieldIssue;
+  if (auto v = controller.validate(outputs)) return std::move(*v).within("controller");
   if (!(perturbation_amplitude_rad > 0) || !std::isfinite(perturbation_amplitude_rad))
-    return fail("perturbation_amplitude must be > 0, got " + num(perturbation_amplitude_rad) + " rad");
+    return angle_issue({"perturbation_amplitude_rad"}, "a number > 0 (a perturbation amplitude)", perturbation_amplitude_rad,
+                       "rad", "perturbation_amplitude must be > 0, got " + num(perturbation_amplitude_rad) + " rad");
   const auto& sd = rig.measurement_sd;
   if (sd.size() > 1 && outputs >= 0 && sd.size() != outputs)
-    return fail("rig.measurement_sd needs one entry or " + std::to_string(outputs) + ", got " + std::to_string(sd.size()));
+    return FieldIssue{{"rig", "measurement_sd"}, "one entry or " + std::to_string(outputs) + " entries",
+                      std::to_string(sd.size()) + " entries",
+                      "rig.measurement_sd needs one entry or " + std::to_string(outputs) + ", got " + std::to_string(sd.size())};
   for (Eigen::Index i = 0; i < sd.size(); ++i)
-    if (!(sd[i] >= 0) || !std::isfinite(sd[i])) return fail("rig.measurement_sd must be >= 0, got " + num(sd[i]));
+    if (!(sd[i] >= 0) || !std::isfinite(sd[i]))
+      return FieldIssue{{"rig", "measurement_sd", std::to_string(i)}, "a number >= 0 (a standard deviation, z units)",
+                        num(sd[i]), "rig.measurement_sd must be >= 0, got " + num(sd[i])};
   if (!(rig.cam_error_sd_rad >= 0) || !std::isfinite(rig.cam_error_sd_rad))
-    return fail("rig.cam_error_sd must be >= 0, got " + num(rig.cam_error_sd_rad) + " rad");
+    return angle_issue({"rig", "cam_error_sd_rad"}, "a number >= 0 (a standard deviation)", rig.cam_error_sd_rad, "rad",
+                       "rig.cam_error_sd must be >= 0, got " + num(rig.cam_error_sd_rad) + " rad");
   if (rig.gains.size() != 0) {
     if (outputs >= 0 && (outputs % 2 != 0 || rig.gains.size() != outputs / 2))
-      return fail("rig.gains needs one complex gain per (sine, cosine) pair of z (" + std::to_string(outputs / 2) +
-                  "), got " + std::to_string(rig.gains.size()));
-    if (!rig.gains.allFinite()) return fail("rig.gains must be finite");
+      return FieldIssue{{"rig", "gains"}, std::to_string(outputs / 2) + " gains (one per sine-cosine pair of z)",
+                        std::to_string(rig.gains.size()) + " gains",
+                        "rig.gains needs one complex gain per (sine, cosine) pair of z (" + std::to_string(outputs / 2) +
+                            "), got " + std::to_string(rig.gains.size())};
+    for (Eigen::Index i = 0; i < rig.gains.size(); ++i)
+      if (!std::isfinite(rig.gains[i].real()) || !std::isfinite(rig.gains[i].imag()))
+        return FieldIssue{{"rig", "gains", std::to_string(i)}, "a finite complex gain", "not finite", "rig.gains must be finite"};
   }
-  if (rig.matrix_scheme == Scheme::kForward) return fail("rig.matrix_scheme must be exact or central");
+  if (rig.matrix_scheme == Scheme::kForward)
+    return FieldIssue{{"rig", "matrix_scheme"}, "exact or central", "forward", "rig.matrix_scheme must be exact or central",
+                      rotor::Violation::kInvalid};
   if (!(rig.matrix_step_rad > 0) || !std::isfinite(rig.matrix_step_rad))
-    return fail("rig.matrix_step must be > 0, got " + num(rig.matrix_step_rad) + " rad");
-  return true;
+    return angle_issue({"rig", "matrix_step_rad"}, "a number > 0 (a step)", rig.matrix_step_rad, "rad",
+                       "rig.matrix_step must be > 0, got " + num(rig.matrix_step_rad) + " rad");
+  return std::nullopt;
+}
+
+bool CampaignSimulationOptions::IsValid(int outputs, std::string* why) const {
+  const rotor::Validation v = validate(outputs);
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 bool MonteCarloOptions::IsValid(std::string* why) const {

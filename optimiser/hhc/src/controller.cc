@@ -9,6 +9,7 @@
 
 #include "cyclo/hhc/optimise.h"
 #include "cyclo/hhc/response.h"
+#include "option_issues.h"
 
 namespace cyclo::hhc {
 namespace {
@@ -42,8 +43,6 @@ bool clip_pairs(const std::vector<double>& limit, Eigen::VectorXd* d) {
   }
   return clipped;
 }
-
-bool all_finite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
 }  // namespace
 
@@ -86,60 +85,78 @@ const char* to_string(ProposalStatus s) {
   return "?";
 }
 
-bool ControllerOptions::IsValid(int outputs, std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (!valid_harmonics(harmonics, why)) return false;
+rotor::Validation ControllerOptions::validate(int outputs) const {
+  using namespace detail;
+  if (auto v = validate_harmonics(harmonics)) return v;
   const auto nh = harmonics.size();
   const auto k = static_cast<Eigen::Index>(2 * nh);
-  if (max_amplitude_rad.size() != 1 && max_amplitude_rad.size() != nh)
-    return fail("max_amplitude: give one value, or one per harmonic (" + std::to_string(nh) + ")");
-  for (double a : max_amplitude_rad)
-    if (!(a > 0) || !std::isfinite(a)) return fail("max_amplitude must be > 0, got " + num(a) + " rad");
-  if (!max_step_rad.empty() && max_step_rad.size() != 1 && max_step_rad.size() != nh)
-    return fail("max_step: give one value, or one per harmonic (" + std::to_string(nh) + ")");
-  for (double a : max_step_rad)
-    if (!(a > 0) || !std::isfinite(a)) return fail("max_step must be > 0, got " + num(a) + " rad");
-  auto sized = [&](const Eigen::VectorXd& v, const char* name, Eigen::Index n, bool one_ok) -> bool {
-    if (v.size() == 0 || (one_ok && v.size() == 1) || n < 0 || v.size() == n) return true;
-    return fail(std::string(name) + " needs " + (one_ok ? "one entry or " : "") + std::to_string(n) +
-                ", got " + std::to_string(v.size()));
-  };
-  if (!sized(reference_z, "reference_z", outputs, false)) return false;
-  if (!sized(output_weights, "output_weights", outputs, false)) return false;
-  if (!sized(input_weights, "input_weights", k, true)) return false;
-  if (!sized(step_weights, "step_weights", k, true)) return false;
-  if (!all_finite(reference_z)) return fail("reference_z must be finite");
-  for (const auto* w : {&output_weights, &input_weights, &step_weights})
-    if (!((w->array() >= 0).all() && w->allFinite())) {
-      const char* name = w == &output_weights ? "output_weights" : w == &input_weights ? "input_weights" : "step_weights";
-      return fail(std::string(name) + " must be >= 0");
-    }
-  if (measurement_sd.size() == 0) return fail("measurement_sd is needed (the standard deviation of a measured z entry)");
-  if (!sized(measurement_sd, "measurement_sd", outputs, true)) return false;
+  const std::string per = std::to_string(nh);
+  if (auto v = one_or_per_harmonic("max_amplitude_rad", max_amplitude_rad.size(), nh,
+                                   "max_amplitude: give one value, or one per harmonic (" + per + ")"))
+    return v;
+  if (auto v = positive_angles("max_amplitude_rad", max_amplitude_rad, "a maximum amplitude", "max_amplitude")) return v;
+  if (!max_step_rad.empty())
+    if (auto v = one_or_per_harmonic("max_step_rad", max_step_rad.size(), nh,
+                                     "max_step: give one value, or one per harmonic (" + per + ")"))
+      return v;
+  if (auto v = positive_angles("max_step_rad", max_step_rad, "a largest step", "max_step")) return v;
+  if (auto v = sized(reference_z, "reference_z", outputs, false)) return v;
+  if (auto v = sized(output_weights, "output_weights", outputs, false)) return v;
+  if (auto v = sized(input_weights, "input_weights", k, true)) return v;
+  if (auto v = sized(step_weights, "step_weights", k, true)) return v;
+  for (Eigen::Index i = 0; i < reference_z.size(); ++i)
+    if (!std::isfinite(reference_z[i]))
+      return FieldIssue{{"reference_z", std::to_string(i)}, "a finite number", num(reference_z[i]), "reference_z must be finite"};
+  if (auto v = non_negative(output_weights, "output_weights", "a weight")) return v;
+  if (auto v = non_negative(input_weights, "input_weights", "a weight", "1/rad^2")) return v;
+  if (auto v = non_negative(step_weights, "step_weights", "a weight", "1/rad^2")) return v;
+  if (measurement_sd.size() == 0)
+    return FieldIssue{{"measurement_sd"}, "a standard deviation > 0 (z units)", "none",
+                      "measurement_sd is needed (the standard deviation of a measured z entry)"};
+  if (auto v = sized(measurement_sd, "measurement_sd", outputs, true)) return v;
   for (Eigen::Index i = 0; i < measurement_sd.size(); ++i)
     if (!(measurement_sd[i] > 0) || !std::isfinite(measurement_sd[i]))
-      return fail("measurement_sd must be > 0, got " + num(measurement_sd[i]));
-  if (!(start_matrix_sd_fraction >= 0) || !std::isfinite(start_matrix_sd_fraction))
-    return fail("start_matrix_sd_fraction must be >= 0, got " + num(start_matrix_sd_fraction));
-  if (!(forgetting_factor > 0 && forgetting_factor <= 1))
-    return fail("forgetting_factor must be in (0, 1], got " + num(forgetting_factor));
-  if (!(process_sd_matrix_fraction >= 0) || !std::isfinite(process_sd_matrix_fraction))
-    return fail("process_sd_matrix_fraction must be >= 0, got " + num(process_sd_matrix_fraction));
-  if (!(process_sd_z0_fraction >= 0) || !std::isfinite(process_sd_z0_fraction))
-    return fail("process_sd_z0_fraction must be >= 0, got " + num(process_sd_z0_fraction));
-  if (!(target_reduction_j > 0 && target_reduction_j < 1))
-    return fail("target_reduction_j must be in (0, 1), got " + num(target_reduction_j));
-  if (stall_iterations < 1) return fail("stall_iterations must be >= 1, got " + std::to_string(stall_iterations));
-  if (!(stall_tolerance >= 0 && stall_tolerance < 1))
-    return fail("stall_tolerance must be in [0, 1), got " + num(stall_tolerance));
-  if (!(divergence_factor > 1) || !std::isfinite(divergence_factor))
-    return fail("divergence_factor must be > 1, got " + num(divergence_factor));
-  if (max_iterations < 1) return fail("max_iterations must be >= 1, got " + std::to_string(max_iterations));
-  if (!(rank_tolerance >= 0 && rank_tolerance < 1))
-    return fail("rank_tolerance must be in [0, 1), got " + num(rank_tolerance));
-  if (!(identification_rank_tolerance >= 0 && identification_rank_tolerance < 1))
-    return fail("identification_rank_tolerance must be in [0, 1), got " + num(identification_rank_tolerance));
-  return true;
+      return FieldIssue{{"measurement_sd", std::to_string(i)}, "a number > 0 (a standard deviation, z units)",
+                        num(measurement_sd[i]), "measurement_sd must be > 0, got " + num(measurement_sd[i])};
+  const auto finite_non_negative = [](double x) { return x >= 0 && std::isfinite(x); };
+  if (auto v = setting(finite_non_negative(start_matrix_sd_fraction), "start_matrix_sd_fraction",
+                       "a number >= 0 (a fraction of the RMS entry)", start_matrix_sd_fraction, ">= 0"))
+    return v;
+  if (auto v = setting(forgetting_factor > 0 && forgetting_factor <= 1, "forgetting_factor", "a number in (0, 1]",
+                       forgetting_factor, "in (0, 1]"))
+    return v;
+  if (auto v = setting(finite_non_negative(process_sd_matrix_fraction), "process_sd_matrix_fraction",
+                       "a number >= 0 (a fraction of the RMS entry)", process_sd_matrix_fraction, ">= 0"))
+    return v;
+  if (auto v = setting(finite_non_negative(process_sd_z0_fraction), "process_sd_z0_fraction",
+                       "a number >= 0 (a fraction of the RMS entry)", process_sd_z0_fraction, ">= 0"))
+    return v;
+  if (auto v = setting(target_reduction_j > 0 && target_reduction_j < 1, "target_reduction_j", "a number in (0, 1)",
+                       target_reduction_j, "in (0, 1)"))
+    return v;
+  if (auto v = setting(stall_iterations >= 1, "stall_iterations", "an integer >= 1 (control runs)", stall_iterations, ">= 1"))
+    return v;
+  if (auto v = setting(stall_tolerance >= 0 && stall_tolerance < 1, "stall_tolerance", "a number in [0, 1)",
+                       stall_tolerance, "in [0, 1)"))
+    return v;
+  if (auto v = setting(divergence_factor > 1 && std::isfinite(divergence_factor), "divergence_factor", "a number > 1",
+                       divergence_factor, "> 1"))
+    return v;
+  if (auto v = setting(max_iterations >= 1, "max_iterations", "an integer >= 1 (control runs)", max_iterations, ">= 1"))
+    return v;
+  if (auto v = setting(rank_tolerance >= 0 && rank_tolerance < 1, "rank_tolerance", "a number in [0, 1)", rank_tolerance,
+                       "in [0, 1)"))
+    return v;
+  if (auto v = setting(identification_rank_tolerance >= 0 && identification_rank_tolerance < 1,
+                       "identification_rank_tolerance", "a number in [0, 1)", identification_rank_tolerance, "in [0, 1)"))
+    return v;
+  return std::nullopt;
+}
+
+bool ControllerOptions::IsValid(int outputs, std::string* why) const {
+  const rotor::Validation v = validate(outputs);
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 Controller::Controller(ControllerOptions options, const Eigen::VectorXd& baseline_z, const Eigen::MatrixXd& start_matrix,

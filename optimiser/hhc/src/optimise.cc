@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "option_issues.h"
 #include "problem.h"
 #include "solvers.h"
 
@@ -79,37 +80,60 @@ const char* to_string(Status s) {
   return "?";
 }
 
-bool OptimisationOptions::IsValid(int outputs, std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (!valid_harmonics(harmonics, why)) return false;
+rotor::Validation OptimisationOptions::validate(int outputs) const {
+  using namespace detail;
+  using rotor::angle_issue;
+  using rotor::quote;
+  if (auto v = validate_harmonics(harmonics)) return v;
   const auto nh = harmonics.size();
-  if (max_amplitude_rad.size() != 1 && max_amplitude_rad.size() != nh)
-    return fail("give one maximum amplitude, or one per harmonic");
-  for (double a : max_amplitude_rad)
-    if (!(a > 0.0) || !std::isfinite(a)) return fail("maximum amplitudes must be > 0");
-  if (outputs >= 0 && reference_z.size() != 0 && reference_z.size() != outputs)
-    return fail(fmt("the reference z needs %g entries", outputs));
-  if (outputs >= 0 && output_weights.size() != 0 && output_weights.size() != outputs)
-    return fail(fmt("the output weights need %g entries", outputs));
-  if (output_weights.size() && !(output_weights.array() >= 0).all()) return fail("output weights must be >= 0");
+  if (auto v = one_or_per_harmonic("max_amplitude_rad", max_amplitude_rad.size(), nh,
+                                   "give one maximum amplitude, or one per harmonic"))
+    return v;
+  if (auto v = positive_angles("max_amplitude_rad", max_amplitude_rad, "a maximum amplitude", "the maximum amplitude"))
+    return v;
+  if (auto v = sized(reference_z, "reference_z", outputs, false)) return v;
+  if (auto v = sized(output_weights, "output_weights", outputs, false)) return v;
+  if (auto v = non_negative(output_weights, "output_weights", "a weight")) return v;
   const auto k = static_cast<Eigen::Index>(2 * nh);
-  if (input_weights.size() > 1 && input_weights.size() != k)
-    return fail(fmt("the input weights need one entry or %g", double(k)));
-  if (input_weights.size() && !(input_weights.array() >= 0).all()) return fail("input weights must be >= 0");
-  if (constraints.min_thrust_ratio && !(*constraints.min_thrust_ratio >= 0))
-    return fail("the minimum thrust ratio must be >= 0");
-  if (constraints.min_power_loading_ratio && !(*constraints.min_power_loading_ratio >= 0))
-    return fail("the minimum power-loading ratio must be >= 0");
+  if (auto v = sized(input_weights, "input_weights", k, true)) return v;
+  if (auto v = non_negative(input_weights, "input_weights", "a weight", "1/rad^2")) return v;
+  const auto ratio = [](const char* member, const std::optional<double>& r, const std::string& m) -> rotor::Validation {
+    if (!r || *r >= 0) return std::nullopt;
+    return FieldIssue{{"constraints", member}, "a number >= 0 (a ratio to the baseline)", quote(*r), m + " must be >= 0"};
+  };
+  if (auto v = ratio("min_thrust_ratio", constraints.min_thrust_ratio, "the minimum thrust ratio")) return v;
+  if (auto v = ratio("min_power_loading_ratio", constraints.min_power_loading_ratio, "the minimum power-loading ratio"))
+    return v;
   if (constraints.max_abs_pitch_rad && !(*constraints.max_abs_pitch_rad > 0))
-    return fail("the maximum |pitch| must be > 0");
-  if (!(tolerance > 0 && tolerance < 1)) return fail("the tolerance must be in (0, 1)");
-  if (!(constraint_tolerance > 0 && constraint_tolerance < 1)) return fail("the constraint tolerance must be in (0, 1)");
-  if (max_iterations < 1) return fail("the iteration limit must be >= 1");
-  if (max_evaluations < 1) return fail("the evaluation limit must be >= 1");
-  if (!(finite_difference_step_rad > 0)) return fail("the finite-difference step must be > 0");
-  if (!(single_step_perturbation_rad > 0)) return fail("the single-step perturbation must be > 0");
-  if (!(rank_tolerance >= 0 && rank_tolerance < 1)) return fail("the rank tolerance must be in [0, 1)");
-  return true;
+    return angle_issue({"constraints", "max_abs_pitch_rad"}, "a number > 0 (a pitch angle)", *constraints.max_abs_pitch_rad,
+                       "rad", "the maximum |pitch| must be > 0");
+  if (!(tolerance > 0 && tolerance < 1))
+    return FieldIssue{{"tolerance"}, "a number in (0, 1) (a relative tolerance)", quote(tolerance), "the tolerance must be in (0, 1)"};
+  if (!(constraint_tolerance > 0 && constraint_tolerance < 1))
+    return FieldIssue{{"constraint_tolerance"}, "a number in (0, 1) (a tolerance)", quote(constraint_tolerance),
+                      "the constraint tolerance must be in (0, 1)"};
+  if (max_iterations < 1)
+    return FieldIssue{{"max_iterations"}, "an integer >= 1 (iterations)", std::to_string(max_iterations),
+                      "the iteration limit must be >= 1"};
+  if (max_evaluations < 1)
+    return FieldIssue{{"max_evaluations"}, "an integer >= 1 (evaluations)", std::to_string(max_evaluations),
+                      "the evaluation limit must be >= 1"};
+  if (!(finite_difference_step_rad > 0) || !std::isfinite(finite_difference_step_rad))
+    return angle_issue({"finite_difference_step_rad"}, "a number > 0 (a step)", finite_difference_step_rad, "rad",
+                       "the finite-difference step must be > 0");
+  if (!(single_step_perturbation_rad > 0) || !std::isfinite(single_step_perturbation_rad))
+    return angle_issue({"single_step_perturbation_rad"}, "a number > 0 (a perturbation)", single_step_perturbation_rad,
+                       "rad", "the single-step perturbation must be > 0");
+  if (!(rank_tolerance >= 0 && rank_tolerance < 1))
+    return FieldIssue{{"rank_tolerance"}, "a number in [0, 1) (a fraction of the largest singular value)",
+                      quote(rank_tolerance), "the rank tolerance must be in [0, 1)"};
+  return std::nullopt;
+}
+
+bool OptimisationOptions::IsValid(int outputs, std::string* why) const {
+  const rotor::Validation v = validate(outputs);
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 Eigen::VectorXd single_step_inputs(const Eigen::MatrixXd& t, const Eigen::VectorXd& z0, const Eigen::VectorXd& z_ref,

@@ -9,15 +9,26 @@
 
 namespace cyclo::hhc {
 
-bool valid_harmonics(const std::vector<int>& harmonics, std::string* why) {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (harmonics.empty()) return fail("at least one harmonic is needed");
+rotor::Validation validate_harmonics(const std::vector<int>& harmonics) {
+  using rotor::FieldIssue;
+  if (harmonics.empty())
+    return FieldIssue{{"harmonics"}, "at least one harmonic", "none", "at least one harmonic is needed"};
   std::set<int> seen;
-  for (int n : harmonics) {
-    if (n < 1) return fail("harmonics must be >= 1");
-    if (!seen.insert(n).second) return fail("harmonic " + std::to_string(n) + " is listed twice");
+  for (std::size_t i = 0; i < harmonics.size(); ++i) {
+    const int n = harmonics[i];
+    const std::string got = std::to_string(n);
+    if (n < 1) return FieldIssue{{"harmonics", std::to_string(i)}, "an integer >= 1 (a harmonic)", got, "harmonics must be >= 1"};
+    if (!seen.insert(n).second)
+      return FieldIssue{{"harmonics", std::to_string(i)}, "each harmonic at most once", got + " (repeated)",
+                        "harmonic " + got + " is listed twice", rotor::Violation::kInvalid};
   }
-  return true;
+  return std::nullopt;
+}
+
+bool valid_harmonics(const std::vector<int>& harmonics, std::string* why) {
+  const rotor::Validation v = validate_harmonics(harmonics);
+  if (v && why) *why = v->message;
+  return !v;
 }
 namespace {
 

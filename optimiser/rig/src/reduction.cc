@@ -69,13 +69,28 @@ Tare tare_means(const TareRecord& r, const std::string& name) {
 RecordError::RecordError(std::string f, std::string e, std::string g)
     : std::invalid_argument(f + ": expected " + e + ", got " + g), field(std::move(f)), expected(std::move(e)), got(std::move(g)) {}
 
+rotor::Validation ReductionOptions::validate() const {
+  using rotor::FieldIssue;
+  if (bins < 8) return FieldIssue{{"bins"}, "an integer >= 8 (azimuth samples)", std::to_string(bins), "bins must be >= 8"};
+  if (harmonics < 1)
+    return FieldIssue{{"harmonics"}, "an integer >= 1 (harmonics)", std::to_string(harmonics), "harmonics must be >= 1"};
+  if (2 * harmonics >= bins)
+    return FieldIssue{{"bins"}, "more than twice the harmonics (" + std::to_string(2 * harmonics) + ")", std::to_string(bins),
+                      "bins must exceed twice the harmonics (" + std::to_string(2 * harmonics) + ")",
+                      rotor::Violation::kConflict};
+  if (min_revolutions < 1)
+    return FieldIssue{{"min_revolutions"}, "an integer >= 1 (revolutions)", std::to_string(min_revolutions),
+                      "min_revolutions must be >= 1"};
+  if (!(max_period_deviation > 0) || !std::isfinite(max_period_deviation))
+    return FieldIssue{{"max_period_deviation"}, "a number > 0 (a fraction of the median period)", num(max_period_deviation),
+                      "max_period_deviation must be > 0"};
+  return std::nullopt;
+}
+
 bool ReductionOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* m) { if (why) *why = m; return false; };
-  if (bins < 8) return fail("bins must be >= 8");
-  if (harmonics < 1 || 2 * harmonics >= bins) return fail("harmonics must be >= 1 and below bins / 2");
-  if (min_revolutions < 1) return fail("min_revolutions must be >= 1");
-  if (!(max_period_deviation > 0)) return fail("max_period_deviation must be > 0");
-  return true;
+  const rotor::Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 void harmonic(const std::vector<double>& f, int n, double* sine, double* cosine) {

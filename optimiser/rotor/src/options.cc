@@ -27,21 +27,6 @@ bool report(const Validation& v, std::string* why) {
 
 }  // namespace
 
-std::string FieldIssue::dotted() const {
-  std::string out;
-  for (const auto& p : path) out += (out.empty() ? "" : ".") + p;
-  return out;
-}
-
-FieldIssue FieldIssue::within(const std::string& member) && {
-  path.insert(path.begin(), member);
-  return std::move(*this);
-}
-
-InvalidField::InvalidField(FieldIssue issue) : std::invalid_argument(issue.message), issue_(std::move(issue)) {}
-
-std::string quote(double v) { return fmt("%g", v); }
-
 Validation RotorGeometry::validate() const {
   if (!(radius_m > 0)) return issue("radius_m", "a number > 0 (the radius, m)", quote(radius_m), "rotor radius must be > 0");
   if (!(span_m > 0)) return issue("span_m", "a number > 0 (the span, m)", quote(span_m), "rotor span must be > 0");

@@ -80,7 +80,10 @@ struct CampaignSimulationOptions {
   RigOptions rig;
   unsigned long long seed = 1;
 
-  /// Checks against a plant with `outputs` z entries (-1: size-independent checks only).
+  /// Checks against a plant with `outputs` z entries (-1: size-independent checks only). The path is
+  /// the member's ({"controller", "forgetting_factor"}, {"rig", "cam_error_sd_rad"}; cyclo/rotor/validation.h).
+  rotor::Validation validate(int outputs = -1) const;
+  /// False with validate()'s message.
   bool IsValid(int outputs, std::string* why) const;
   bool IsValid(std::string* why) const { return IsValid(-1, why); }
 };

@@ -125,8 +125,11 @@ struct ControllerOptions {
   double rank_tolerance = 1e-10;     ///< of the single step (optimise.h)
   double identification_rank_tolerance = 1e-8;  ///< singular values of the regressor matrix, relative
 
-  /// Checks the options against a model with `outputs` z entries (-1: size-independent checks only).
-  /// The message names the setting, e.g. "forgetting_factor must be in (0, 1], got 1.5".
+  /// Checks the options against a model with `outputs` z entries (-1: size-independent checks only). The
+  /// issue's path is the member's ({"max_amplitude_rad", "1"}; angles in rad with their unit, validation.h);
+  /// its message names the setting, e.g. "forgetting_factor must be in (0, 1], got 1.5".
+  rotor::Validation validate(int outputs = -1) const;
+  /// False with validate()'s message.
   bool IsValid(int outputs, std::string* why) const;
   bool IsValid(std::string* why) const { return IsValid(-1, why); }
 };

@@ -82,7 +82,11 @@ struct OptimisationOptions {
   double rank_tolerance = 1e-10;  ///< singular values below this fraction of the largest are dropped
   unsigned seed = 20240601;       ///< GN_ISRES
 
-  /// Checks the options against a model with `outputs` z entries.
+  /// Checks the options against a model with `outputs` z entries (-1: size-independent checks only). The
+  /// issue's path is the member's ({"constraints", "max_abs_pitch_rad"}; angles in rad with their unit,
+  /// cyclo/rotor/validation.h).
+  rotor::Validation validate(int outputs = -1) const;
+  /// False with validate()'s message.
   bool IsValid(int outputs, std::string* why) const;
   /// Checks everything that does not depend on the model's size.
   bool IsValid(std::string* why) const { return IsValid(-1, why); }

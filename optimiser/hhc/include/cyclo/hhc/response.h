@@ -40,10 +40,14 @@
 #include <vector>
 
 #include "cyclo/rotor/model.h"
+#include "cyclo/rotor/validation.h"
 
 namespace cyclo::hhc {
 
-/// A list of input harmonics: non-empty, each >= 1, none twice. False with the reason otherwise.
+/// A list of input harmonics: non-empty, each >= 1, none twice. The path is {"harmonics"} or
+/// {"harmonics", "<index>"} (cyclo/rotor/validation.h).
+rotor::Validation validate_harmonics(const std::vector<int>& harmonics);
+/// False with validate_harmonics' message.
 bool valid_harmonics(const std::vector<int>& harmonics, std::string* why);
 
 /// Thrown before a model evaluation a Budget does not allow. optimise(), compute_sensitivity() and

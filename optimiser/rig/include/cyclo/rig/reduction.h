@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cyclo/rotor/validation.h"
+
 namespace cyclo::rig {
 
 /// A malformed record: which channel/sample, what was expected, what was found. `field` is a path
@@ -43,6 +45,10 @@ struct ReductionOptions {
   int harmonics = 16;        ///< n = 1..this
   int min_revolutions = 2;   ///< fewer complete revolutions is an error
   double max_period_deviation = 0.25;  ///< a revolution whose period differs from the median by more is a missing/spurious pulse
+  /// The issue names the member ({"bins"}, cyclo/rotor/validation.h): harmonics below bins / 2 is a conflict
+  /// reported at bins.
+  rotor::Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
 };
 
