@@ -3052,7 +3052,7 @@ components:
         model_thrust_n: {type: number}
     CampaignDetail:
       type: object
-      required: [id, created_at, name, case, harmonics, calibration, controller, run_count, links, runs, cams]
+      required: [id, created_at, name, case, harmonics, calibration, controller, run_count, links, runs, cams, mass_moment]
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
@@ -3070,6 +3070,40 @@ components:
           type: array
           description: The cams ordered from the campaign (perturbation and confirmation sets, the single step), in the order they were ordered.
           items: {$ref: '#/components/schemas/CampaignCam'}
+        mass_moment:
+          description: |
+            The blade mass moment m x_g the campaign's last identification fitted, kept with the campaign (no model
+            is run to show it): null when never identified; as identified while the campaign's runs are the ones it
+            used; "stale" (with the record under "identified") once a run was added or deleted since, until the next
+            identification computes it again.
+          oneOf:
+            - {type: 'null'}
+            - {$ref: '#/components/schemas/StoredMassMoment'}
+            - type: object
+              additionalProperties: false
+              required: [status, reason, identified]
+              properties:
+                status: {type: string, enum: [stale]}
+                reason: {type: string}
+                identified: {$ref: '#/components/schemas/StoredMassMoment'}
+    StoredMassMoment:
+      type: object
+      additionalProperties: false
+      required: [status, runs]
+      description: What a campaign keeps of an identification's mass moment (CampaignMassMoment without the per-run model z).
+      properties:
+        status: {type: string, enum: [identified, undetermined]}
+        model: {type: string, enum: [case, identified], description: The model that identification's comparisons used.}
+        reason: {type: string}
+        estimate_kg_m: {type: number}
+        sd_kg_m: {type: number, description: The estimate's standard error.}
+        ci95_kg_m: {type: number, description: 95 % half-width.}
+        dof: {type: integer}
+        entries: {type: integer}
+        residual_rms: {type: number}
+        case_kg_m: {type: number}
+        runs: {type: array, items: {type: string}, description: 'The ids of the runs it used, oldest first.'}
+        identified_at: {type: string, format: date-time}
     CampaignCam:
       type: object
       additionalProperties: false

@@ -1,5 +1,7 @@
 #include "cyclo/api/campaign.h"
 
+#include <algorithm>
+
 #include "cyclo/api/harmonics.h"
 #include "cyclo/rig/identification.h"
 #include "cyclo/rotor/inertial_loads.h"
@@ -390,6 +392,33 @@ MassMomentStep campaign_mass_moment(const json& case_request, const std::vector<
                                  {"hub_loads", "total"}};
   }
   return step;
+}
+
+json mass_moment_record(const json& report, const std::vector<CampaignRunRef>& runs, const std::string& identified_at) {
+  json out = json::object();
+  for (const char* k : {"status", "reason", "estimate_kg_m", "sd_kg_m", "ci95_kg_m", "dof", "entries", "residual_rms", "case_kg_m",
+                        "model"})
+    if (report.contains(k)) out[k] = report.at(k);
+  json ids = json::array();
+  for (const auto& r : runs) ids.push_back(r.id);
+  out["runs"] = ids;
+  if (!identified_at.empty()) out["identified_at"] = identified_at;
+  return out;
+}
+
+json mass_moment_now(const json& record, const std::vector<std::string>& run_ids) {
+  if (record.is_null()) return nullptr;
+  const json& used = record.at("runs");
+  std::vector<std::string> then;
+  for (const auto& id : used) then.push_back(id.get<std::string>());
+  if (then == run_ids) return record;
+  std::size_t added = 0, deleted = 0;
+  for (const auto& id : run_ids) added += std::find(then.begin(), then.end(), id) == then.end();
+  for (const auto& id : then) deleted += std::find(run_ids.begin(), run_ids.end(), id) == run_ids.end();
+  return {{"status", "stale"},
+          {"reason", "the campaign's runs changed since the identification (" + std::to_string(added) + " added, " +
+                         std::to_string(deleted) + " deleted): identify again for the mass moment of these runs"},
+          {"identified", record}};
 }
 
 json run_campaign_identification(const json& case_request_as_given, const json& harmonics, const std::vector<CampaignRunRef>& runs,

@@ -111,6 +111,8 @@ api::json run_campaign_command(const api::json& req, const Options& opt) {
   out.update(controller.is_null() ? api::run_campaign_identification(head.case_request, head.harmonics, refs, params, {}, cut)
                                   : api::run_campaign_controller(head.case_request, head.harmonics, controller, refs, params, {}, cut));
   if (params.order_cam) out["cam_dir"] = opt.out_dir;
+  // What a stored campaign keeps of it (GET /v1/campaigns/{id}'s "mass_moment"): the runs named by position.
+  if (out["mass_moment"].is_object()) out["campaign"] = {{"mass_moment", api::mass_moment_record(out["mass_moment"], refs, "")}};
   if (const api::json& mm = out["mass_moment"]; !opt.quiet && mm.is_object()) {
     if (mm.value("status", "") == "identified")
       std::fprintf(stderr, "cyclo campaign: blade mass moment m x_g %.4g +- %.2g kg m (95 %%; the case's %.4g), model side: %s\n",

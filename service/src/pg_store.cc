@@ -131,6 +131,11 @@ CREATE TABLE job_chunks (
 );
 CREATE INDEX job_chunks_by_state ON job_chunks (state, lease_expires_at);
 )sql",
+    // 11: the blade mass moment m x_g a campaign's identification fitted (JSON, with the ids of the runs it used);
+    // NULL: never identified.
+    R"sql(
+ALTER TABLE campaigns ADD COLUMN mass_moment TEXT;
+)sql",
 };
 
 json parse_stored(const std::string& text) { return text.empty() ? json() : json::parse(text); }
@@ -186,12 +191,13 @@ CamSummary cam_row(const pg::Result& r, int i) {
 
 const char* const kCampaignColumns =
     "SELECT c.id, c.created_at, c.name, c.request, c.harmonics, "
-    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration, c.controller FROM campaigns c ";
+    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration, c.controller, c.mass_moment FROM campaigns c ";
 CampaignRecord campaign_row(const pg::Result& r, int i) {
   CampaignRecord c{r.text(i, 0), r.text(i, 1), r.text(i, 2), parse_stored(r.text(i, 3)), parse_stored(r.text(i, 4)),
                    r.int64(i, 5)};
   if (!r.is_null(i, 6)) c.calibration = r.text(i, 6);
   if (!r.is_null(i, 7)) c.controller = parse_stored(r.text(i, 7));
+  if (!r.is_null(i, 8)) c.mass_moment = parse_stored(r.text(i, 8));
   return c;
 }
 
@@ -548,10 +554,10 @@ void PgStore::put_campaign(const CampaignRecord& c) {
   run([&](pg::Connection& db) {
     pg::Transaction tx(db);
     check_quota(db, api::json_text(c.request).size() + c.name.size());
-    db.exec("INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller) "
-            "VALUES ($1, $2, $3, $4, $5, $6, $7)",
+    db.exec("INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller, mass_moment) "
+            "VALUES ($1, $2, $3, $4, $5, $6, $7, $8)",
             {c.id, c.created_at, c.name, api::json_text(c.request), api::json_text(c.harmonics), c.calibration,
-             pg::Param::text_or_null(json_or_empty(c.controller))});
+             pg::Param::text_or_null(json_or_empty(c.controller)), pg::Param::text_or_null(json_or_empty(c.mass_moment))});
     tx.commit();
   });
 }
@@ -563,6 +569,18 @@ bool PgStore::set_campaign_controller(const std::string& id, const json& control
     if (!text.empty()) check_quota(db, text.size());
     const bool found =
         db.exec("UPDATE campaigns SET controller = $2 WHERE id = $1", {id, pg::Param::text_or_null(text)}).affected() > 0;
+    tx.commit();
+    return found;
+  });
+}
+
+bool PgStore::set_campaign_mass_moment(const std::string& id, const json& mass_moment) {
+  return run([&](pg::Connection& db) {
+    pg::Transaction tx(db);
+    const std::string text = json_or_empty(mass_moment);
+    if (!text.empty()) check_quota(db, text.size());
+    const bool found =
+        db.exec("UPDATE campaigns SET mass_moment = $2 WHERE id = $1", {id, pg::Param::text_or_null(text)}).affected() > 0;
     tx.commit();
     return found;
   });

@@ -138,6 +138,11 @@ CREATE TABLE job_chunks (
 );
 CREATE INDEX job_chunks_by_state ON job_chunks (state, lease_expires_at);
 )sql",
+    // 11: the blade mass moment m x_g a campaign's identification fitted (JSON, with the ids of the runs it used);
+    // NULL: never identified, as for every campaign stored before this version.
+    R"sql(
+ALTER TABLE campaigns ADD COLUMN mass_moment TEXT;
+)sql",
 };
 
 class Stmt {
@@ -556,13 +561,14 @@ std::vector<std::pair<std::string, long long>> SqliteStore::job_counts() {
 namespace {
 const char* const kCampaignColumns =
     "SELECT c.id, c.created_at, c.name, c.request, c.harmonics, "
-    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration, c.controller FROM campaigns c ";
+    "(SELECT count(*) FROM runs r WHERE r.campaign_id = c.id), c.calibration, c.controller, c.mass_moment FROM campaigns c ";
 
 CampaignRecord campaign_row(const Stmt& s) {
   CampaignRecord c{s.col_text(0), s.col_text(1), s.col_text(2), parse_stored(s.col_text(3)), parse_stored(s.col_text(4)),
                    s.col_int(5)};
   if (!s.col_null(6)) c.calibration = s.col_text(6);
   if (!s.col_null(7)) c.controller = parse_stored(s.col_text(7));
+  if (!s.col_null(8)) c.mass_moment = parse_stored(s.col_text(8));
   return c;
 }
 }  // namespace
@@ -571,11 +577,12 @@ void SqliteStore::put_campaign(const CampaignRecord& c) {
   std::lock_guard lock(mu_);
   check_quota(api::json_text(c.request).size() + c.name.size());
   transaction([&] {
-    Stmt s(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller) "
-                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)");
+    Stmt s(db_, "INSERT INTO campaigns (id, created_at, name, request, harmonics, calibration, controller, mass_moment) "
+                "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
     s.text(1, c.id).text(2, c.created_at).text(3, c.name).text(4, api::json_text(c.request)).text(5, api::json_text(c.harmonics));
     if (c.calibration) s.text(6, *c.calibration); else s.null(6);
     if (!c.controller.is_null()) s.text(7, api::json_text(c.controller)); else s.null(7);
+    if (!c.mass_moment.is_null()) s.text(8, api::json_text(c.mass_moment)); else s.null(8);
     s.step();
   });
 }
@@ -588,6 +595,20 @@ bool SqliteStore::set_campaign_controller(const std::string& id, const json& con
     Stmt s(db_, "UPDATE campaigns SET controller = ?2 WHERE id = ?1");
     s.text(1, id);
     if (!controller.is_null()) s.text(2, api::json_text(controller)); else s.null(2);
+    s.step();
+    found = sqlite3_changes(db_) > 0;
+  });
+  return found;
+}
+
+bool SqliteStore::set_campaign_mass_moment(const std::string& id, const json& mass_moment) {
+  std::lock_guard lock(mu_);
+  if (!mass_moment.is_null()) check_quota(api::json_text(mass_moment).size());
+  bool found = false;
+  transaction([&] {
+    Stmt s(db_, "UPDATE campaigns SET mass_moment = ?2 WHERE id = ?1");
+    s.text(1, id);
+    if (!mass_moment.is_null()) s.text(2, api::json_text(mass_moment)); else s.null(2);
     s.step();
     found = sqlite3_changes(db_) > 0;
   });

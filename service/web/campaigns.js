@@ -279,6 +279,7 @@ async function show(id, {scroll = false} = {}) {
     (campaignCaseText(c) ? ' · ' + campaignCaseText(c) : '');
   drawCase(c);
   showCampaignCalibration(c);
+  showMassMoment(c.mass_moment);  // the last identification's, as stored with the campaign
   if (!sameCampaign) {
     selectedRun = null;
     runDetail = null;
@@ -956,6 +957,10 @@ function showMassMoment(mm) {
   const p = $('mass_moment');
   p.hidden = !mm;
   if (!mm) return;
+  if (mm.status === 'stale') {  // stored with the campaign, for runs since added or deleted
+    p.textContent = `Blade mass moment m x_g: ${mm.reason}.`;
+    return;
+  }
   const used = mm.model === 'identified' ? 'the comparisons use it (total hub load)' : "the comparisons use the case's blade";
   p.textContent = mm.status !== 'identified' ? `Blade mass moment m x_g: not determined (${mm.reason}); ${used}.`
     : `Blade mass moment m x_g from ${mm.runs.length} runs: ${expo(mm.estimate_kg_m)} ± ${expo(mm.ci95_kg_m)} kg m (95 %, sd ${expo(mm.sd_kg_m)})` +

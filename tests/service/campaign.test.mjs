@@ -708,6 +708,77 @@ test('stored calibrations: shaker records in, tables out, used by name in reduct
   assert.equal(detail.json.reduction.calibration.name, name);
 });
 
+// The identified m x_g is part of the campaign's state: stored by the identification with the runs it used, shown
+// by GET /v1/campaigns/{id} as the least-squares fit of those runs' stored data gives it (the oracle below: the
+// runs' measured z and the model z stored with them, and the inertial z per unit m x_g from two performance
+// evaluations), marked stale once a run is added and current again when the runs are those it used.
+test('a campaign keeps the mass moment its identification fitted and marks it stale when its runs change', async () => {
+  const MXG = 0.05 * 0.006;  // the rig's blade: 50 g, centre of gravity 6 mm behind the pitch axis
+  const plant = {...CASE, rotor: {blade_mass_kg: 0.05, cg_behind_pitch_axis_m: 0.006, pitch_inertia_kg_m2: 1e-5},
+                 model: {hub_loads: 'total'}};
+  const c = await newCampaign('stored m x_g');
+  const fresh = await call('GET', `/v1/campaigns/${c.id}`);
+  assert.equal(fresh.json.mass_moment, null, 'never identified');
+  const inputs = [[], [{harmonic: 3, sine_deg: 3}], [{harmonic: 3, cosine_deg: 3}], [{harmonic: 3, sine_deg: 1}]];
+  const kinds = ['baseline', 'perturbation', 'perturbation', 'other'];
+  const unit = [];
+  for (const [k, hhc] of inputs.entries()) {
+    const total = await call('POST', '/v1/performance', {body: {...plant, hhc}});
+    assert.equal(total.status, 200, total.text);
+    const aero = await modelZ(hhc);
+    unit.push(total.json.vibration.z.map((z, i) => (z - aero.z[i]) / MXG));
+    // The measurement: the rig's total hub load and a fixed scatter pattern standing for noise.
+    const z = total.json.vibration.z.map((v, i) => v + 2e-5 * (((3 * i + 5 * k) % 7) - 3));
+    await addRun(c.id, {kind: kinds[k], hhc, vibration: {z}});
+  }
+  const ident = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {}});
+  assert.equal(ident.status, 200, ident.text);
+  const shown = await call('GET', `/v1/campaigns/${c.id}`);
+  assertContract('GET', '/v1/campaigns/{id}', shown);
+  const mm = shown.json.mass_moment;
+  assert.equal(mm.status, 'identified');
+  assert.deepEqual(mm.runs, shown.json.runs.map((r) => r.id));
+  // The oracle: m x_g = sum g.(z - a) / sum g.g over every entry of every run, sd = rms residual / |g|.
+  let gg = 0, gy = 0, n = 0;
+  shown.json.runs.forEach((r, k) => r.measured.z.forEach((z, i) => {
+    gg += unit[k][i] ** 2;
+    gy += unit[k][i] * (z - r.model.z[i]);
+    ++n;
+  }));
+  const estimate = gy / gg;
+  let ss = 0;
+  shown.json.runs.forEach((r, k) => r.measured.z.forEach((z, i) => { ss += (z - r.model.z[i] - estimate * unit[k][i]) ** 2; }));
+  const sd = Math.sqrt(ss / (n - 1)) / Math.sqrt(gg);
+  // Tolerances: the fit's inertial response per unit m x_g is the model's own (rotor/inertial_loads.h), the
+  // oracle's a difference of two evaluations of 1e-3-scale z, good to ~1e-9 of it.
+  const kEstimateRelTol = 1e-6, kSdRelTol = 1e-4;
+  assert.ok(Math.abs(mm.estimate_kg_m - estimate) <= kEstimateRelTol * Math.abs(estimate), `${mm.estimate_kg_m} vs ${estimate}`);
+  assert.ok(Math.abs(mm.sd_kg_m - sd) <= kSdRelTol * sd, `${mm.sd_kg_m} vs ${sd}`);
+  assert.ok(Math.abs(estimate - MXG) < 4 * sd + 1e-3 * MXG, `the rig's ${MXG} within the scatter of ${estimate} +- ${sd}`);
+  assert.equal(mm.estimate_kg_m, ident.json.mass_moment.estimate_kg_m, 'the identification\'s own answer, stored');
+  assert.equal(mm.entries, n);
+
+  // A run added since: marked stale, the record kept beside it; deleted again: the runs it used, current.
+  const extra = await addRun(c.id, {kind: 'other', hhc: inputs[3], vibration: {z: shown.json.runs[3].measured.z}});
+  const stale = await call('GET', `/v1/campaigns/${c.id}`);
+  assertContract('GET', '/v1/campaigns/{id}', stale);
+  assert.equal(stale.json.mass_moment.status, 'stale');
+  assert.equal(stale.json.mass_moment.estimate_kg_m, undefined, 'a stale value is never shown as current');
+  assert.match(stale.json.mass_moment.reason, /1 added, 0 deleted/);
+  assert.deepEqual(stale.json.mass_moment.identified, mm);
+  assert.equal((await call('DELETE', `/v1/campaigns/${c.id}/runs/${extra.json.id}`)).status, 204);
+  assert.deepEqual((await call('GET', `/v1/campaigns/${c.id}`)).json.mass_moment, mm);
+  const gone = await call('DELETE', `/v1/campaigns/${c.id}/runs/${shown.json.runs[3].id}`);
+  assert.equal(gone.status, 204);
+  assert.match((await call('GET', `/v1/campaigns/${c.id}`)).json.mass_moment.reason, /0 added, 1 deleted/);
+  // Identified again: the three runs left (the baseline and both perturbations).
+  assert.equal((await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {}})).status, 200);
+  const again = (await call('GET', `/v1/campaigns/${c.id}`)).json.mass_moment;
+  assert.equal(again.status, 'identified');
+  assert.equal(again.runs.length, 3);
+  assert.equal(again.entries, 3 * unit[0].length);
+});
+
 // One codec: `cyclo campaign` on a file of the same runs answers what the stored campaign answers.
 test('the CLI campaign and the stored campaign identify the same matrix and single step', async () => {
   const c = await newCampaign('cli twin');
@@ -731,6 +802,11 @@ test('the CLI campaign and the stored campaign identify the same matrix and sing
   assert.equal(svc2.json.mass_moment.status, 'identified');
   assert.equal(svc2.json.mass_moment.model, 'case');
   assert.equal(cli.mass_moment.estimate_kg_m, svc2.json.mass_moment.estimate_kg_m);
+  // What the stored campaign keeps of it, and what the CLI prints as the campaign's (its runs by position).
+  const kept = (await call('GET', `/v1/campaigns/${c.id}`)).json.mass_moment;
+  assert.equal(kept.estimate_kg_m, svc2.json.mass_moment.estimate_kg_m);
+  assert.equal(cli.campaign.mass_moment.estimate_kg_m, kept.estimate_kg_m);
+  assert.deepEqual(cli.campaign.mass_moment.runs, ['runs/0', 'runs/1', 'runs/2', 'runs/3']);
   assert.ok(Math.abs(svc2.json.mass_moment.estimate_kg_m) < 1e-9 * svc2.json.mass_moment.case_kg_m, svc2.json.mass_moment.estimate_kg_m);
   const svc3 = await call('POST', `/v1/campaigns/${c.id}/identification`, {body: {mass_moment: 'identified'}});
   assert.equal(svc3.status, 200, svc3.text);

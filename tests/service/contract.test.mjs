@@ -16,7 +16,7 @@ test('GET /healthz, /openapi.yaml, / and the page assets', async () => {
   const h = await call('GET', '/healthz');
   assert.equal(h.status, 200);
   assertContract('GET', '/healthz', h);
-  assert.equal(h.json.schema_version, 10);
+  assert.equal(h.json.schema_version, 11);
   assert.equal(h.json.store, STORE, 'the backend the suite runs on (CYCLO_TEST_STORE)');
   assert.match(h.headers.get('x-request-id'), /^[0-9A-Z]{26}$/);
 

@@ -204,7 +204,7 @@ test('two services on one PostgreSQL database: one schema, a cam stored by one i
     for (const svc of [a, b]) {
       const h = await request(svc.base, 'GET', '/healthz');
       assert.equal(h.status, 200);
-      assert.equal(h.json.schema_version, 10);
+      assert.equal(h.json.schema_version, 11);
       assert.equal(h.json.store, 'postgresql');
     }
     const c = await request(a.base, 'POST', '/v1/cams', {body: smallCam});

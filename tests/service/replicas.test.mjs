@@ -189,11 +189,11 @@ test('two replicas started at once on an empty database: one schema, no error', 
     for (const svc of [a, b]) {
       const h = await request(svc.base, 'GET', '/healthz');
       assert.equal(h.status, 200);
-      assert.equal(h.json.schema_version, 10);
+      assert.equal(h.json.schema_version, 11);
       assert.equal(h.json.store, 'postgresql');
       assert.ok(!svc.lines.some((l) => /"level":"error"/.test(l)), svc.lines.join('\n'));
     }
-    assert.equal(sql(uri, 'SELECT count(*), min(version), max(version) FROM schema_version'), '1|10|10');
+    assert.equal(sql(uri, 'SELECT count(*), min(version), max(version) FROM schema_version'), '1|11|11');
     assert.equal(sql(uri, "SELECT count(*) FROM information_schema.tables WHERE table_name = 'job_chunks'"), '1');
     // Both serve the same store and queue: a job submitted to one is read and cancelled through the other.
     const j = await request(a.base, 'POST', '/v1/sweeps', {body: SWEEP});

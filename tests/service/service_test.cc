@@ -270,6 +270,7 @@ TEST(Store, MigratesCamsAtomicallyAndMarksInterruptedJobs) {
 // undone, newest first (one entry per migration, so a new one is one line here, not an edit of every test).
 void roll_back_to(const std::filesystem::path& dir, int version) {
   static const std::map<int, const char*> undo = {
+      {11, "ALTER TABLE campaigns DROP COLUMN mass_moment;"},
       {10, "DROP TABLE job_chunks; ALTER TABLE jobs DROP COLUMN chunk_count; ALTER TABLE jobs DROP COLUMN owner; "
            "ALTER TABLE jobs DROP COLUMN replicas;"},
       {9, "ALTER TABLE cams DROP COLUMN notes; ALTER TABLE cams DROP COLUMN label;"},
@@ -484,6 +485,40 @@ TEST(Store, MigratesAVersion5DatabaseToCampaignControllers) {
   std::filesystem::remove_all(dir);
 }
 
+// Version 11: a campaign's identified mass moment. A version-10 database's campaigns come back with none
+// (never identified); setting and clearing one survives a reopen; an unknown campaign is not found; the
+// controller settings stored beside it are untouched.
+TEST(Store, MigratesAVersion10DatabaseToStoredMassMoments) {
+  const auto dir = temp_dir("store-v10");
+  CampaignRecord c{new_ulid(), now_rfc3339(), "rig", json{{"operating_point", {{"rpm", 600}}}}, json::array({3}), 0};
+  const json settings = {{"identification", "rls"}};
+  {
+    SqliteStore s(dir);
+    s.put_campaign(c);
+    ASSERT_TRUE(s.set_campaign_controller(c.id, settings));
+  }
+  ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 10));
+  const json mm = {{"status", "identified"}, {"estimate_kg_m", 0.0123}, {"sd_kg_m", 0.0004},
+                   {"runs", json::array({new_ulid(), new_ulid()})}, {"identified_at", now_rfc3339()}};
+  {
+    SqliteStore s(dir);
+    EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
+    ASSERT_TRUE(s.campaign(c.id));
+    EXPECT_TRUE(s.campaign(c.id)->mass_moment.is_null());
+    EXPECT_TRUE(s.set_campaign_mass_moment(c.id, mm));
+    EXPECT_FALSE(s.set_campaign_mass_moment(new_ulid(), mm));
+  }
+  {
+    SqliteStore s(dir);
+    EXPECT_EQ(s.campaign(c.id)->mass_moment, mm);
+    EXPECT_EQ(s.campaign(c.id)->controller, settings);
+    EXPECT_EQ(s.list_campaigns(10, std::nullopt).at(0).mass_moment, mm);
+    EXPECT_TRUE(s.set_campaign_mass_moment(c.id, nullptr));
+    EXPECT_TRUE(s.campaign(c.id)->mass_moment.is_null());
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Version 7: a cam keeps its 3MF package; a version-6 database's cams come back without one (and still with
 // their STL), a draft without a mesh stores none, and the 3MF counts against the quota.
 TEST(Store, MigratesAVersion6DatabaseToStored3mf) {
@@ -587,7 +622,7 @@ TEST(Store, MigratesAVersion9DatabaseToJobChunks) {
   ASSERT_NO_FATAL_FAILURE(roll_back_to(dir, 9));
   {
     SqliteStore s(dir);
-    EXPECT_EQ(s.schema_version(), 10);
+    EXPECT_EQ(s.schema_version(), Store::kSchemaVersion);
     const auto j = s.job(job.id);
     ASSERT_TRUE(j);
     EXPECT_EQ(j->state, "succeeded");

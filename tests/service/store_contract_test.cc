@@ -309,6 +309,36 @@ TEST_P(StoreContract, CampaignsRunsAndTheirCams) {
   EXPECT_TRUE(s.campaign_cams(new_ulid()).empty());
 }
 
+// The identified mass moment (schema 11): stored with the campaign as given (doubles to the last bit, the runs'
+// ids in order), beside the controller settings; listed too; cleared with null; an unknown campaign is false.
+TEST_P(StoreContract, ACampaignKeepsItsIdentifiedMassMoment) {
+  Store& s = *store_;
+  CampaignRecord c = make_campaign("rig M");
+  s.put_campaign(c);
+  EXPECT_TRUE(s.campaign(c.id)->mass_moment.is_null());
+  const json controller = {{"identification", "rls"}};
+  ASSERT_TRUE(s.set_campaign_controller(c.id, controller));
+  const json mm = {{"status", "identified"},       {"estimate_kg_m", 0.1 + 0.2},  {"sd_kg_m", 1.0 / 3.0},
+                   {"ci95_kg_m", 2.0 / 3.0},         {"dof", 15},                   {"entries", 16},
+                   {"runs", json::array({new_ulid(), new_ulid()})}, {"identified_at", now_rfc3339()}};
+  EXPECT_TRUE(s.set_campaign_mass_moment(c.id, mm));
+  EXPECT_FALSE(s.set_campaign_mass_moment(new_ulid(), mm));
+  const auto back = s.campaign(c.id);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->mass_moment, mm);
+  EXPECT_EQ(back->mass_moment.at("estimate_kg_m").get<double>(), 0.1 + 0.2);
+  EXPECT_EQ(back->controller, controller);
+  bool listed = false;
+  for (const auto& l : s.list_campaigns(100, std::nullopt))
+    if (l.id == c.id) listed = l.mass_moment == mm;
+  EXPECT_TRUE(listed);
+  const json undetermined = {{"status", "undetermined"}, {"reason", "no runs"}, {"runs", json::array()}};
+  EXPECT_TRUE(s.set_campaign_mass_moment(c.id, undetermined));
+  EXPECT_EQ(s.campaign(c.id)->mass_moment, undetermined);
+  EXPECT_TRUE(s.set_campaign_mass_moment(c.id, nullptr));
+  EXPECT_TRUE(s.campaign(c.id)->mass_moment.is_null());
+}
+
 TEST_P(StoreContract, CalibrationsAndAerofoilsAreUniqueByName) {
   Store& s = *store_;
   const json axes = {{"fx", {{"source", "table"}, {"points", json::array()}}}};

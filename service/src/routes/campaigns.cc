@@ -73,8 +73,15 @@ class CampaignRoutes {
     const CampaignRecord c = find_campaign(m);
     json out = campaign_doc(c);
     json runs = json::array();
-    for (const auto& r : s_.store.runs(c.id)) runs.push_back(run_doc(r, model_at(c, r)));
+    std::vector<std::string> run_ids;
+    for (const auto& r : s_.store.runs(c.id)) {
+      runs.push_back(run_doc(r, model_at(c, r)));
+      run_ids.push_back(r.id);
+    }
     out["runs"] = runs;
+    // The mass moment its last identification fitted, as stored (no model run here), or stale when the runs
+    // changed since.
+    out["mass_moment"] = api::mass_moment_now(c.mass_moment, run_ids);
     // The cams ordered from the campaign, in order, with what each was for.
     json cams = json::array();
     for (const auto& k : s_.store.campaign_cams(c.id)) {
@@ -183,6 +190,10 @@ class CampaignRoutes {
     }));
     ticket.reset();
     s_.metrics.count_evaluations("identification");
+    // The mass moment is part of the campaign's state from now on: kept with the runs it used (GET shows it
+    // without running the model, and marks it stale once the runs change).
+    if (out.contains("mass_moment") && out.at("mass_moment").is_object())
+      s_.store.set_campaign_mass_moment(c.id, api::mass_moment_record(out.at("mass_moment"), runs, now_rfc3339()));
     send_json(res, 200, out);
   }
 

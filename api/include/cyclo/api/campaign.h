@@ -143,6 +143,15 @@ struct MassMomentStep {
 };
 MassMomentStep campaign_mass_moment(const json& case_request, const std::vector<CampaignRunRef>& runs,
                                     const IdentificationParams& params, const Limits& limits = {});
+/// What a campaign keeps of its identification's mass moment (the service stores it with the campaign, schema 11;
+/// `cyclo campaign` prints it as "campaign"."mass_moment"): the report (campaign_mass_moment's) without
+/// "model_case" and the per-run model z, with "runs" the ids of the runs it used, in order, and "identified_at"
+/// (when not empty).
+json mass_moment_record(const json& report, const std::vector<CampaignRunRef>& runs, const std::string& identified_at);
+/// The record as a campaign shows it, read without running the model: as kept while `run_ids` (the campaign's
+/// runs now, oldest first) are the runs it used; else {"status": "stale", "reason", "identified": record} (a run
+/// added or deleted since: the next identification computes it again); null when there is none.
+json mass_moment_now(const json& record, const std::vector<std::string>& run_ids);
 IdentificationParams decode_identification_params(Reader& root);
 /// The same from a whole body (the service's; an empty body is {}), finished.
 IdentificationParams decode_identification_params(const json& body);

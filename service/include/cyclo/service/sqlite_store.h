@@ -57,6 +57,7 @@ class SqliteStore final : public Store {
 
   void put_campaign(const CampaignRecord& campaign) override;
   bool set_campaign_controller(const std::string& id, const json& controller) override;
+  bool set_campaign_mass_moment(const std::string& id, const json& mass_moment) override;
   std::optional<CampaignRecord> campaign(const std::string& id) override;
   std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before) override;
   void put_run(const RunRecord& run) override;

@@ -90,6 +90,10 @@ struct CampaignRecord {
   long long run_count = 0;
   std::optional<std::string> calibration;  ///< the stored calibration its runs' reductions use by default
   json controller;  ///< closed-loop settings (api/campaign_controller.h), or null: the batch identification
+  /// The blade mass moment m x_g its last identification fitted (schema 11): api::identify_mass_moment's answer
+  /// without the per-run model z, with "runs" the ids of the runs it used and "identified_at"; or
+  /// {"status": "undetermined", "reason", "runs", "identified_at"}; null: never identified.
+  json mass_moment;
 };
 
 /// A stored calibration: the rig's transfer functions as tables, under a unique name.
@@ -170,7 +174,7 @@ enum class CamDeletion { kDeleted, kNotFound, kInUse };
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 10;
+  static constexpr int kSchemaVersion = 11;
 
   Store() = default;
   virtual ~Store() = default;
@@ -218,6 +222,9 @@ class Store {
   virtual void put_campaign(const CampaignRecord& campaign) = 0;
   /// Sets a campaign's controller settings (null: back to the batch identification); false when no such campaign.
   virtual bool set_campaign_controller(const std::string& id, const json& controller) = 0;
+  /// Sets a campaign's identified mass moment (CampaignRecord::mass_moment; null clears it); false when no such
+  /// campaign.
+  virtual bool set_campaign_mass_moment(const std::string& id, const json& mass_moment) = 0;
   virtual std::optional<CampaignRecord> campaign(const std::string& id) = 0;
   /// Newest first, like list_cams.
   virtual std::vector<CampaignRecord> list_campaigns(int limit, const std::optional<std::string>& before) = 0;
