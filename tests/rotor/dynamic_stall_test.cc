@@ -436,6 +436,62 @@ TEST(PeriodicSolution, ConvergesAndReportsRevolutionsAndResidual) {
   }
 }
 
+TEST(PeriodicSolution, ClosedFormIsTheMarchedSolutionWhereItIsExact) {
+  // PeriodicOptions::closed_form: hgm and oye without a cutout blend take the closed-form states at every
+  // sample (0 revolutions), and they are the march's periodic solution: every output within 1e-12 of the
+  // marched ones (round-off of the recursions summed in another order), derivatives (Jet<2>: the mean angle
+  // and the pitch-rate scale) within 1e-10 relative. hgm_vortex (switched vortex) and a case reaching the cutout
+  // (|alpha_ac| up to 47 deg) march as without the option.
+  constexpr double kOutputs = 1e-12, kDerivatives = 1e-10;
+  PeriodicOptions closed;
+  closed.closed_form = true;
+  for (auto form : {DynamicStallFormulation::hgm, DynamicStallFormulation::oye, DynamicStallFormulation::hgm_vortex}) {
+    SCOPED_TRACE(to_string(form));
+    DynamicStallOptions o;
+    o.formulation = form;
+    const DynamicStallModel model(default_aerofoil(), 0.05, o);
+    const auto dt = rotor_dt();
+    using J = Jet<2>;
+    const auto u = rotor_inputs<J>(J::variable(5.0 * kRadPerDeg, 0), 15.0 * kRadPerDeg, 1.0, J::variable(1.0, 1));
+    const auto marched = periodic_solution<J>(model, u, dt);
+    const auto cf = periodic_solution<J>(model, u, dt, closed);
+    ASSERT_TRUE(cf.converged);
+    ASSERT_EQ(cf.outputs.size(), marched.outputs.size());
+    if (form == DynamicStallFormulation::hgm_vortex) {
+      EXPECT_EQ(cf.revolutions, marched.revolutions);
+    } else {
+      EXPECT_EQ(cf.revolutions, 0);
+    }
+    double worst = 0.0, worst_d = 0.0;
+    for (std::size_t j = 0; j < u.size(); ++j) {
+      for (auto m : {&DynamicStallOutput<J>::cl, &DynamicStallOutput<J>::cd, &DynamicStallOutput<J>::cm}) {
+        const J& a = cf.outputs[j].*m;
+        const J& b = marched.outputs[j].*m;
+        worst = std::max(worst, std::abs(a.v - b.v));
+        for (int k = 0; k < 2; ++k) worst_d = std::max(worst_d, std::abs(a.d[k] - b.d[k]) / (1.0 + std::abs(b.d[k])));
+      }
+    }
+    EXPECT_LT(worst, kOutputs);
+    EXPECT_LT(worst_d, kDerivatives);
+    std::printf("[ closed   ] %s: %d revolutions (march %d), outputs %.1e, derivatives %.1e\n", to_string(form),
+                cf.revolutions, marched.revolutions, worst, worst_d);
+  }
+  // Into the cutout (40..45 deg of |alpha_ac|): not exact, so it marches.
+  DynamicStallOptions o;
+  const DynamicStallModel model(default_aerofoil(), 0.05, o);
+  const auto u = rotor_inputs<double>(20.0 * kRadPerDeg, 27.0 * kRadPerDeg, 1.0, 1.0);
+  const auto dt = rotor_dt();
+  std::vector<PreparedInput<double>> q;
+  for (const auto& v : u) q.push_back(model.prepare(v));
+  std::vector<std::array<double, 5>> states;
+  EXPECT_FALSE(model.periodic_states<double>(q, dt, &states));
+  const auto marched = periodic_solution<double>(model, u, dt);
+  const auto cf = periodic_solution<double>(model, u, dt, closed);
+  EXPECT_GE(cf.revolutions, 2);
+  EXPECT_EQ(cf.revolutions, marched.revolutions);
+  EXPECT_EQ(cf.outputs.back().cl, marched.outputs.back().cl);
+}
+
 class ExactDerivatives : public ::testing::TestWithParam<DynamicStallFormulation> {};
 
 TEST_P(ExactDerivatives, AgreeWithCentralDifferences) {

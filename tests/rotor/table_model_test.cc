@@ -137,7 +137,12 @@ TEST(TableModels, Invariant8DynamicStallHeldAttachedIsAttached) {
   const PerformanceResult t = RotorModel(l.table).evaluate();
   expect_same_rotor(t, RotorModel(l.attached).evaluate(), kRoundOff);
   EXPECT_TRUE(t.aerodynamics.converged);
-  EXPECT_GE(t.aerodynamics.revolutions, 2);
+  // The closed form (0 revolutions) and the march agree to round-off here too.
+  PerformanceCase marched = l.table;
+  marched.model.dynamic_stall.closed_form = false;
+  const PerformanceResult m = RotorModel(marched).evaluate();
+  EXPECT_GE(m.aerodynamics.revolutions, 2);
+  expect_same_rotor(t, m, kRoundOff);
   const LinearLimit v = linear_limit("dynamic_stall", TableAngle::kVirtualCamber, 0.05);
   expect_same_lift_at_fixed_inflow(v.attached, v.table);
 }
@@ -219,7 +224,9 @@ TEST(TableModels, DefaultCaseUnderEveryOptionIsFinitePeriodicWithOnlyBladePassin
     EXPECT_TRUE(r.aerodynamics.converged);
     for (double z : r.vibration.z) EXPECT_TRUE(std::isfinite(z));
     if (o.aerodynamics == "dynamic_stall") {
-      EXPECT_GE(r.aerodynamics.revolutions, 2);
+      // hgm and oye: the closed form (no cutout blend at the default case); hgm_vortex marches.
+      if (o.formulation == DynamicStallFormulation::hgm_vortex) EXPECT_GE(r.aerodynamics.revolutions, 2);
+      else EXPECT_EQ(r.aerodynamics.revolutions, 0);
       EXPECT_LT(r.aerodynamics.periodicity_residual, c.model.dynamic_stall.periodic_tolerance);
     } else {
       EXPECT_EQ(r.aerodynamics.revolutions, 0);
@@ -249,6 +256,51 @@ TEST(TableModels, DefaultCaseUnderEveryOptionIsFinitePeriodicWithOnlyBladePassin
     const std::vector<double>& re = channel(r.history, "reynolds");
     const double k = r.density_kg_m3 * c.rotor.chord_m / c.air.viscosity_pa_s;
     for (std::size_t j = 0; j < re.size(); j += 37) EXPECT_NEAR(re[j], k * r.history.speed_m_s[j], 1e-9 * re[j]);
+  }
+}
+
+TEST(TableModels, ClosedFormPeriodicStateGivesTheMarchedAnswer) {
+  // The closed-form periodic state (DynamicStallSettings::closed_form, hgm and oye) against the march it
+  // replaces, at the default case and with a 3/Rev input of 3 deg (every dynamic-stall option with f_st
+  // monotone and openfast, both table angles). The march stops when no sample's C_L, C_D or C_M changes by
+  // more than periodic_tolerance (1e-9) between revolutions, which bounds a hub harmonic's change by 2e-9 in
+  // C_T units (the README's model section: blade force per C_L at most 0.2 of the reference, 4 blades, 2 for
+  // a Fourier coefficient); the closed form is the march's own fixed point, so the two revolutions differ by
+  // less than that. The inflow fixed point then takes the same iterations (checked) and its map contracts, so
+  // the converged C_T, 4/Rev amplitudes and z agree within that bound too; the inflow tolerance (1e-4) does
+  // not enter, since both stop on the same iterate. Measured: ~1e-15.
+  constexpr double kPeriodicBound = 2e-9;
+  for (const Option& o : every_option()) {
+    if (o.aerodynamics != "dynamic_stall" || o.formulation == DynamicStallFormulation::hgm_vortex) continue;
+    for (double amplitude_deg : {0.0, 3.0}) {
+      SCOPED_TRACE(o.name + " 3/Rev " + std::to_string(amplitude_deg) + " deg");
+      PerformanceCase c = with(o);
+      if (amplitude_deg > 0.0)
+        c.harmonics = {HarmonicInput{3, amplitude_deg * kRadPerDeg * std::cos(0.5), amplitude_deg * kRadPerDeg * std::sin(0.5)}};
+      const PerformanceResult closed = RotorModel(c).evaluate();
+      c.model.dynamic_stall.closed_form = false;
+      const PerformanceResult marched = RotorModel(c).evaluate();
+      EXPECT_EQ(closed.aerodynamics.revolutions, 0);
+      EXPECT_GE(marched.aerodynamics.revolutions, 2);
+      EXPECT_TRUE(marched.aerodynamics.converged);
+      EXPECT_EQ(closed.inflow.iterations, marched.inflow.iterations);
+      EXPECT_NEAR(closed.mean.ct, marched.mean.ct, kPeriodicBound);
+      EXPECT_NEAR(closed.mean.cp, marched.mean.cp, kPeriodicBound);
+      ASSERT_EQ(closed.ctx.size(), marched.ctx.size());
+      int blade_passing = 0;
+      for (std::size_t i = 0; i < closed.ctx.size(); ++i) {
+        if (closed.ctx[i].n != c.rotor.blade_count) continue;
+        ++blade_passing;
+        EXPECT_NEAR(closed.ctx[i].amplitude, marched.ctx[i].amplitude, kPeriodicBound);
+        EXPECT_NEAR(closed.cty[i].amplitude, marched.cty[i].amplitude, kPeriodicBound);
+      }
+      EXPECT_EQ(blade_passing, 1);
+      ASSERT_EQ(closed.vibration.z.size(), marched.vibration.z.size());
+      EXPECT_LT(max_abs_diff(closed.vibration.z, marched.vibration.z), kPeriodicBound);
+      std::printf("[ closed   ] %s, 3/Rev %.0f deg: C_T %.1e, z %.1e from the march (%d revolutions)\n", o.name.c_str(),
+                  amplitude_deg, std::abs(closed.mean.ct - marched.mean.ct),
+                  max_abs_diff(closed.vibration.z, marched.vibration.z), marched.aerodynamics.revolutions);
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <type_traits>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -483,7 +484,11 @@ ReynoldsBracket<T> AerofoilLookup::bracket(const T& reynolds) const {
   b.lower = i - 1;
   b.upper = i;
   using std::log;
-  b.weight = (log(reynolds) - log_re_[i - 1]) / (log_re_[i] - log_re_[i - 1]);
+  if constexpr (std::is_same_v<T, double>) {
+    b.weight = (lv - log_re_[i - 1]) / (log_re_[i] - log_re_[i - 1]);  // the same log, taken once
+  } else {
+    b.weight = (log(reynolds) - log_re_[i - 1]) / (log_re_[i] - log_re_[i - 1]);
+  }
   return b;
 }
 

@@ -141,9 +141,14 @@ T DynamicStallModel::ua_weight(const DynamicStallInput<T>& u, const UaParameters
 
 template <typename T>
 PreparedInput<T> DynamicStallModel::prepare(const DynamicStallInput<T>& u) const {
+  return prepare(u, tables_.parameters(u.reynolds));
+}
+
+template <typename T>
+PreparedInput<T> DynamicStallModel::prepare(const DynamicStallInput<T>& u, const UaParametersAt<T>& p) const {
   PreparedInput<T> q;
   q.u = u;
-  q.p = tables_.parameters(u.reynolds);
+  q.p = p;
   q.tu = tu_of(u.speed_m_s);
   // Effective speed: the input itself unless a limit applies, so ds equals indicial.cc's exactly.
   q.veff = (!opt_.openfast_tu_limits && value(u.speed_m_s) >= kMinSpeed) ? u.speed_m_s : chord_ / (2.0 * q.tu);
@@ -500,14 +505,17 @@ DynamicStallOutput<T> DynamicStallModel::output(const DynamicStallState<T>& s, c
 }
 
 template <typename T>
-DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedInput<T>> q,
-                                                       std::span<const double> dt) const {
+bool DynamicStallModel::periodic_states(std::span<const PreparedInput<T>> q, std::span<const double> dt,
+                                        std::vector<std::array<T, 5>>* states) const {
   using std::exp;
   const std::size_t n = q.size();
   const WagnerCoefficients& w = opt_.wagner;
   const auto form = opt_.formulation;
-  DynamicStallState<T> s = steady_state(q[0], 0.0);
-  if (n < 2 || dt.size() != n) return s;
+  const DynamicStallState<T> s0 = steady_state(q[0], 0.0);
+  states->assign(n, s0.x);
+  if (n < 2 || dt.size() != n) return false;
+  bool exact = form != DynamicStallFormulation::hgm_vortex && opt_.integrator == DynamicStallIntegrator::indicial;
+  for (std::size_t j = 0; j < n && exact; ++j) exact = value(q[j].weight) == 1.0;
   std::vector<T> ds(n), a(n), ae(n), x1(n), x2(n), x3(n);
   for (std::size_t j = 0; j < n; ++j) ds[j] = (q[j].veff + q[(j + 1) % n].veff) * dt[j] / chord_;
   // A periodic linear recursion D_{j+1} = D_j g_j^2 + (c_{j+1} - c_j) g_j: march from D_0 = 0, then add the
@@ -543,6 +551,7 @@ DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedI
     const T closing = short_step(q[0].u.alpha_34_rad - a[n - 1]);
     if (std::abs(value(a[n - 1] + closing - a[0])) > 1e-12) {
       for (std::size_t j = 0; j < n; ++j) X[j] = Y[j] = 0.0;
+      exact = false;
     }
     for (std::size_t j = 0; j < n; ++j) {
       x1[j] = w.A1 * a[j] - X[j];
@@ -554,7 +563,7 @@ DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedI
   }
   // x3 from its targets along alpha_E.
   if (form == DynamicStallFormulation::oye) {
-    for (std::size_t j = 0; j < n; ++j) x3[j] = s.x[2];
+    for (std::size_t j = 0; j < n; ++j) x3[j] = s0.x[2];
   } else {
     std::vector<T> c(n), g(n);
     for (std::size_t j = 0; j < n; ++j) {
@@ -566,7 +575,7 @@ DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedI
     const std::vector<T> d = periodic_deficiency(c, g);
     for (std::size_t j = 0; j < n; ++j) x3[j] = c[j] - d[j];
   }
-  T x4 = 1.0;
+  std::vector<T> x4(n, T(1.0));
   if (!opt_.hold_attached) {
     std::vector<T> c(n), g(n);
     for (std::size_t j = 0; j < n; ++j) {
@@ -575,9 +584,20 @@ DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedI
       g[j] = exp(-0.5 * ds[j] / opt_.T_f0);
     }
     const std::vector<T> d = periodic_deficiency(c, g);
-    x4 = clip01(c[0] - d[0]);
+    for (std::size_t j = 0; j < n; ++j) x4[j] = clip01(c[j] - d[j]);
   }
-  s.x = {x1[0], x2[0], x3[0], x4, T(0.0)};
+  for (std::size_t j = 0; j < n; ++j) (*states)[j] = {x1[j], x2[j], x3[j], x4[j], T(0.0)};
+  return exact;
+}
+
+template <typename T>
+DynamicStallState<T> DynamicStallModel::periodic_start(std::span<const PreparedInput<T>> q,
+                                                       std::span<const double> dt) const {
+  DynamicStallState<T> s = steady_state(q[0], 0.0);
+  if (q.size() < 2 || dt.size() != q.size()) return s;
+  std::vector<std::array<T, 5>> states;
+  periodic_states<T>(q, dt, &states);
+  s.x = states[0];
   s.targets_valid = false;
   return s;
 }
@@ -685,11 +705,11 @@ AerofoilTimeSeries sinusoidal_pitching(const SinusoidalPitching& s, double c) {
 namespace {
 
 template <typename T>
-PeriodicSolution<T> march_periodic(const DynamicStallModel& model, std::span<const DynamicStallInput<T>> u,
+PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<const PreparedInput<T>> q,
                                    std::span<const double> dt, const DynamicStallState<T>* given,
                                    const PeriodicOptions& options) {
   using std::exp;
-  const std::size_t n = u.size();
+  const std::size_t n = q.size();
   if (n < 2) throw std::invalid_argument("periodic solution: at least 2 samples are needed");
   if (dt.size() != n) {
     throw std::invalid_argument("periodic solution: " + std::to_string(dt.size()) + " time steps for " +
@@ -700,12 +720,27 @@ PeriodicSolution<T> march_periodic(const DynamicStallModel& model, std::span<con
       throw std::invalid_argument("periodic solution: dt_s[" + std::to_string(j) + "] must be > 0");
   }
   if (options.max_revolutions < 2) throw std::invalid_argument("periodic solution: max_revolutions must be >= 2");
-  std::vector<PreparedInput<T>> q;
-  q.reserve(n);
-  for (const auto& v : u) q.push_back(model.prepare(v));
+  PeriodicSolution<T> r;
+  if (options.closed_form) {
+    std::vector<std::array<T, 5>> states;
+    if (model.periodic_states<T>(q, dt, &states)) {
+      DynamicStallState<T> s = model.steady_state(q[0], 0.0);
+      s.x = states[0];
+      s.targets_valid = false;
+      r.start = s;
+      r.outputs.reserve(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        s.x = states[j];
+        r.outputs.push_back(model.output(s, q[j]));
+      }
+      r.revolutions = 0;
+      r.residual = 0.0;
+      r.converged = true;
+      return r;
+    }
+  }
   DynamicStallState<T> s = given ? *given : model.periodic_start<T>(q, dt);
   s.targets_valid = false;
-  PeriodicSolution<T> r;
   // Two buffers, swapped each revolution (no allocation inside the march).
   std::vector<DynamicStallOutput<T>> cur(n), prev(n);
   for (int rev = 1; rev <= options.max_revolutions; ++rev) {
@@ -734,12 +769,28 @@ PeriodicSolution<T> march_periodic(const DynamicStallModel& model, std::span<con
   return r;
 }
 
+template <typename T>
+PeriodicSolution<T> march_periodic(const DynamicStallModel& model, std::span<const DynamicStallInput<T>> u,
+                                   std::span<const double> dt, const DynamicStallState<T>* given,
+                                   const PeriodicOptions& options) {
+  std::vector<PreparedInput<T>> q;
+  q.reserve(u.size());
+  for (const auto& v : u) q.push_back(model.prepare(v));
+  return march_prepared<T>(model, q, dt, given, options);
+}
+
 }  // namespace
 
 template <typename T>
 PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const DynamicStallInput<T>> u,
                                       std::span<const double> dt, const PeriodicOptions& options) {
   return march_periodic<T>(model, u, dt, nullptr, options);
+}
+
+template <typename T>
+PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> q,
+                                      std::span<const double> dt, const PeriodicOptions& options) {
+  return march_prepared<T>(model, q, dt, nullptr, options);
 }
 
 template <typename T>
@@ -751,6 +802,9 @@ PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<
 
 #define CYCLO_INSTANTIATE_DYNAMIC_STALL(T)                                                                           \
   template PreparedInput<T> DynamicStallModel::prepare<T>(const DynamicStallInput<T>&) const;                        \
+  template PreparedInput<T> DynamicStallModel::prepare<T>(const DynamicStallInput<T>&, const UaParametersAt<T>&) const; \
+  template PeriodicSolution<T> periodic_solution<T>(const DynamicStallModel&, std::span<const PreparedInput<T>>,     \
+                                                    std::span<const double>, const PeriodicOptions&);                \
   template DynamicStallState<T> DynamicStallModel::steady_state<T>(const PreparedInput<T>&, double) const;           \
   template void DynamicStallModel::advance<T>(DynamicStallState<T>&, const PreparedInput<T>&, const PreparedInput<T>&, \
                                               double) const;                                                        \
@@ -759,6 +813,8 @@ PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<
   template DynamicStallState<T> DynamicStallModel::steady_state<T>(const DynamicStallInput<T>&, double) const;       \
   template DynamicStallState<T> DynamicStallModel::periodic_start<T>(std::span<const PreparedInput<T>>,               \
                                                                       std::span<const double>) const;               \
+  template bool DynamicStallModel::periodic_states<T>(std::span<const PreparedInput<T>>, std::span<const double>,     \
+                                                      std::vector<std::array<T, 5>>*) const;                         \
   template void DynamicStallModel::advance<T>(DynamicStallState<T>&, const DynamicStallInput<T>&,                    \
                                               const DynamicStallInput<T>&, double) const;                            \
   template DynamicStallOutput<T> DynamicStallModel::output<T>(const DynamicStallState<T>&, const DynamicStallInput<T>&) \

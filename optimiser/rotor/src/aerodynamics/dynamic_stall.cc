@@ -82,6 +82,8 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
     const int n = f.samples;
     const auto form = settings_.formulation;
     std::vector<DynamicStallInput<T>> u(n);
+    std::vector<PreparedInput<T>> q;
+    q.reserve(n);
     std::vector<T> scale(n), slope(n), camber_in;
     if (setup_.virtual_camber) camber_in.resize(n);
     for (int j = 0; j < n; ++j) {
@@ -96,6 +98,7 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
       u[j].pitch_rate_rad_s = f.dalpha_mid[j];
       u[j].alpha_ac_rad = scale[j] * table_support::quarter_chord_alpha(f, j, setup_, omega_);
       u[j].reynolds = re;
+      q.push_back(model_->prepare(u[j], p));  // the parameters looked up once per sample
     }
     std::vector<T> camber_e;
     if (setup_.virtual_camber) {
@@ -104,7 +107,7 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
     }
     const std::vector<double> dt(n, f.dt_s);
     const PeriodicSolution<T> sol =
-        periodic_solution<T>(*model_, u, dt, PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions});
+        periodic_solution<T>(*model_, std::span<const PreparedInput<T>>(q), dt, PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions, settings_.closed_form});
     out->cl.resize(n), out->cd.resize(n), out->cm.resize(n);
     std::vector<double> sep_d(n), at_d(n);
     std::vector<T> sep, camber_lift(n, T(0.0)), cosa(n, T(1.0));

@@ -185,6 +185,9 @@ class DynamicStallModel {
   /// The same three operations on prepared inputs (identical results, less work per step).
   template <typename T>
   PreparedInput<T> prepare(const DynamicStallInput<T>& u) const;
+  /// The same with the parameters at u.reynolds already known (`tables().parameters(u.reynolds)`).
+  template <typename T>
+  PreparedInput<T> prepare(const DynamicStallInput<T>& u, const UaParametersAt<T>& p) const;
   template <typename T>
   DynamicStallState<T> steady_state(const PreparedInput<T>& u, double time_s = 0.0) const;
   template <typename T>
@@ -198,6 +201,15 @@ class DynamicStallModel {
   /// indicial integrator while the cutout blend stays off (|alpha_ac| below 40 deg); a start otherwise.
   template <typename T>
   DynamicStallState<T> periodic_start(std::span<const PreparedInput<T>> u, std::span<const double> dt_s) const;
+  /// The same closed form at every sample: states[j] = x1..x5 at sample j. Returns true when it is the
+  /// periodic solution of the march itself (to round-off): hgm or oye, the indicial integrator, the cutout
+  /// weight 1 at every sample (no blend towards the static state) and the angle history closing without a
+  /// turn through 2 pi. Each state then follows from the ones before it alone (x1, x2 are linear in alpha;
+  /// x3 in its target along alpha_E; x4 in f_st(alpha_F), a convex combination that clip01 leaves alone),
+  /// so the march from states[0] reproduces states[j]. hgm_vortex's switched vortex x5 has no closed form.
+  template <typename T>
+  bool periodic_states(std::span<const PreparedInput<T>> u, std::span<const double> dt_s,
+                       std::vector<std::array<T, 5>>* states) const;
 
  private:
   template <typename T>
@@ -259,13 +271,17 @@ AerofoilTimeSeries sinusoidal_pitching(const SinusoidalPitching& s, double chord
 struct PeriodicOptions {
   double tolerance = 1e-8;    ///< on the largest change of C_L, C_D or C_M at any sample between revolutions
   int max_revolutions = 200;
+  /// Take the closed form (`DynamicStallModel::periodic_states`) where it is exact instead of marching:
+  /// the outputs at every sample from the closed-form states, zero revolutions. Elsewhere (hgm_vortex, a
+  /// cutout blend, abm4) the march runs as without it. Off: always march (the second revolution checks).
+  bool closed_form = false;
 };
 
 template <typename T>
 struct PeriodicSolution {
   std::vector<DynamicStallOutput<T>> outputs;  ///< the last revolution, one per sample
   DynamicStallState<T> start;                  ///< the state at sample 0 of the last revolution
-  int revolutions = 0;   ///< revolutions marched (at least 2)
+  int revolutions = 0;   ///< revolutions marched (at least 2; 0 when the closed form was taken)
   double residual = 0.0; ///< the last revolution's change
   bool converged = false;
 };
@@ -281,6 +297,10 @@ struct PeriodicSolution {
 /// Throws std::invalid_argument for fewer than 2 samples, mismatched lengths or dt <= 0.
 template <typename T>
 PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const DynamicStallInput<T>> samples,
+                                      std::span<const double> dt_s, const PeriodicOptions& options = {});
+/// The same on prepared inputs (`DynamicStallModel::prepare`), e.g. when the caller has the parameters.
+template <typename T>
+PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> samples,
                                       std::span<const double> dt_s, const PeriodicOptions& options = {});
 /// The same from a given state at sample 0, e.g. the previous solution's `start` when an outer iteration
 /// (the inflow) changes the inputs a little: the march then usually needs only its two checking revolutions.

@@ -108,6 +108,10 @@ struct DynamicStallSettings {
   /// two revolutions (see the README's model section for what that means in C_T units).
   double periodic_tolerance = 1e-9;
   int max_revolutions = 200;
+  /// Where the periodic solution has a closed form that is exact (hgm, oye: no cutout blend at any sample;
+  /// `DynamicStallModel::periodic_states`), take it instead of marching (0 revolutions). Off: march always
+  /// (the answer agrees to round-off; kept for the tests that compare the two).
+  bool closed_form = true;
   bool operator==(const DynamicStallSettings&) const = default;
 };
 
