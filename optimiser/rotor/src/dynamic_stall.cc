@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace cyclo::rotor {
@@ -721,12 +722,17 @@ PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<con
   }
   if (options.max_revolutions < 2) throw std::invalid_argument("periodic solution: max_revolutions must be >= 2");
   PeriodicSolution<T> r;
-  if (options.closed_form) {
+  const bool may_close = model.options().formulation != DynamicStallFormulation::hgm_vortex &&
+                         model.options().integrator == DynamicStallIntegrator::indicial;
+  std::optional<DynamicStallState<T>> closed_start;  // the march's start when the closed form is not exact
+  if (options.closed_form && may_close) {
     std::vector<std::array<T, 5>> states;
-    if (model.periodic_states<T>(q, dt, &states)) {
-      DynamicStallState<T> s = model.steady_state(q[0], 0.0);
-      s.x = states[0];
-      s.targets_valid = false;
+    const bool exact = model.periodic_states<T>(q, dt, &states);
+    DynamicStallState<T> s = model.steady_state(q[0], 0.0);
+    s.x = states[0];
+    s.targets_valid = false;
+    if (!exact) closed_start = s;
+    if (exact) {
       r.start = s;
       r.outputs.reserve(n);
       for (std::size_t j = 0; j < n; ++j) {
@@ -739,7 +745,7 @@ PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<con
       return r;
     }
   }
-  DynamicStallState<T> s = given ? *given : model.periodic_start<T>(q, dt);
+  DynamicStallState<T> s = given ? *given : closed_start ? *closed_start : model.periodic_start<T>(q, dt);
   s.targets_valid = false;
   // Two buffers, swapped each revolution (no allocation inside the march).
   std::vector<DynamicStallOutput<T>> cur(n), prev(n);
