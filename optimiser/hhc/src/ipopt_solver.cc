@@ -114,7 +114,23 @@ SolverResult run_ipopt(Problem& p, const Eigen::VectorXd& x0) {
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
-  app->Options()->SetNumericValue("acceptable_tol", std::max(1e-6, 100 * o.tolerance));
+  // The acceptable level: a minimum where the objective is not smooth. On the aerofoil-table models J is
+  // piecewise smooth (the tables are linear between 1 deg rows; every sample whose angle crosses a row puts a
+  // kink into J(u)), and the optimum lies on such a kink: measured at the default case at n = 3, the gradient
+  // of J / J(0) jumps by 6e-4 per deg (quasi_steady_table) and 1e-4 per deg (dynamic_stall hgm) within 0.001
+  // deg of input there. The first-order error then stays at half that jump (2e-4 .. 3e-3 in the runs), tol is
+  // never met, and the iterates alternate across the kink, J / J(0) changing by 3e-7 (quasi_steady_table),
+  // 2e-8 (hgm) and 7e-5 (oye, f_st openfast) from one to the next, until the iteration limit (100) before.
+  // So: a first-order error below 1e-2 (1 % of J(0) per degree of input) together with J / J(0) changing by
+  // less than 1e-4 (scaled by max(1, |f|); f <= 1 here: a tenth of the 0.1 % to which J reductions are
+  // reported) for 5 iterations in a row, with the constraints held to the same tolerance as at the optimal
+  // level. Smooth problems (the attached model) meet tol first: their Newton steps shrink the change
+  // quadratically, from above 1e-4 to below tol within fewer than 5 iterations.
+  app->Options()->SetNumericValue("acceptable_tol", std::max(1e-2, 100 * o.tolerance));
+  app->Options()->SetNumericValue("acceptable_obj_change_tol", 1e-4);
+  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  app->Options()->SetNumericValue("acceptable_constr_viol_tol", o.constraint_tolerance);
+  app->Options()->SetNumericValue("acceptable_compl_inf_tol", 100 * o.constraint_tolerance);
   app->Options()->SetIntegerValue("max_iter", o.max_iterations);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetStringValue("hessian_approximation", "exact");
@@ -133,7 +149,9 @@ SolverResult run_ipopt(Problem& p, const Eigen::VectorXd& x0) {
       r.status = Status::kConverged, r.message = "Ipopt: optimal solution found";
       break;
     case Ipopt::Solved_To_Acceptable_Level:
-      r.status = Status::kConverged, r.message = "Ipopt: solved to the acceptable level";
+      r.status = Status::kConverged,
+      r.message = "Ipopt: solved to the acceptable level (the objective stopped changing at a point that is first-order "
+                  "optimal to 1e-2: a minimum where J is not smooth, e.g. at a kink of an aerofoil table)";
       break;
     case Ipopt::Feasible_Point_Found:
       r.status = Status::kConverged, r.message = "Ipopt: feasible point found";
