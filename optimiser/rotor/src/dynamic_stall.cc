@@ -706,9 +706,8 @@ AerofoilTimeSeries sinusoidal_pitching(const SinusoidalPitching& s, double c) {
 namespace {
 
 template <typename T>
-PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<const PreparedInput<T>> q,
-                                   std::span<const double> dt, const DynamicStallState<T>* given,
-                                   const PeriodicOptions& options) {
+void march_prepared(const DynamicStallModel& model, std::span<const PreparedInput<T>> q, std::span<const double> dt,
+                    const DynamicStallState<T>* given, const PeriodicOptions& options, PeriodicSolution<T>& r) {
   using std::exp;
   const std::size_t n = q.size();
   if (n < 2) throw std::invalid_argument("periodic solution: at least 2 samples are needed");
@@ -721,7 +720,7 @@ PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<con
       throw std::invalid_argument("periodic solution: dt_s[" + std::to_string(j) + "] must be > 0");
   }
   if (options.max_revolutions < 2) throw std::invalid_argument("periodic solution: max_revolutions must be >= 2");
-  PeriodicSolution<T> r;
+  r.revolutions = 0, r.residual = 0.0, r.converged = false;
   const bool may_close = model.options().formulation != DynamicStallFormulation::hgm_vortex &&
                          model.options().integrator == DynamicStallIntegrator::indicial;
   std::optional<DynamicStallState<T>> closed_start;  // the march's start when the closed form is not exact
@@ -734,21 +733,22 @@ PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<con
     if (!exact) closed_start = s;
     if (exact) {
       r.start = s;
-      r.outputs.reserve(n);
+      r.outputs.resize(n);  // no allocation when reused
       for (std::size_t j = 0; j < n; ++j) {
         s.x = states[j];
-        r.outputs.push_back(model.output(s, q[j]));
+        r.outputs[j] = model.output(s, q[j]);
       }
       r.revolutions = 0;
       r.residual = 0.0;
       r.converged = true;
-      return r;
+      return;
     }
   }
   DynamicStallState<T> s = given ? *given : closed_start ? *closed_start : model.periodic_start<T>(q, dt);
   s.targets_valid = false;
-  // Two buffers, swapped each revolution (no allocation inside the march).
-  std::vector<DynamicStallOutput<T>> cur(n), prev(n);
+  // Two buffers, swapped each revolution (no allocation inside the march); one is the result's own.
+  std::vector<DynamicStallOutput<T>> cur = std::move(r.outputs), prev(n);
+  cur.resize(n);
   for (int rev = 1; rev <= options.max_revolutions; ++rev) {
     r.start = s;
     for (std::size_t j = 0; j < n; ++j) {
@@ -766,13 +766,12 @@ PeriodicSolution<T> march_prepared(const DynamicStallModel& model, std::span<con
       if (res < options.tolerance) {
         r.converged = true;
         r.outputs = std::move(cur);
-        return r;
+        return;
       }
     }
     std::swap(cur, prev);
   }
   r.outputs = std::move(prev);
-  return r;
 }
 
 template <typename T>
@@ -782,7 +781,9 @@ PeriodicSolution<T> march_periodic(const DynamicStallModel& model, std::span<con
   std::vector<PreparedInput<T>> q;
   q.reserve(u.size());
   for (const auto& v : u) q.push_back(model.prepare(v));
-  return march_prepared<T>(model, q, dt, given, options);
+  PeriodicSolution<T> r;
+  march_prepared<T>(model, q, dt, given, options, r);
+  return r;
 }
 
 }  // namespace
@@ -796,7 +797,15 @@ PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<
 template <typename T>
 PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> q,
                                       std::span<const double> dt, const PeriodicOptions& options) {
-  return march_prepared<T>(model, q, dt, nullptr, options);
+  PeriodicSolution<T> r;
+  march_prepared<T>(model, q, dt, nullptr, options, r);
+  return r;
+}
+
+template <typename T>
+void periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> q, std::span<const double> dt,
+                       const PeriodicOptions& options, PeriodicSolution<T>* out) {
+  march_prepared<T>(model, q, dt, nullptr, options, *out);
 }
 
 template <typename T>
@@ -811,6 +820,8 @@ PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<
   template PreparedInput<T> DynamicStallModel::prepare<T>(const DynamicStallInput<T>&, const UaParametersAt<T>&) const; \
   template PeriodicSolution<T> periodic_solution<T>(const DynamicStallModel&, std::span<const PreparedInput<T>>,     \
                                                     std::span<const double>, const PeriodicOptions&);                \
+  template void periodic_solution<T>(const DynamicStallModel&, std::span<const PreparedInput<T>>,                    \
+                                     std::span<const double>, const PeriodicOptions&, PeriodicSolution<T>*);         \
   template DynamicStallState<T> DynamicStallModel::steady_state<T>(const PreparedInput<T>&, double) const;           \
   template void DynamicStallModel::advance<T>(DynamicStallState<T>&, const PreparedInput<T>&, const PreparedInput<T>&, \
                                               double) const;                                                        \

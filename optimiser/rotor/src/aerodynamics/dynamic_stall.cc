@@ -23,6 +23,7 @@
 #include <memory>
 #include <span>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "cyclo/rotor/dynamic_stall.h"
@@ -81,9 +82,23 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
     using std::cos;
     const int n = f.samples;
     const auto form = settings_.formulation;
-    std::vector<DynamicStallInput<T>> u(n);
-    std::vector<PreparedInput<T>> q;
+    // The prepared inputs and the solution (about 100 and 70 kB at 360 samples) in per-thread buffers for
+    // double, the inflow iterations' hot path: allocated afresh each call they were mapped and faulted in
+    // page by page (a quarter of the time). Jets use their own.
+    struct Buffers {
+      std::vector<PreparedInput<T>> q;
+      PeriodicSolution<T> sol;
+    };
+    Buffers own;
+    Buffers* buffers = &own;
+    if constexpr (std::is_same_v<T, double>) {
+      thread_local Buffers mine;
+      buffers = &mine;
+    }
+    std::vector<PreparedInput<T>>& q = buffers->q;
+    q.clear();
     q.reserve(n);
+    std::vector<DynamicStallInput<T>> u(n);
     std::vector<T> scale(n), slope(n), camber_in;
     if (setup_.virtual_camber) camber_in.resize(n);
     for (int j = 0; j < n; ++j) {
@@ -106,8 +121,10 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
       if (form != DynamicStallFormulation::oye) periodic_effective_alpha<T>(camber_in, f.ds, camber_e, kJonesWagner);
     }
     const std::vector<double> dt(n, f.dt_s);
-    const PeriodicSolution<T> sol =
-        periodic_solution<T>(*model_, std::span<const PreparedInput<T>>(q), dt, PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions, settings_.closed_form});
+    PeriodicSolution<T>& sol = buffers->sol;
+    periodic_solution<T>(*model_, std::span<const PreparedInput<T>>(q), dt,
+                         PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions, settings_.closed_form},
+                         &sol);
     out->cl.resize(n), out->cd.resize(n), out->cm.resize(n);
     std::vector<double> sep_d(n), at_d(n);
     std::vector<T> sep, camber_lift(n, T(0.0)), cosa(n, T(1.0));

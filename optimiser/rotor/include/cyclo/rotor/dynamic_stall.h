@@ -302,6 +302,10 @@ PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<
 template <typename T>
 PeriodicSolution<T> periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> samples,
                                       std::span<const double> dt_s, const PeriodicOptions& options = {});
+/// The same into `out`, reusing its buffers (a caller that solves many revolutions allocates once).
+template <typename T>
+void periodic_solution(const DynamicStallModel& model, std::span<const PreparedInput<T>> samples,
+                       std::span<const double> dt_s, const PeriodicOptions& options, PeriodicSolution<T>* out);
 /// The same from a given state at sample 0, e.g. the previous solution's `start` when an outer iteration
 /// (the inflow) changes the inputs a little: the march then usually needs only its two checking revolutions.
 template <typename T>
