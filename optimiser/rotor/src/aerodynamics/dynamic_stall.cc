@@ -12,7 +12,9 @@
 //             (blended towards f_st(alpha_E) with the outputs where the cutout blends)
 //   C_D = C_D,model + C_L^2 / (pi AR);  C_M = C_M,model (quarter chord) moved to the pitch axis
 //
-// Periodic state: periodic_solution() from its closed-form start, revolution after revolution until no
+// Periodic state: hgm and oye take the closed form (DynamicStallModel::periodic_states, 0 revolutions) where it
+// is exact, i.e. no sample in the cutout blend (DynamicStallSettings::closed_form, on); otherwise
+// periodic_solution() marches from the closed-form start, revolution after revolution until no
 // sample's C_L, C_D or C_M changes by more than ModelOptions::dynamic_stall.periodic_tolerance; the
 // revolutions and the last change go to the statistics (converged = false at max_revolutions). Jets carry
 // their derivatives through the march. With hold_attached and unsteady_drag off, hgm on a linear table is
