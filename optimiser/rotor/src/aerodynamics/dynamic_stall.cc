@@ -12,7 +12,9 @@
 //             (blended towards f_st(alpha_E) with the outputs where the cutout blends)
 //   C_D = C_D,model + C_L^2 / (pi AR);  C_M = C_M,model (quarter chord) moved to the pitch axis
 //
-// Periodic state: periodic_solution() from its closed-form start, revolution after revolution until no
+// Periodic state: hgm and oye take the closed form (DynamicStallModel::periodic_states, 0 revolutions) where it
+// is exact, i.e. no sample in the cutout blend (DynamicStallSettings::closed_form, on); otherwise
+// periodic_solution() marches from the closed-form start, revolution after revolution until no
 // sample's C_L, C_D or C_M changes by more than ModelOptions::dynamic_stall.periodic_tolerance; the
 // revolutions and the last change go to the statistics (converged = false at max_revolutions). Jets carry
 // their derivatives through the march. With hold_attached and unsteady_drag off, hgm on a linear table is
@@ -23,6 +25,7 @@
 #include <memory>
 #include <span>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "cyclo/rotor/dynamic_stall.h"
@@ -81,6 +84,22 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
     using std::cos;
     const int n = f.samples;
     const auto form = settings_.formulation;
+    // The prepared inputs and the solution (about 100 and 70 kB at 360 samples) in per-thread buffers for
+    // double, the inflow iterations' hot path: allocated afresh each call they were mapped and faulted in
+    // page by page (a quarter of the time). Jets use their own.
+    struct Buffers {
+      std::vector<PreparedInput<T>> q;
+      PeriodicSolution<T> sol;
+    };
+    Buffers own;
+    Buffers* buffers = &own;
+    if constexpr (std::is_same_v<T, double>) {
+      thread_local Buffers mine;
+      buffers = &mine;
+    }
+    std::vector<PreparedInput<T>>& q = buffers->q;
+    q.clear();
+    q.reserve(n);
     std::vector<DynamicStallInput<T>> u(n);
     std::vector<T> scale(n), slope(n), camber_in;
     if (setup_.virtual_camber) camber_in.resize(n);
@@ -96,6 +115,7 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
       u[j].pitch_rate_rad_s = f.dalpha_mid[j];
       u[j].alpha_ac_rad = scale[j] * table_support::quarter_chord_alpha(f, j, setup_, omega_);
       u[j].reynolds = re;
+      q.push_back(model_->prepare(u[j], p));  // the parameters looked up once per sample
     }
     std::vector<T> camber_e;
     if (setup_.virtual_camber) {
@@ -103,8 +123,10 @@ class DynamicStallAerodynamics final : public BladeAerodynamics<T> {
       if (form != DynamicStallFormulation::oye) periodic_effective_alpha<T>(camber_in, f.ds, camber_e, kJonesWagner);
     }
     const std::vector<double> dt(n, f.dt_s);
-    const PeriodicSolution<T> sol =
-        periodic_solution<T>(*model_, u, dt, PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions});
+    PeriodicSolution<T>& sol = buffers->sol;
+    periodic_solution<T>(*model_, std::span<const PreparedInput<T>>(q), dt,
+                         PeriodicOptions{settings_.periodic_tolerance, settings_.max_revolutions, settings_.closed_form},
+                         &sol);
     out->cl.resize(n), out->cd.resize(n), out->cm.resize(n);
     std::vector<double> sep_d(n), at_d(n);
     std::vector<T> sep, camber_lift(n, T(0.0)), cosa(n, T(1.0));
