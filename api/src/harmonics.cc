@@ -18,6 +18,10 @@ std::vector<int> decode_harmonic_list(Reader& r, const char* member, const Harmo
   std::vector<int> out;
   for (std::size_t i = 0; i < a.size(); ++i) {
     const std::string p = pointer_index(ptr, i);
+    if (rules.core_checks) {
+      out.push_back(Reader::check_integer(a[i], p, {.max = double(rules.top)}));
+      continue;
+    }
     const int n = Reader::check_integer(a[i], p, {.min = 1, .max = double(rules.top)});
     if (std::find(out.begin(), out.end(), n) != out.end())
       throw FieldError(code::kInvalidValue, p, "each harmonic at most once", std::to_string(n) + " (repeated)");

@@ -19,7 +19,8 @@ using rotor::kRadPerDeg;
 // The operations' harmonic lists (api/harmonics.h): absent gives the options' default.
 std::vector<int> decode_harmonics(Reader& r, const char* member, const std::vector<int>& fallback, int max_items,
                                   int top) {
-  return decode_harmonic_list(r, member, {.fallback = fallback, .max_items = static_cast<std::size_t>(max_items), .top = top});
+  return decode_harmonic_list(
+      r, member, {.fallback = fallback, .max_items = static_cast<std::size_t>(max_items), .top = top, .core_checks = true});
 }
 
 // A number or an array of `size` numbers, each in `range` (absent: empty vector).
@@ -104,10 +105,13 @@ SensitivityRequest decode_sensitivity_request(const json& body, const Limits& li
   auto& s = req.options;
   s.harmonics = decode_harmonics(o, "harmonics", s.harmonics, limits.max_sensitivity_harmonics,
                                  top_harmonic(req.performance.rotor_case, limits));
-  s.perturbation_rad = o.number("perturbation_deg", 1.0, {.min = 0, .max = 10, .min_exclusive = true}) * kRadPerDeg;
+  s.perturbation_rad = o.number("perturbation_deg", 1.0, {.max = 10}) * kRadPerDeg;
   s.scheme = decode_scheme(o, "scheme", "forward");
   o.finish();
   root.finish();
+  // The contract's own limits above (up to 10 deg); harmonics >= 1 and once each, a positive perturbation are
+  // SensitivityOptions::validate's, at their pointers and in degrees.
+  require_valid(s.validate(), "/sensitivity");
   return req;
 }
 
@@ -203,19 +207,21 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits) {
                                  top_harmonic(req.performance.rotor_case, limits));
   Reader a = o.object("amplitudes_deg");
   const double amax = limits.max_hhc_amplitude_deg;
-  const double lo = a.number("min", 0.0, {.min = 0, .max = amax});
-  const double hi = a.number("max", 10.0, {.min = 0, .max = amax});
-  s.amplitude_count = a.integer("count", 11, {.min = 1, .max = 1000});
+  s.min_amplitude_rad = a.number("min", 0.0, {.max = amax}) * kRadPerDeg;
+  s.max_amplitude_rad = a.number("max", 10.0, {.max = amax}) * kRadPerDeg;
+  s.amplitude_count = a.integer("count", 11, {.max = 1000});
   a.finish();
-  if (hi < lo) throw FieldError(code::kOutOfRange, a.pointer_of("max"), "max >= min (" + format_number(lo) + ")", format_number(hi));
-  if (s.amplitude_count > 1 && !(hi > lo))
-    throw FieldError(code::kOutOfRange, a.pointer_of("count"), "1 when max equals min", std::to_string(s.amplitude_count));
-  s.min_amplitude_rad = lo * kRadPerDeg;
-  s.max_amplitude_rad = hi * kRadPerDeg;
-  s.phase_count = o.integer("phase_count", 24, {.min = 1, .max = 3600});
+  s.phase_count = o.integer("phase_count", 24, {.max = 3600});
   o.finish();
   root.finish();
   s.threads = std::max(1, limits.sweep_threads);
+  // The contract's own limits above (the largest amplitude, 1000 amplitudes, 3600 phases, the points below);
+  // harmonics >= 1 and once each, 0 <= min <= max, the counts >= 1 (one amplitude when max = min) are
+  // SweepOptions::validate's, at their pointers and in degrees.
+  require_valid(s.validate(), "/sweep",
+                Renames{{"min_amplitude_rad", {"amplitudes_deg", "min"}},
+                        {"max_amplitude_rad", {"amplitudes_deg", "max"}},
+                        {"amplitude_count", {"amplitudes_deg", "count"}}});
   if (s.point_count() > limits.max_sweep_points) {
     throw FieldError(code::kOutOfRange, "/sweep",
                      "at most " + std::to_string(limits.max_sweep_points) + " grid points (harmonics x count x phase_count)",

@@ -27,6 +27,7 @@ const std::map<std::string, std::vector<std::string>>& renames() {
       {"max_abs_pitch_rad", {"max_abs_pitch_deg"}},
       {"finite_difference_step_rad", {"finite_difference_step_deg"}},
       {"single_step_perturbation_rad", {"perturbation_deg"}},
+      {"perturbation_rad", {"perturbation_deg"}},
       {"perturbation_amplitude_rad", {"start", "perturbation_deg"}},
       {"cam_error_sd_rad", {"cam_error_deg"}},
       {"input_weights", {"input_weight_per_deg2"}},
@@ -99,6 +100,17 @@ void require_valid(const rotor::Validation& v, const std::string& base) {
 
 void require_valid(const rotor::Validation& v, const std::string& base, const json& doc) {
   if (v) throw field_error(*v, base, doc);
+}
+
+void require_valid(const rotor::Validation& v, const std::string& base, const Renames& renames) {
+  if (!v) return;
+  const auto it = v->path.empty() ? renames.end() : renames.find(v->path.front());
+  if (it == renames.end()) throw field_error(*v, base);
+  std::string p = base;
+  for (const auto& m : it->second) p = pointer_child(p, m);
+  rotor::FieldIssue rest = *v;
+  rest.path.erase(rest.path.begin());
+  throw error_at(*v, issue_pointer(rest, p));
 }
 
 }  // namespace cyclo::api

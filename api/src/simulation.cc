@@ -1,5 +1,6 @@
 #include "cyclo/api/simulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <stdexcept>
@@ -64,7 +65,8 @@ void decode_controller_settings(Reader o, hhc::ControllerOptions& c, const rotor
     c.harmonics = decode_harmonic_list(o, "harmonics",
                                        {.fallback = c.harmonics,
                                         .max_items = static_cast<std::size_t>(limits.max_optimisation_harmonics),
-                                        .top = top});
+                                        .top = top,
+                                        .core_checks = true});
   }
   const std::size_t nh = c.harmonics.size();
   if (auto a = deg_list(o, "max_amplitude_deg", nh, limits.max_hhc_amplitude_deg); !a.empty()) c.max_amplitude_rad = a;
@@ -208,6 +210,19 @@ json monte_carlo_doc(const hhc::MonteCarloSummary& m) {
 
 }  // namespace
 
+namespace {
+
+// The Monte Carlo over the request's seeds from the `first`-th on (threads: the limits' sweep threads).
+hhc::MonteCarloOptions monte_carlo_options(const SimulationRequest& req, const Limits& limits, long first) {
+  hhc::MonteCarloOptions mc;
+  mc.seeds = static_cast<int>(req.seeds - first);
+  mc.first_seed = req.options.seed + static_cast<unsigned long long>(first);
+  mc.threads = std::max(1, limits.sweep_threads);
+  return mc;
+}
+
+}  // namespace
+
 SimulationRequest decode_simulation_request(const json& body, const Limits& limits) {
   Reader root(body);
   SimulationRequest req;
@@ -267,11 +282,13 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
   {
     Reader s = root.object("seeds");
     o.seed = static_cast<unsigned long long>(s.integer("first", 1, {.min = 0, .max = 2147483647}));
-    req.seeds = s.integer("count", 1, {.min = 1, .max = kMaxSimulationSeeds});
+    req.seeds = s.integer("count", 1, {.max = kMaxSimulationSeeds});
     s.finish();
   }
   root.finish();
   require_valid(o.validate(output_count(pc)), "", body);
+  // The contract's own limit on the seeds above; at least one is MonteCarloOptions::validate's.
+  require_valid(monte_carlo_options(req, limits, 0).validate(), "", Renames{{"seeds", {"seeds", "count"}}});
   return req;
 }
 
@@ -293,10 +310,7 @@ SimulationResult run_simulation(const SimulationRequest& req, const Limits& limi
   r.force_reference_n = plant_model.force_reference_n();
   r.labels = plant_model.vibration_labels();
   if (req.seeds > 1) {
-    hhc::MonteCarloOptions mc;
-    mc.seeds = req.seeds;
-    mc.first_seed = req.options.seed;
-    mc.threads = std::max(1, limits.sweep_threads);
+    const hhc::MonteCarloOptions mc = monte_carlo_options(req, limits, 0);
     r.monte_carlo = hhc::monte_carlo_campaigns(plant, controller, req.options, mc, part(0, share), cancel);
     r.cancelled = r.monte_carlo->cancelled;
   }
@@ -353,11 +367,9 @@ json run_simulation_chunk(const json& body, long index, const Limits& limits, co
             {"cancelled", s.status == hhc::LoopStatus::kCancelled},
             {"evaluations", s.plant_work.solves + s.controller_work.solves}};
   }
-  hhc::MonteCarloOptions mc;
   const long first = index * kSimulationChunkSeeds;
+  hhc::MonteCarloOptions mc = monte_carlo_options(req, limits, first);
   mc.seeds = static_cast<int>(std::min<long>(kSimulationChunkSeeds, req.seeds - first));
-  mc.first_seed = req.options.seed + static_cast<unsigned long long>(first);
-  mc.threads = std::max(1, limits.sweep_threads);
   const std::vector<hhc::MonteCarloSeed> seeds = hhc::monte_carlo_seeds(plant, controller, req.options, mc, progress, cancel);
   json list = json::array();
   for (const auto& r : seeds) {

@@ -135,6 +135,8 @@ TEST(SimulationOperation, CoreSettingIssuesAnswerAtTheFieldInTheRequestsUnits) {
       {R"("controller": {"start_matrix_sd_fraction": -1})", "/controller/start_matrix_sd_fraction", "-1"},
       {R"("start": {"strategy": "perturbations", "perturbation_deg": -1.5})", "/start/perturbation_deg", "-1.5"},
       {R"("rig": {"cam_error_deg": -0.1})", "/rig/cam_error_deg", "-0.1"},
+      {R"("seeds": {"count": -3})", "/seeds/count", "-3"},
+      {R"("controller": {"harmonics": [3, 0]})", "/controller/harmonics/1", "0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.rest);

@@ -103,6 +103,57 @@ TEST(Documents, CoreOptionIssuesAnswerAtTheFieldInTheRequestsUnits) {
   }
 }
 
+// What SweepOptions and SensitivityOptions::validate refuse (the decoders keep the contract's upper limits and
+// the grid's size) is a field error at the member's pointer (a sweep's amplitudes under amplitudes_deg), the
+// given value quoted in degrees as sent; a harmonic list's entries are the core's too (>= 1, once each).
+TEST(Documents, SweepAndSensitivityIssuesAnswerAtTheFieldInTheRequestsUnits) {
+  struct Case {
+    const char* operation;
+    const char* body;
+    const char* pointer;
+    const char* code;
+    const char* got;
+  };
+  const Case cases[] = {
+      {"sensitivity", R"({"sensitivity": {"perturbation_deg": -0.5}})", "/sensitivity/perturbation_deg", code::kOutOfRange, "-0.5"},
+      {"sensitivity", R"({"sensitivity": {"scheme": "exact", "perturbation_deg": 0}})", "/sensitivity/perturbation_deg", code::kOutOfRange, "0"},
+      {"sensitivity", R"({"sensitivity": {"harmonics": [3, -2]}})", "/sensitivity/harmonics/1", code::kOutOfRange, "-2"},
+      {"sensitivity", R"({"sensitivity": {"harmonics": [4, 3, 4]}})", "/sensitivity/harmonics/2", code::kInvalidValue, "4 (repeated)"},
+      {"sweep", R"({"sweep": {"amplitudes_deg": {"min": -1.5}}})", "/sweep/amplitudes_deg/min", code::kOutOfRange, "-1.5"},
+      {"sweep", R"({"sweep": {"amplitudes_deg": {"min": 5, "max": 2.5}}})", "/sweep/amplitudes_deg/max", code::kOutOfRange, "2.5"},
+      {"sweep", R"({"sweep": {"amplitudes_deg": {"min": 2, "max": 2, "count": 3}}})", "/sweep/amplitudes_deg/count", code::kOutOfRange, "3"},
+      {"sweep", R"({"sweep": {"amplitudes_deg": {"min": 2, "max": 2, "count": 1}, "phase_count": 4}})", "no error", code::kOutOfRange, ""},
+      {"sweep", R"({"sweep": {"amplitudes_deg": {"count": -4}}})", "/sweep/amplitudes_deg/count", code::kOutOfRange, "-4"},
+      {"sweep", R"({"sweep": {"phase_count": 0}})", "/sweep/phase_count", code::kOutOfRange, "0"},
+      {"sweep", R"({"sweep": {"harmonics": [2, 2]}})", "/sweep/harmonics/1", code::kInvalidValue, "2 (repeated)"},
+      {"optimisation", R"({"optimisation": {"harmonics": [3, 0]}})", "/optimisation/harmonics/1", code::kOutOfRange, "0"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body);
+    const json body = json::parse(c.body);
+    const std::string op = c.operation;
+    try {
+      if (op == "sensitivity") decode_sensitivity_request(body);
+      else if (op == "optimisation") decode_optimisation_request(body);
+      else decode_sweep_request(body);
+      EXPECT_STREQ(c.pointer, "no error");
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.pointer, c.pointer) << e.what();
+      EXPECT_EQ(e.code, c.code) << e.what();
+      EXPECT_EQ(e.got, c.got) << e.what();
+      EXPECT_FALSE(e.expected.empty());
+    }
+  }
+  // The contract's own limits stay the decoder's: an amplitude above the limit, a harmonic above the top.
+  try {
+    decode_sweep_request(json::parse(R"({"sweep": {"amplitudes_deg": {"max": 1000}}})"));
+    ADD_FAILURE() << "accepted";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.pointer, "/sweep/amplitudes_deg/max");
+    EXPECT_EQ(e.got, "1000");
+  }
+}
+
 TEST(Documents, OptimisationResponseCarriesEveryPart) {
   const json r = run_optimisation(json::parse(R"({"optimisation": {"method": "ipopt", "harmonics": [3]}})"));
   for (const char* k : {"method", "status", "message", "inputs", "baseline", "optimised", "objective", "reduction",

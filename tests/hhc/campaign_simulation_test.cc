@@ -129,6 +129,22 @@ TEST(CampaignSimulation, ValidateNamesTheSettingByItsPath) {
   EXPECT_EQ(o.validate(4)->dotted(), "rig.measurement_sd.2");
 }
 
+TEST(CampaignSimulation, MonteCarloValidateNamesTheSetting) {
+  MonteCarloOptions mc;
+  EXPECT_FALSE(mc.validate());
+  mc.seeds = 0;
+  ASSERT_TRUE(mc.validate());
+  EXPECT_EQ(mc.validate()->dotted(), "seeds");
+  EXPECT_EQ(mc.validate()->got, "0");
+  std::string why;
+  EXPECT_FALSE(mc.IsValid(&why));
+  EXPECT_EQ(why, mc.validate()->message);
+  mc = {};
+  mc.threads = -1;
+  ASSERT_TRUE(mc.validate());
+  EXPECT_EQ(mc.validate()->dotted(), "threads");
+}
+
 TEST(CampaignSimulation, BadSettingsAreErrorsNamingTheSetting) {
   const LinearResponse plant({3}, Eigen::VectorXd::Constant(4, 0.01), Eigen::MatrixXd::Identity(4, 2) * 0.05);
   auto why = [&](const CampaignSimulationOptions& o) {

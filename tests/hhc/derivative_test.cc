@@ -26,6 +26,29 @@ double row_error(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& exact) {
   return (a - exact).norm() / exact.norm();
 }
 
+// validate() names the member; the perturbation keeps its unit and number, and is checked with the exact scheme
+// too (a model without derivatives falls back to differences with it).
+TEST(SensitivityOptions, ValidateNamesTheMemberAndThePerturbationsUnit) {
+  SensitivityOptions o;
+  EXPECT_FALSE(o.validate());
+  o.scheme = Scheme::kExact;
+  o.perturbation_rad = 0;
+  auto v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "perturbation_rad");
+  EXPECT_EQ(v->unit, "rad");
+  EXPECT_EQ(v->value, 0);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, v->message);
+  o = {};
+  o.harmonics = {5, 5};
+  v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "harmonics.1");
+  EXPECT_EQ(v->kind, rotor::Violation::kInvalid);
+}
+
 TEST(ExactDerivatives, SixteenHarmonicMatrixMatchesCentralDifferences) {
   const rotor::RotorModel model(test::default_case());
   SensitivityOptions o;  // harmonics 1..16: the thesis figure 8.3 layout

@@ -58,6 +58,45 @@ TEST(Sweep, CancelStopsEarly) {
   EXPECT_EQ(done, s.points_done);
 }
 
+// validate() names the member; an amplitude keeps its unit and the given number (radians), IsValid's sentence
+// is the message.
+TEST(Sweep, ValidateNamesTheMemberAndAnAmplitudesUnit) {
+  SweepOptions o;
+  EXPECT_FALSE(o.validate());
+  o.min_amplitude_rad = -0.01;
+  auto v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "min_amplitude_rad");
+  EXPECT_EQ(v->unit, "rad");
+  EXPECT_EQ(v->value, -0.01);
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, v->message);
+  o = {};
+  o.min_amplitude_rad = 0.1;
+  o.max_amplitude_rad = 0.05;
+  v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "max_amplitude_rad");
+  EXPECT_EQ(v->value, 0.05);
+  o.max_amplitude_rad = 0.1;  // one amplitude only when max equals min
+  v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "amplitude_count");
+  o.amplitude_count = 1;
+  EXPECT_FALSE(o.validate());
+  o = {};
+  o.harmonics = {3, 0};
+  v = o.validate();
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->dotted(), "harmonics.1");
+  o = {};
+  o.threads = 0;
+  ASSERT_TRUE(o.validate());
+  EXPECT_EQ(o.validate()->dotted(), "threads");
+  EXPECT_TRUE(o.validate()->unit.empty());
+}
+
 TEST(Sweep, InvalidOptions) {
   SweepOptions o;
   std::string why;

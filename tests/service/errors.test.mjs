@@ -105,11 +105,18 @@ test('the options the core checks answer at their field, the given value in degr
     ['/v1/campaign-simulations', {controller: {target_reduction_j: 1}}, '/controller/target_reduction_j', '1'],
     ['/v1/campaign-simulations', {start: {strategy: 'perturbations', perturbation_deg: -2}}, '/start/perturbation_deg', '-2'],
     ['/v1/campaign-simulations', {rig: {cam_error_deg: -0.1}}, '/rig/cam_error_deg', '-0.1'],
+    ['/v1/campaign-simulations', {seeds: {count: 0}}, '/seeds/count', '0'],
+    ['/v1/sensitivity', {sensitivity: {perturbation_deg: -0.5}}, '/sensitivity/perturbation_deg', '-0.5'],
+    ['/v1/sensitivity', {sensitivity: {harmonics: [3, 0]}}, '/sensitivity/harmonics/1', '0'],
+    ['/v1/sweeps', {sweep: {amplitudes_deg: {min: -1.5}}}, '/sweep/amplitudes_deg/min', '-1.5'],
+    ['/v1/sweeps', {sweep: {amplitudes_deg: {min: 5, max: 2.5}}}, '/sweep/amplitudes_deg/max', '2.5'],
+    ['/v1/sweeps', {sweep: {amplitudes_deg: {min: 2, max: 2, count: 3}}}, '/sweep/amplitudes_deg/count', '3'],
+    ['/v1/sweeps', {sweep: {harmonics: [3, 5, 3]}}, '/sweep/harmonics/2', '3 (repeated)', 'invalid_value'],
   ];
-  for (const [url, body, pointer, got] of rows) {
+  for (const [url, body, pointer, got, code = 'out_of_range'] of rows) {
     const r = await request(svc.base, 'POST', url, {body});
     assert.equal(r.status, 422, `${url} ${JSON.stringify(body)}: ${r.text}`);
-    assert.equal(r.json.code, 'out_of_range', r.text);
+    assert.equal(r.json.code, code, r.text);
     assert.equal(r.json.pointer, pointer, r.text);
     assert.equal(r.json.errors[0].got, got, r.text);
     assertContract('POST', url, r);

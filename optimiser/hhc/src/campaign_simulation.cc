@@ -139,11 +139,21 @@ bool CampaignSimulationOptions::IsValid(int outputs, std::string* why) const {
   return !v;
 }
 
+rotor::Validation MonteCarloOptions::validate() const {
+  using rotor::FieldIssue;
+  if (seeds < 1)
+    return FieldIssue{{"seeds"}, "an integer >= 1 (campaigns)", std::to_string(seeds),
+                      "seeds must be >= 1, got " + std::to_string(seeds)};
+  if (threads < 1)
+    return FieldIssue{{"threads"}, "an integer >= 1 (threads)", std::to_string(threads),
+                      "threads must be >= 1, got " + std::to_string(threads)};
+  return std::nullopt;
+}
+
 bool MonteCarloOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (seeds < 1) return fail("seeds must be >= 1, got " + std::to_string(seeds));
-  if (threads < 1) return fail("threads must be >= 1, got " + std::to_string(threads));
-  return true;
+  const rotor::Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 CampaignSimulation simulate_campaign(const ResponseModel& plant, const ResponseModel& controller_model,

@@ -50,12 +50,19 @@ const char* to_string(Scheme s) {
   return "?";
 }
 
+rotor::Validation SensitivityOptions::validate() const {
+  if (auto v = validate_harmonics(harmonics)) return v;
+  // Whatever the scheme: exact asked of a model without derivatives falls back to differences with this step.
+  if (!(perturbation_rad > 0.0) || !std::isfinite(perturbation_rad))
+    return rotor::angle_issue({"perturbation_rad"}, "a number > 0 (a difference step)", perturbation_rad, "rad",
+                              "the perturbation must be > 0");
+  return std::nullopt;
+}
+
 bool SensitivityOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (!valid_harmonics(harmonics, why)) return false;
-  if (scheme != Scheme::kExact && !(perturbation_rad > 0.0 && std::isfinite(perturbation_rad)))
-    return fail("the perturbation must be > 0");
-  return true;
+  const rotor::Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 Eigen::MatrixXd sensitivity_at(const ResponseModel& model, const Eigen::VectorXd& u0, const Evaluation& at_u0,

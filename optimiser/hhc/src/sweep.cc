@@ -37,17 +37,34 @@ void add_work(Counters& to, const Counters& c) {
 
 }  // namespace
 
-bool SweepOptions::IsValid(std::string* why) const {
-  auto fail = [&](const std::string& m) { if (why) *why = m; return false; };
-  if (!valid_harmonics(harmonics, why)) return false;
-  if (!(min_amplitude_rad >= 0)) return fail("the minimum amplitude must be >= 0");
-  if (!(max_amplitude_rad >= min_amplitude_rad)) return fail("the maximum amplitude must be >= the minimum");
-  if (amplitude_count < 1) return fail("the amplitude count must be >= 1");
+rotor::Validation SweepOptions::validate() const {
+  using rotor::angle_issue;
+  using rotor::FieldIssue;
+  if (auto v = validate_harmonics(harmonics)) return v;
+  if (!(min_amplitude_rad >= 0) || !std::isfinite(min_amplitude_rad))
+    return angle_issue({"min_amplitude_rad"}, "a number >= 0 (an amplitude)", min_amplitude_rad, "rad",
+                       "the minimum amplitude must be >= 0");
+  if (!(max_amplitude_rad >= min_amplitude_rad) || !std::isfinite(max_amplitude_rad))
+    return angle_issue({"max_amplitude_rad"}, "an amplitude >= the minimum amplitude", max_amplitude_rad, "rad",
+                       "the maximum amplitude must be >= the minimum");
+  if (amplitude_count < 1)
+    return FieldIssue{{"amplitude_count"}, "an integer >= 1 (amplitudes)", std::to_string(amplitude_count),
+                      "the amplitude count must be >= 1"};
   if (amplitude_count > 1 && !(max_amplitude_rad > min_amplitude_rad))
-    return fail("several amplitudes need max > min");
-  if (phase_count < 1) return fail("the phase count must be >= 1");
-  if (threads < 1) return fail("threads must be >= 1");
-  return true;
+    return FieldIssue{{"amplitude_count"}, "1 when the maximum amplitude equals the minimum",
+                      std::to_string(amplitude_count), "several amplitudes need max > min"};
+  if (phase_count < 1)
+    return FieldIssue{{"phase_count"}, "an integer >= 1 (phases)", std::to_string(phase_count),
+                      "the phase count must be >= 1"};
+  if (threads < 1)
+    return FieldIssue{{"threads"}, "an integer >= 1 (threads)", std::to_string(threads), "threads must be >= 1"};
+  return std::nullopt;
+}
+
+bool SweepOptions::IsValid(std::string* why) const {
+  const rotor::Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 std::vector<SweepHarmonic> sweep_grid(const SweepOptions& o) {

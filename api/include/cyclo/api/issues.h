@@ -6,7 +6,9 @@
 //   decode the rotor at /rig/rotor, then:  require_valid(g.validate(), "/rig/rotor");
 #pragma once
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include "cyclo/api/reader.h"
 #include "cyclo/rotor/validation.h"
@@ -32,5 +34,11 @@ FieldError field_error(const rotor::FieldIssue& issue, const std::string& base, 
 void require_valid(const rotor::Validation& v, const std::string& base);
 /// Throws field_error(*v, base, doc) when there is an issue (`doc`: the document at `base`).
 void require_valid(const rotor::Validation& v, const std::string& base, const json& doc);
+
+/// Core member -> the request's members, for options whose document names a member otherwise than the shared
+/// table does (a sweep's max_amplitude_rad is amplitudes_deg/max, not max_amplitude_deg).
+using Renames = std::map<std::string, std::vector<std::string>>;
+/// Throws field_error(*v, base) when there is an issue, its first member renamed by `renames` where listed.
+void require_valid(const rotor::Validation& v, const std::string& base, const Renames& renames);
 
 }  // namespace cyclo::api

@@ -130,6 +130,9 @@ struct MonteCarloOptions {
   int seeds = 100;                     ///< campaigns, seeds first_seed, first_seed + 1, ...
   unsigned long long first_seed = 1;
   int threads = 1;                     ///< std::threads sharing the seeds (the answer does not depend on it)
+  /// The issue names the member ({"seeds"}, {"threads"}; cyclo/rotor/validation.h).
+  rotor::Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
 };
 

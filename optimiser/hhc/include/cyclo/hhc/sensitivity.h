@@ -27,6 +27,10 @@ struct SensitivityOptions {
   std::vector<int> harmonics = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
   double perturbation_rad = 1.0 * rotor::kRadPerDeg;  ///< difference step (MODEL 8 default 1 deg)
   Scheme scheme = Scheme::kForward;
+  /// The issue names the member (cyclo/rotor/validation.h): {"harmonics", "0"}, {"perturbation_rad"} (unit
+  /// "rad"). The perturbation is checked whatever the scheme: exact falls back to differences with it.
+  rotor::Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
 };
 

@@ -34,6 +34,10 @@ struct SweepOptions {
   /// Charged before every evaluation on every thread; when it stops the work, run_sweep throws its
   /// Interrupted once the threads have finished (the cancel flag instead returns the partial summary).
   const Budget* budget = nullptr;
+  /// The issue names the member (cyclo/rotor/validation.h): {"harmonics", "2"}, {"max_amplitude_rad"}; an
+  /// amplitude's carries its unit ("rad") and the given number.
+  rotor::Validation validate() const;
+  /// False with validate()'s message.
   bool IsValid(std::string* why) const;
   long point_count() const { return static_cast<long>(harmonics.size()) * amplitude_count * phase_count; }
 };
