@@ -49,7 +49,19 @@ paths:
     post:
       operationId: performance
       summary: Mean performance and hub-load harmonics of one operating point
-      description: The same document as `cyclo performance`.
+      description: |
+        The same document as `cyclo performance`. With `Prefer: respond-async` it runs as a job (202; the job's
+        result is this document, its progress per revolution of the vortex model's march, and a cancel stops
+        the march within a revolution). A vortex-model request whose estimated CPU time passes the synchronous
+        deadline is refused up front (422 too_much_work, advising the job). Example of the vortex model with
+        small settings and flow pictures:
+
+            {"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
+             "model": {"aerodynamics": "vortex", "time_history": true,
+                       "vortex": {"steps_per_revolution": 60, "min_revolutions": 6, "max_revolutions": 6,
+                                  "flow_frames": 4}}}
+      parameters:
+        - {$ref: '#/components/parameters/PreferAsync'}
       requestBody:
         required: true
         content:
@@ -62,6 +74,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/PerformanceResponse'}
+        '202': {$ref: '#/components/responses/JobAccepted'}
         '400': {$ref: '#/components/responses/BadRequest'}
         '401': {$ref: '#/components/responses/Unauthorized'}
         '403': {$ref: '#/components/responses/Forbidden'}
@@ -70,6 +83,7 @@ paths:
         '415': {$ref: '#/components/responses/UnsupportedMediaType'}
         '422': {$ref: '#/components/responses/Unprocessable'}
         '503': {$ref: '#/components/responses/Overloaded'}
+        '507': {$ref: '#/components/responses/StoreFull'}
   /v1/sensitivity:
     post:
       operationId: sensitivity
@@ -243,6 +257,30 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '408': {$ref: '#/components/responses/RequestTimeout'}
         '409': {$ref: '#/components/responses/JobFinished'}
+        '503': {$ref: '#/components/responses/Overloaded'}
+  /v1/jobs/{id}/flow/{frame}:
+    parameters:
+      - {$ref: '#/components/parameters/JobId'}
+      - name: frame
+        in: path
+        required: true
+        description: 'A frame number and .svg: 0.svg .. (flow.frames - 1).svg.'
+        schema: {type: string, pattern: '^[0-9]{1,4}\.svg$'}
+    get:
+      operationId: getJobFlowFrame
+      summary: One flow picture of a finished vortex-model performance job
+      description: The frames a performance job with `model.vortex.flow_frames` drew (its result's `flow.links`).
+      security: [{}, {bearer: []}]
+      responses:
+        '200':
+          description: The frame.
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/InvalidId'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '408': {$ref: '#/components/responses/RequestTimeout'}
         '503': {$ref: '#/components/responses/Overloaded'}
   /v1/jobs/{id}/cancel:
     parameters:
@@ -1619,11 +1657,12 @@ components:
         inflow_tolerance: {type: number, minimum: 1.0e-12, maximum: 0.01, default: 1.0e-4,
                            description: 'Relative on V_i, absolute (rad) on direction.'}
         max_inflow_iterations: {type: integer, minimum: 1, maximum: 10000, default: 200}
-        aerodynamics: {type: string, enum: [indicial, quasi_steady, attached, quasi_steady_table, dynamic_stall], default: indicial,
-                       description: '"indicial" (= "attached") and "quasi_steady": the attached-flow model (MODEL.md 4.2) with or without the Wagner lag. "quasi_steady_table": the aerofoil table at the indicial angle; "dynamic_stall": OpenFAST UnsteadyAero on the table, marched to periodicity.'}
+        aerodynamics: {type: string, enum: [indicial, quasi_steady, attached, quasi_steady_table, dynamic_stall, vortex], default: indicial,
+                       description: '"indicial" (= "attached") and "quasi_steady": the attached-flow model (MODEL.md 4.2) with or without the Wagner lag. "quasi_steady_table": the aerofoil table at the indicial angle; "dynamic_stall": OpenFAST UnsteadyAero on the table, marched to periodicity. "vortex": the whole rotor in one 2D discrete-vortex field (unsteady thin aerofoils, free wake, leading-edge shedding; README "The vortex model"), about 10 s of CPU an evaluation at its defaults: its wake carries the induced flow, so `inflow` is "none" (taken when absent; another inflow is a conflicting_fields error), HHC matrices are by finite differences, and work past the synchronous deadline is refused up front (422 too_much_work) in favour of a job (`Prefer: respond-async`).'}
         table_angle: {type: string, enum: [virtual_camber, three_quarter_chord], default: virtual_camber,
                       description: 'Table models: read the table without the flow-curvature part of alpha (which then shifts the attached lift) or at the plain three-quarter-chord angle (MODEL.md 11.1).'}
         dynamic_stall: {$ref: '#/components/schemas/DynamicStallOptions'}
+        vortex: {$ref: '#/components/schemas/VortexOptions'}
         apparent_mass: {type: boolean, default: true}
         end_plates: {type: boolean, default: false, description: 'Add end-plate friction power (thesis 5.64-5.70).'}
         vibration_harmonics: {type: integer, minimum: 1, maximum: 8, default: 4, description: 'K: z holds k Nb/Rev, k = 1..K.'}
@@ -1631,10 +1670,34 @@ components:
         time_history: {type: boolean, default: false, description: 'Include the periodic revolution, hub and blade 1.'}
         hub_loads: {type: string, enum: [aerodynamic, total], default: aerodynamic,
                     description: 'Hub series the harmonics and the vibration vector use (MODEL 11.3): the aerodynamic load alone (the thesis), or aerodynamic plus the blades'' inertial load (what a force balance measures).'}
-        inflow: {type: string, enum: [uniform, dmst], default: uniform,
-                 description: 'Inflow model: uniform momentum in one stream tube (MODEL 5) or double multiple stream tube (MODEL 11.5, README).'}
+        inflow: {type: string, enum: [uniform, dmst, none],
+                 description: 'Inflow model: uniform momentum in one stream tube (MODEL 5), double multiple stream tube (MODEL 11.5, README), or "none" (still air at the blades, no unknowns; any aerodynamics model). Default "uniform"; "none" with aerodynamics "vortex", which requires it.'}
         dmst_tubes: {type: integer, minimum: 1, maximum: 180, default: 18,
                      description: 'dmst: stream tubes along the mean thrust, each crossing the orbit twice (upstream and downstream).'}
+    VortexOptions:
+      type: object
+      additionalProperties: false
+      description: |
+        Settings of the "vortex" aerodynamics model (only with it: elsewhere a conflicting_fields error). The
+        march's cost grows about as (steps_per_revolution x max_revolutions)^2 (the vortices it sheds): 12
+        revolutions of 180 steps take about 11.6 s of CPU at 40 deg. model.steps_per_revolution (default 360)
+        must be a multiple of steps_per_revolution: the march's forces are carried to the model's grid by
+        trigonometric interpolation.
+      properties:
+        steps_per_revolution: {type: integer, minimum: 36, maximum: 1440, default: 180, description: Time steps of the march per revolution.}
+        min_revolutions: {type: integer, minimum: 2, maximum: 50, default: 6}
+        max_revolutions: {type: integer, minimum: 2, maximum: 100, default: 12, description: 'At least min_revolutions.'}
+        average_revolutions: {type: integer, minimum: 1, maximum: 50, default: 4,
+                              description: 'The reported revolution is the phase average of the last these marched.'}
+        periodicity_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.002,
+                                description: 'C_T units: converged when the mean and harmonics of C_Tx, C_Ty change by less from one revolution to the next (after min_revolutions).'}
+        lesp_critical: {type: number, exclusiveMinimum: 0, maximum: 2, default: 0.18,
+                        description: 'Critical leading-edge suction parameter: a leading-edge vortex is shed above it (NACA 0018 at Re ~ 3e4; README).'}
+        leading_edge_shedding: {type: boolean, default: true}
+        finite_span: {type: boolean, default: true, description: 'The elliptic lifting-line correction with AR = span / chord.'}
+        flow_frames: {type: integer, minimum: 0, maximum: 72, default: 0,
+                      description: 'Pictures of the flow over the last revolution marched, evenly spaced in azimuth (the response''s `flow`; a job links each frame as SVG).'}
+      example: {steps_per_revolution: 60, min_revolutions: 6, max_revolutions: 6, average_revolutions: 2, flow_frames: 4}
     PerformanceRequest:
       type: object
       additionalProperties: false
@@ -1753,7 +1816,7 @@ components:
           properties:
             velocity_m_s: {type: number, minimum: 0, description: 'Uniform: V_i. dmst: the orbit mean of the inflow speed at the blades.'}
             direction_deg: {type: number, description: 'Direction the induced flow moves (opposite the mean thrust).'}
-            model: {type: string, enum: [uniform, dmst]}
+            model: {type: string, enum: [uniform, dmst, none]}
             dmst_tubes: {type: integer, description: 'dmst only.'}
         harmonics:
           type: object
@@ -1778,16 +1841,27 @@ components:
             periodic_solution: {type: string, enum: [closed_form, march]}
             periodic_converged: {type: boolean, description: 'march only'}
             periodic_revolutions: {type: integer, description: 'march only: revolutions marched'}
-            periodic_residual: {type: number, description: 'march only: the last revolution''s largest change of C_L, C_D or C_M'}
+            periodic_residual: {type: number, description: 'march only: the last revolution''s largest change of C_L, C_D or C_M (vortex: of the mean and harmonics of C_Tx, C_Ty, C_T units)'}
             periodic_tolerance: {type: number}
+            periodic_residual_units: {type: string, enum: [ct], description: 'vortex only.'}
+            averaged_revolutions: {type: integer, description: 'vortex only: revolutions in the reported phase average.'}
         aerodynamics:
           type: object
           additionalProperties: false
-          description: Table models only.
+          description: Table models and the vortex model.
           properties:
             model: {type: string}
             reynolds_clamped_samples: {type: integer, description: 'Samples whose Re lay outside the tables'' range (nearest table used).'}
             dynamic_stall_parameters: {$ref: '#/components/schemas/DynamicStallParameters'}
+            vortex:
+              type: object
+              description: 'vortex only: the settings used (model.vortex with its defaults).'
+            revolutions: {type: integer, description: 'vortex only: revolutions marched.'}
+            last_change: {type: number, description: 'vortex only: the last revolution-to-revolution change (C_T units; convergence.periodic_residual).'}
+            free_vortices: {type: integer, minimum: 0, description: 'vortex only: free vortices in the field at the end of the march.'}
+            lev_fraction: {type: number, minimum: 0, maximum: 1,
+                           description: 'vortex only: the fraction of blade 1''s march steps (last revolution) that shed a leading-edge vortex.'}
+        flow: {$ref: '#/components/schemas/FlowPictures'}
         stall: {$ref: '#/components/schemas/StallSummary'}
         time_history:
           type: object
@@ -1824,12 +1898,34 @@ components:
                 cl_vortex: {type: array, items: {type: number}}
                 cl_apparent_mass: {type: array, items: {type: number}, description: 'dynamic_stall only.'}
                 reynolds: {type: array, items: {type: number}}
+                lesp: {type: array, items: {type: number}, description: 'vortex only: the leading-edge suction parameter A0.'}
+                lev: {type: array, items: {type: number, enum: [0, 1]}, description: 'vortex only: 1 where a leading-edge vortex was shed.'}
             inflow:
               type: object
               description: The inflow along the orbit, the air velocity at blade 1 (constant for uniform inflow).
               properties:
                 x_m_s: {type: array, items: {type: number}}
                 y_m_s: {type: array, items: {type: number}}
+    FlowPictures:
+      type: object
+      description: |
+        The vortex model's flow over the last revolution marched (model.vortex.flow_frames > 0), seen from +Z
+        with X right and Y up: discs of area proportional to |circulation| (red counter-clockwise, blue
+        clockwise, a dark outline where shed at a leading edge), blades as lines with a dot at the leading
+        edge, the blade circle dashed; one circulation scale for every frame. A synchronous response holds
+        the SVG text (`svg`); a job's result (GET /v1/jobs/{id}) links each frame instead (`links`,
+        GET /v1/jobs/{id}/flow/{k}.svg).
+      required: [frames, azimuth_deg, time_s, vortices]
+      additionalProperties: false
+      properties:
+        frames: {type: integer, minimum: 1}
+        azimuth_deg: {type: array, items: {type: number}, description: Blade 1's azimuth in each frame.}
+        time_s: {type: array, items: {type: number}, description: Time since the start of the march.}
+        vortices: {type: array, items: {type: integer}, description: Free vortices in each frame.}
+        svg: {type: array, items: {type: string}, description: 'Each frame as an SVG document (synchronous responses).'}
+        links: {type: array, items: {type: string}, description: 'Each frame, /v1/jobs/{id}/flow/{k}.svg (job results).'}
+        files: {type: array, items: {type: string}, description: 'cyclo performance --flow-svg DIR: the files written.'}
+        drawing: {type: string}
     CamOptions:
       type: object
       additionalProperties: false
@@ -2109,6 +2205,21 @@ components:
           items: {type: array, items: {type: number}}
         baseline: {$ref: '#/components/schemas/PerformanceState'}
         statistics: {$ref: '#/components/schemas/HhcStatistics'}
+        note: {type: string, description: 'Why the scheme used differs from the one asked for (exact derivatives a model such as "vortex" lacks: forward differences instead).'}
+        sensitivity: {$ref: '#/components/schemas/SensitivityCacheUse'}
+    SensitivityCacheUse:
+      type: object
+      description: |
+        A model without exact derivatives (aerodynamics "vortex"): its finite-difference matrix is kept in the
+        serving process, by the case as given, the harmonics, the scheme used and the perturbation (16 matrices,
+        the least recently used dropped; not shared between replicas, gone on a restart). `cached`: this answer's
+        matrix came from there (no model evaluations for it: statistics count only what this request ran). The
+        sensitivity operation and a single-step optimisation share entries.
+      required: [cached, key]
+      additionalProperties: false
+      properties:
+        cached: {type: boolean}
+        key: {type: string, pattern: '^[0-9a-f]{16}$', description: 'A digest of the key (FNV-1a 64).'}
     OptimisationRequest:
       type: object
       additionalProperties: false
@@ -2249,6 +2360,7 @@ components:
             v: {type: number}
             reduction: {$ref: '#/components/schemas/Reductions'}
         statistics: {$ref: '#/components/schemas/HhcStatistics'}
+        sensitivity: {$ref: '#/components/schemas/SensitivityCacheUse'}
     SweepRequest:
       type: object
       additionalProperties: false
@@ -2512,10 +2624,11 @@ components:
     Job:
       type: object
       description: |
-        An asynchronous job: a sweep, a campaign simulation, or an optimisation or sensitivity sent with
-        `Prefer: respond-async`.
+        An asynchronous job: a sweep, a campaign simulation, or a performance, optimisation or sensitivity sent
+        with `Prefer: respond-async`.
         state: queued -> running -> succeeded | failed | cancelled. progress is 0..1. A succeeded job has
-        `result` (a SweepResult, CampaignSimulationResult, OptimisationResponse or SensitivityResponse by kind); a
+        `result` (a SweepResult, CampaignSimulationResult, OptimisationResponse, SensitivityResponse or
+        PerformanceResponse by kind; a performance result's flow pictures as links); a
         cancelled sweep has the
         partial result its work returned; a failed job has `error` (too_much_work when it passed
         --job-deadline-s). Jobs that were queued or running when the service stopped (or was killed) are failed
@@ -2530,7 +2643,7 @@ components:
       additionalProperties: false
       properties:
         id: {type: string, pattern: '^[0-7][0-9A-HJKMNP-TV-Z]{25}$'}
-        kind: {type: string, enum: [sweep, optimisation, sensitivity, campaign_simulation]}
+        kind: {type: string, enum: [sweep, optimisation, sensitivity, campaign_simulation, performance]}
         state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         progress: {type: number, minimum: 0, maximum: 1}
         created_at: {type: string, format: date-time}
@@ -2548,6 +2661,7 @@ components:
             - {$ref: '#/components/schemas/OptimisationResponse'}
             - {$ref: '#/components/schemas/SensitivityResponse'}
             - {$ref: '#/components/schemas/CampaignSimulationResult'}
+            - {$ref: '#/components/schemas/PerformanceResponse'}
         error:
           type: object
           required: [code, message]

@@ -89,7 +89,11 @@ Answer sweep_assemble(const json& body, const std::vector<json>& chunks, bool ca
 
 // ---- sensitivity matrices by differences: kSensitivityChunkColumns columns a chunk ----
 
-bool by_columns(const SensitivityRequest& req) { return req.options.scheme != hhc::Scheme::kExact; }
+// The vortex model's matrices run whole on one replica: each chunk would march the baseline again (~10 s),
+// and the whole matrix is what its cache (SensitivityCache) keeps.
+bool by_columns(const SensitivityRequest& req) {
+  return req.options.scheme != hhc::Scheme::kExact && req.performance.rotor_case.model.aerodynamics != "vortex";
+}
 
 long sensitivity_chunks(const json& body, const Limits& limits) {
   const SensitivityRequest req = decode_sensitivity_request(body, limits);

@@ -3,6 +3,7 @@
 #include "cyclo/api/harmonics.h"
 
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -221,13 +222,132 @@ SweepRequest decode_sweep_request(const json& body, const Limits& limits) {
   return req;
 }
 
-SensitivityResult run_sensitivity(const SensitivityRequest& req, const Limits& limits) {
-  const rotor::RotorModel model(req.performance.rotor_case);
+SensitivityCache& SensitivityCache::instance() {
+  static SensitivityCache cache;
+  return cache;
+}
+
+std::string SensitivityCache::key(const PerformanceRequest& p, const std::vector<int>& harmonics, hhc::Scheme scheme,
+                                  double perturbation_rad) {
+  char h[40];
+  std::snprintf(h, sizeof h, "%.17g", perturbation_rad);
+  return json{{"case", p.case_key}, {"harmonics", harmonics}, {"scheme", hhc::to_string(scheme)}, {"perturbation_rad", h}}
+      .dump();
+}
+
+std::string SensitivityCache::digest(const std::string& key) {
+  std::uint64_t x = 1469598103934665603ull;  // FNV-1a 64
+  for (unsigned char c : key) x = (x ^ c) * 1099511628211ull;
+  char out[20];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(x));
+  return out;
+}
+
+std::shared_ptr<const SensitivityCache::Entry> SensitivityCache::find(const std::string& key) {
+  const std::lock_guard lock(mu_);
+  for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+    if (it->first != key) continue;
+    entries_.splice(entries_.begin(), entries_, it);
+    return entries_.front().second;
+  }
+  return nullptr;
+}
+
+void SensitivityCache::put(const std::string& key, Entry entry) {
+  const std::lock_guard lock(mu_);
+  entries_.remove_if([&](const auto& e) { return e.first == key; });
+  entries_.emplace_front(key, std::make_shared<const Entry>(std::move(entry)));
+  while (entries_.size() > kCapacity) entries_.pop_back();
+}
+
+void SensitivityCache::clear() {
+  const std::lock_guard lock(mu_);
+  entries_.clear();
+}
+
+std::size_t SensitivityCache::size() {
+  const std::lock_guard lock(mu_);
+  return entries_.size();
+}
+
+namespace {
+
+// An inflow model with unknowns is warm-started from the baseline's (one evaluation up front); "none" has none.
+bool warm_start(const rotor::PerformanceCase& c) { return c.model.inflow != "none"; }
+
+// Matrices by differences (the scheme asked for, or forward in place of exact derivatives the model lacks).
+long difference_columns(int inputs, hhc::Scheme scheme) { return scheme == hhc::Scheme::kCentral ? 2L * inputs : inputs; }
+
+}  // namespace
+
+long expected_evaluations(const SensitivityRequest& req) {
+  const auto& c = req.performance.rotor_case;
+  const int k = 2 * static_cast<int>(req.options.harmonics.size());
+  const bool exact = c.model.aerodynamics != "vortex" && req.options.scheme == hhc::Scheme::kExact;
+  const hhc::Scheme used = req.options.scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : req.options.scheme;
+  return (warm_start(c) ? 1 : 0) + 1 + (exact ? 0 : difference_columns(k, used)) + 1;
+}
+
+long expected_evaluations(const OptimisationRequest& req) {
+  const auto& c = req.performance.rotor_case;
+  const auto& op = req.options;
+  const int k = 2 * static_cast<int>(op.harmonics.size());
+  const bool vortex = c.model.aerodynamics == "vortex";
+  long n = (warm_start(c) ? 1 : 0) + 1 + 1 + 2;  // baseline, optimised, the two re-runs reported
+  if (op.constraints.min_thrust_ratio || op.constraints.min_power_loading_ratio) ++n;
+  const bool step = op.method == hhc::Method::kSingleStep || op.start == hhc::StartPoint::kSingleStep;
+  if (step) {
+    const bool exact = !vortex && (op.method == hhc::Method::kSingleStep ? op.single_step_scheme == hhc::Scheme::kExact
+                                                                           : op.gradient == hhc::Gradient::kExact);
+    const hhc::Scheme used = op.single_step_scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : op.single_step_scheme;
+    n += exact ? 0 : difference_columns(k, used);
+  }
+  const long gradient = (vortex || op.gradient == hhc::Gradient::kFiniteDifference) ? 1 + 2L * k : 1;
+  if (op.method == hhc::Method::kIpopt) n += long(op.max_iterations) * gradient;
+  if (op.method == hhc::Method::kNlopt) {
+    const bool uses_gradient = op.nlopt_algorithm == hhc::NloptAlgorithm::kSlsqp || op.nlopt_algorithm == hhc::NloptAlgorithm::kMma;
+    n += long(op.max_evaluations) * (uses_gradient ? gradient : 1);
+  }
+  return n;
+}
+
+SensitivityResult run_sensitivity(const SensitivityRequest& req, const Limits& limits,
+                                  const std::function<void(double)>& progress) {
+  const auto& c = req.performance.rotor_case;
+  const rotor::RotorModel model(c);
+  // A model without exact derivatives: its matrix by differences is costly, and kept by case.
+  const bool cacheable = !model.supports_exact_derivatives();
+  const hhc::Scheme used = req.options.scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : req.options.scheme;
+  const std::string key =
+      cacheable ? SensitivityCache::key(req.performance, req.options.harmonics, used, req.options.perturbation_rad) : "";
+  if (cacheable) {
+    if (auto hit = SensitivityCache::instance().find(key)) {
+      SensitivityResult r{req, hit->summary, hit->baseline, true, SensitivityCache::digest(key)};
+      r.summary.work = {};
+      r.summary.wall_time_s = 0.0;
+      r.summary.note.clear();
+      if (req.options.scheme == hhc::Scheme::kExact) {  // the fallback's reason, as compute_sensitivity gives it
+        const hhc::RotorResponse response(model, req.options.harmonics, {.warm_start = false, .pitch_extrema = false});
+        std::string why;
+        (void)response.exact_derivatives(&why);
+        r.summary.note = why + "; forward differences with a " + format_number(req.options.perturbation_rad * kDegPerRad) +
+                         " deg perturbation instead";
+      }
+      return r;
+    }
+  }
+  const MarchWatch watch(limits, progress, expected_evaluations(req));
   const hhc::RotorResponse response(model, req.options.harmonics,
-                                    {.warm_start = true, .pitch_extrema = false, .budget = limits.budget});
+                                    {.warm_start = warm_start(c), .pitch_extrema = false, .budget = limits.budget});
   hhc::SensitivitySummary s = hhc::compute_sensitivity(response, req.options);
   charge(limits);
-  return {req, std::move(s), model.evaluate()};
+  SensitivityResult r{req, std::move(s), model.evaluate(), std::nullopt, {}};
+  if (cacheable) {
+    SensitivityCache::instance().put(key, {r.summary, r.baseline});
+    r.cached = false;
+    r.cache_key = SensitivityCache::digest(key);
+  }
+  return r;
 }
 
 json encode_sensitivity_result(const SensitivityRequest& req, const rotor::RotorModel& model,
@@ -246,9 +366,9 @@ json encode_sensitivity(const SensitivityResult& r) {
     matrix.push_back(row);
   }
   json out;
-  out["scheme"] = hhc::to_string(req.options.scheme);
-  out["perturbation_deg"] = req.options.scheme == hhc::Scheme::kExact ? json(nullptr)
-                                                                      : json(req.options.perturbation_rad * kDegPerRad);
+  out["scheme"] = hhc::to_string(s.scheme);  // the scheme used: forward differences in place of exact derivatives a model lacks
+  out["perturbation_deg"] = s.scheme == hhc::Scheme::kExact ? json(nullptr) : json(req.options.perturbation_rad * kDegPerRad);
+  if (!s.note.empty()) out["note"] = s.note;
   out["harmonics"] = req.options.harmonics;
   out["units"] = "per_deg";
   out["rows"] = s.rows;
@@ -256,6 +376,7 @@ json encode_sensitivity(const SensitivityResult& r) {
   out["matrix"] = matrix;
   out["baseline"] = encode_state(r.baseline, req.performance, req.performance.rotor_case.harmonics);
   out["statistics"] = statistics(s.work, s.wall_time_s);
+  if (r.cached) out["sensitivity"] = {{"cached", *r.cached}, {"key", r.cache_key}};
   require_finite(out);
   return out;
 }
@@ -264,32 +385,65 @@ json run_sensitivity(const json& body, const Limits& limits) {
   return encode_sensitivity(run_sensitivity(decode_sensitivity_request(body, limits), limits));
 }
 
-OptimisationResult run_optimisation(const OptimisationRequest& req, const Limits& limits) {
+OptimisationResult run_optimisation(const OptimisationRequest& req, const Limits& limits,
+                                    const std::function<void(double)>& progress) {
   const auto& c = req.performance.rotor_case;
   const auto& op = req.options;
   const rotor::RotorModel model(c);
+  // A single step on a model without exact derivatives: its difference matrix from the cache when there.
+  const bool cacheable = !model.supports_exact_derivatives() && op.method == hhc::Method::kSingleStep;
+  const hhc::Scheme used = op.single_step_scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : op.single_step_scheme;
+  const std::string key =
+      cacheable ? SensitivityCache::key(req.performance, op.harmonics, used, op.single_step_perturbation_rad) : "";
+  const std::shared_ptr<const SensitivityCache::Entry> hit = cacheable ? SensitivityCache::instance().find(key) : nullptr;
+  hhc::OptimisationOptions options = op;
+  if (hit) {
+    options.known_sensitivity = hit->summary.matrix;
+    options.known_baseline = hit->summary.baseline;
+  }
+  const MarchWatch watch(limits, progress, hit ? 2 : expected_evaluations(req));
   const hhc::RotorResponse response(model, op.harmonics,
-                                    {.warm_start = true,
+                                    {.warm_start = warm_start(c),
                                      .pitch_extrema = op.constraints.max_abs_pitch_rad.has_value(),
                                      .budget = limits.budget});
+  std::optional<rotor::PerformanceResult> baseline;
+  if (hit) baseline = hit->baseline;
   if (op.constraints.min_thrust_ratio || op.constraints.min_power_loading_ratio) {
     // Ratios to the baseline need a baseline with thrust: a zero eccentricity gives round-off only.
-    charge(limits);
-    const rotor::PerformanceResult b = model.evaluate();
-    if (!(b.mean.thrust_n > 1e-9 * model.force_reference_n())) {
+    if (!baseline) {
+      charge(limits);
+      baseline = model.evaluate();
+    }
+    if (!(baseline->mean.thrust_n > 1e-9 * model.force_reference_n())) {
       const char* which = op.constraints.min_thrust_ratio ? "min_thrust_ratio" : "min_power_loading_ratio";
       throw FieldError(code::kInfeasible, std::string("/optimisation/constraints/") + which,
                        "a baseline with thrust (a ratio to zero thrust is undefined)",
-                       "baseline thrust " + format_number(b.mean.thrust_n) + " N");
+                       "baseline thrust " + format_number(baseline->mean.thrust_n) + " N");
     }
   }
-  OptimisationResult r{req, hhc::optimise(response, op), {}, {}, {}};
-  // Baseline and optimised as the performance operation reports them (cold re-runs).
+  OptimisationResult r{req, hhc::optimise(response, options), {}, {}, {}, std::nullopt, {}};
+  // Baseline and optimised as the performance operation reports them (cold re-runs; the cache's baseline).
+  if (!hit) {
+    charge(limits);
+    baseline = model.evaluate();
+  }
+  r.baseline = *baseline;
   charge(limits);
-  charge(limits);
-  r.baseline = model.evaluate();
   r.inputs = response.inputs(r.summary.u);
   r.optimised = model.evaluate(response.schedule(r.summary.u));
+  if (cacheable) {
+    if (!hit && r.summary.sensitivity.size() > 0) {
+      hhc::SensitivitySummary s;
+      s.matrix = r.summary.sensitivity;
+      s.rows = response.output_labels();
+      s.columns = hhc::input_labels(op.harmonics);
+      s.baseline = r.summary.baseline;
+      s.scheme = used;
+      SensitivityCache::instance().put(key, {std::move(s), r.baseline});
+    }
+    r.cached = hit != nullptr;
+    r.cache_key = SensitivityCache::digest(key);
+  }
   return r;
 }
 
@@ -347,6 +501,7 @@ json encode_optimisation(const OptimisationResult& r) {
   st["iterations"] = s.iterations;
   st["gradient"] = s.gradient;
   out["statistics"] = st;
+  if (r.cached) out["sensitivity"] = {{"cached", *r.cached}, {"key", r.cache_key}};
   require_finite(out);
   return out;
 }

@@ -32,15 +32,15 @@ const std::vector<Operation>& operations() {
   static const std::vector<Operation> list = {
       make_operation<PerformanceRequest, PerformanceAnswer>(
           "performance", {[](const json& b, const Context& c) { return decode_performance_request(b, c.limits); },
-                          [](const PerformanceRequest& p, const Context& c) { return run_performance(p, c.limits); },
+                          [](const PerformanceRequest& p, const Context& c) { return run_performance(p, c.limits, c.progress); },
                           encode_performance_answer}),
       make_operation<SensitivityRequest, SensitivityResult>(
           "sensitivity", {[](const json& b, const Context& c) { return decode_sensitivity_request(b, c.limits); },
-                          [](const SensitivityRequest& p, const Context& c) { return run_sensitivity(p, c.limits); },
+                          [](const SensitivityRequest& p, const Context& c) { return run_sensitivity(p, c.limits, c.progress); },
                           encode_sensitivity}),
       make_operation<OptimisationRequest, OptimisationResult>(
           "optimisation", {[](const json& b, const Context& c) { return decode_optimisation_request(b, c.limits); },
-                           [](const OptimisationRequest& p, const Context& c) { return run_optimisation(p, c.limits); },
+                           [](const OptimisationRequest& p, const Context& c) { return run_optimisation(p, c.limits, c.progress); },
                            encode_optimisation}),
       make_operation<SweepRequest, SweepResult>(
           "sweep", {[](const json& b, const Context& c) { return decode_sweep_request(b, c.limits); },

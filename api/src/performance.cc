@@ -6,7 +6,9 @@
 
 #include "cyclo/hhc/response.h"
 #include "cyclo/rotor/aerofoil_io.h"
+#include "cyclo/rotor/vortex/svg.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -123,11 +125,44 @@ void decode_air(Reader r, rotor::AirProperties& a) {
 namespace {
 
 // MODEL 11.3 and 11.5: which hub series the vibration vector uses, and the inflow model (with its tubes).
-void decode_loads_and_inflow(Reader& r, rotor::ModelOptions& m) {
+// "none" (still air at the blades, no unknowns) is an inflow model of its own for any aerodynamics model.
+// The vortex model carries the induced flow in its wake: it takes "none" when the inflow is not given, and an
+// explicit other inflow with it is a conflict (the induced velocity would be counted twice).
+void decode_loads_and_inflow(Reader& r, rotor::ModelOptions& m, bool vortex) {
   const std::string hub = r.string("hub_loads", "aerodynamic", {"aerodynamic", "total"});
   m.hub_loads = hub == "total" ? rotor::HubLoads::kTotal : rotor::HubLoads::kAerodynamic;
-  m.inflow = r.string("inflow", m.inflow, {"uniform", "dmst"});
+  const bool given = r.has("inflow");
+  m.inflow = r.string("inflow", vortex ? std::string("none") : m.inflow, {"uniform", "dmst", "none"});
+  if (vortex && given && m.inflow != "none")
+    throw FieldError(code::kConflict, r.pointer_of("inflow"),
+                     "inflow \"none\" (or absent) with model.aerodynamics \"vortex\", whose wake carries the induced flow",
+                     "\"" + m.inflow + "\"");
   m.dmst_tubes = r.integer("dmst_tubes", m.dmst_tubes, {.max = 180});
+}
+
+// model.vortex (the "vortex" model's settings, rotor.h VortexModelOptions): the contract's limits here (they
+// bound the work: the march's cost grows as (steps x revolutions)^2); the core checks the rest.
+void decode_vortex(Reader v, rotor::VortexModelOptions& o, int grid_steps, bool grid_given) {
+  o.steps_per_revolution = v.integer("steps_per_revolution", o.steps_per_revolution, {.min = 36, .max = 1440});
+  o.min_revolutions = v.integer("min_revolutions", o.min_revolutions, {.min = 2, .max = 50});
+  o.max_revolutions = v.integer("max_revolutions", o.max_revolutions, {.min = 2, .max = 100});
+  if (o.max_revolutions < o.min_revolutions)
+    throw FieldError(code::kConflict, v.pointer_of("max_revolutions"),
+                     "at least min_revolutions (" + std::to_string(o.min_revolutions) + ")",
+                     std::to_string(o.max_revolutions));
+  o.average_revolutions = v.integer("average_revolutions", o.average_revolutions, {.min = 1, .max = 50});
+  o.periodicity_tolerance =
+      v.number("periodicity_tolerance", o.periodicity_tolerance, {.min = 0, .max = 1, .min_exclusive = true});
+  o.lesp_critical = v.number("lesp_critical", o.lesp_critical, {.min = 0, .max = 2, .min_exclusive = true});
+  o.leading_edge_shedding = v.boolean("leading_edge_shedding", o.leading_edge_shedding);
+  o.finite_span = v.boolean("finite_span", o.finite_span);
+  o.flow_frames = v.integer("flow_frames", o.flow_frames, {.min = 0, .max = 72});
+  if (grid_steps % o.steps_per_revolution != 0)
+    throw FieldError(code::kConflict, v.pointer_of("steps_per_revolution"),
+                     "a divisor of model.steps_per_revolution (" + std::to_string(grid_steps) +
+                         (grid_given ? ")" : ", its default)") + ": the march's forces are carried to the model's grid",
+                     std::to_string(o.steps_per_revolution));
+  v.finish();
 }
 
 void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
@@ -141,9 +176,9 @@ void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
   // "indicial" and "quasi_steady" are the attached model's two forms (kept from before the table models);
   // "attached" is "indicial".
   const std::string aero = r.string("aerodynamics", "indicial",
-                                    {"indicial", "quasi_steady", "attached", "quasi_steady_table", "dynamic_stall"});
+                                    {"indicial", "quasi_steady", "attached", "quasi_steady_table", "dynamic_stall", "vortex"});
   m.aero = aero == "quasi_steady" ? rotor::AeroModel::kQuasiSteady : rotor::AeroModel::kIndicial;
-  m.aerodynamics = aero == "quasi_steady_table" || aero == "dynamic_stall" ? aero : "attached";
+  m.aerodynamics = aero == "quasi_steady_table" || aero == "dynamic_stall" || aero == "vortex" ? aero : "attached";
   m.table_angle = r.string("table_angle", "virtual_camber", {"virtual_camber", "three_quarter_chord"}) == "virtual_camber"
                       ? rotor::TableAngle::kVirtualCamber
                       : rotor::TableAngle::kThreeQuarterChord;
@@ -153,12 +188,20 @@ void decode_model(Reader r, rotor::ModelOptions& m, const Limits& limits) {
                        "\"" + aero + "\"");
     decode_dynamic_stall(*d, m.dynamic_stall);
   }
+  if (r.has("vortex") && aero != "vortex")
+    throw FieldError(code::kConflict, r.pointer_of("vortex"), "model.aerodynamics \"vortex\" with it", "\"" + aero + "\"");
+  if (auto v = r.optional_object("vortex")) decode_vortex(*v, m.vortex, m.steps_per_revolution, r.has("steps_per_revolution"));
+  else if (aero == "vortex" && m.steps_per_revolution % m.vortex.steps_per_revolution != 0)
+    throw FieldError(code::kConflict, r.pointer_of("steps_per_revolution"),
+                     "a multiple of model.vortex.steps_per_revolution (" + std::to_string(m.vortex.steps_per_revolution) +
+                         ", its default)",
+                     std::to_string(m.steps_per_revolution));
   m.apparent_mass = r.boolean("apparent_mass", m.apparent_mass);
   m.end_plates = r.boolean("end_plates", m.end_plates);
   m.vibration_harmonic_count = r.integer("vibration_harmonics", m.vibration_harmonic_count, {.max = 8});
   m.harmonic_count = r.integer("harmonics", m.harmonic_count, {.max = double(limits.max_harmonic)});
   m.time_history = r.boolean("time_history", m.time_history);
-  decode_loads_and_inflow(r, m);
+  decode_loads_and_inflow(r, m, aero == "vortex");
   r.finish();
   require_valid(m.validate(), r.pointer());
 }
@@ -285,6 +328,17 @@ PerformanceRequest decode_case(Reader& root, const Limits& limits) {
 
   const std::string hhc_ptr = root.pointer_of("hhc");
   c.harmonics = decode_hhc(root.array("hhc", limits.max_hhc_inputs), hhc_ptr, limits);
+  {
+    // The case as given, members in order (json objects keep their keys sorted), a stored aerofoil by its text.
+    json key = json::object();
+    for (const char* m : {"operating_point", "hhc", "rotor", "air", "model"}) {
+      const json* v = root.raw(m);
+      key[m] = v ? *v : json(nullptr);
+    }
+    if (const json& a = key["rotor"]; a.is_object() && a.contains("aerofoil") && a["aerofoil"].is_string() && limits.aerofoils)
+      key["stored_aerofoil"] = limits.aerofoils(a["aerofoil"].get<std::string>()).value_or("");
+    req.case_key = key.dump(-1, ' ', false, json::error_handler_t::replace);
+  }
   return req;
 }
 
@@ -338,6 +392,19 @@ json encode_vibration(const rotor::Vibration& v) {
   return {{"labels", v.labels}, {"z", v.z}, {"j", v.j}, {"v", v.v}};
 }
 
+json encode_flow(std::span<const rotor::vortex::FlowSnapshot> frames) {
+  json az = json::array(), t = json::array(), n = json::array(), svg = json::array();
+  for (const auto& f : frames) {
+    az.push_back(f.psi_rad * kDegPerRad);
+    t.push_back(f.time_s);
+    n.push_back(f.vortices.size());
+  }
+  for (auto& text : rotor::vortex::flow_svg_frames(frames)) svg.push_back(std::move(text));
+  return {{"frames", frames.size()}, {"azimuth_deg", az}, {"time_s", t}, {"vortices", n}, {"svg", svg},
+          {"drawing", "seen from +Z, X right, Y up; discs of area ~ |circulation|, red counter-clockwise, blue "
+                      "clockwise, dark outline: shed at a leading edge; one scale for every frame"}};
+}
+
 json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequest& req) {
   const auto& c = req.rotor_case;
   json out;
@@ -360,11 +427,18 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
                         {"inflow_residual_direction_rad", r.inflow.residual_direction_rad},
                         {"inflow_tolerance", c.model.inflow_tolerance},
                         {"periodic_solution", r.aerodynamics.revolutions > 0 ? "march" : "closed_form"}};
+  const bool vortex = c.model.aerodynamics == "vortex";
   if (r.aerodynamics.revolutions > 0) {
     out["convergence"]["periodic_converged"] = r.aerodynamics.converged;
     out["convergence"]["periodic_revolutions"] = r.aerodynamics.revolutions;
     out["convergence"]["periodic_residual"] = r.aerodynamics.periodicity_residual;
-    out["convergence"]["periodic_tolerance"] = c.model.dynamic_stall.periodic_tolerance;
+    out["convergence"]["periodic_tolerance"] =
+        vortex ? c.model.vortex.periodicity_tolerance : c.model.dynamic_stall.periodic_tolerance;
+  }
+  if (vortex) {  // the march's own record: the residual is the last revolution-to-revolution change (C_T units)
+    const auto& v = c.model.vortex;
+    out["convergence"]["periodic_residual_units"] = "ct";
+    out["convergence"]["averaged_revolutions"] = std::min(v.average_revolutions, r.aerodynamics.revolutions);
   }
   if (c.model.aerodynamics != "attached") {
     out["aerodynamics"] = {{"model", c.model.aerodynamics},
@@ -379,7 +453,25 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
       out["aerodynamics"]["dynamic_stall_parameters"] =
           encode_dynamic_stall_parameters(c.rotor.aerofoil ? *c.rotor.aerofoil : rotor::default_aerofoil(), used);
     }
+    if (vortex) {  // the settings used, and what the march ended with
+      const auto& v = c.model.vortex;
+      json& a = out["aerodynamics"];
+      a["vortex"] = {{"steps_per_revolution", v.steps_per_revolution},
+                     {"min_revolutions", v.min_revolutions},
+                     {"max_revolutions", v.max_revolutions},
+                     {"average_revolutions", v.average_revolutions},
+                     {"periodicity_tolerance", v.periodicity_tolerance},
+                     {"lesp_critical", v.lesp_critical},
+                     {"leading_edge_shedding", v.leading_edge_shedding},
+                     {"finite_span", v.finite_span},
+                     {"flow_frames", v.flow_frames}};
+      a["revolutions"] = r.aerodynamics.revolutions;
+      a["last_change"] = r.aerodynamics.periodicity_residual;
+      a["free_vortices"] = r.aerodynamics.free_vortices;
+      a["lev_fraction"] = r.aerodynamics.lev_fraction;
+    }
   }
+  if (r.aerodynamics.flow && !r.aerodynamics.flow->empty()) out["flow"] = encode_flow(*r.aerodynamics.flow);
   if (c.model.time_history) {
     const auto& h = r.history;
     std::vector<double> psi_deg, theta_deg, alpha_deg, alpha_e_deg;
@@ -404,7 +496,8 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
         for (std::size_t j = 0; j < deg.size(); ++j) deg[j] = ch.values[j] * kDegPerRad;
         blade["alpha_table_deg"] = deg;
       } else if (ch.name == "f" || ch.name == "cl_circulatory" || ch.name == "cl_separated" || ch.name == "cl_vortex" ||
-                 ch.name == "cl_apparent_mass" || ch.name == "reynolds" || ch.name == "cm") {
+                 ch.name == "cl_apparent_mass" || ch.name == "reynolds" || ch.name == "cm" || ch.name == "lesp" ||
+                 ch.name == "lev") {
         blade[ch.name] = ch.values;
       }
     }
@@ -434,8 +527,28 @@ void charge(const Limits& limits) {
   if (limits.budget) limits.budget->charge();
 }
 
-PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits) {
+double estimated_evaluation_cpu_s(const rotor::PerformanceCase& c) {
+  if (c.model.aerodynamics != "vortex") return 0.0;
+  constexpr double kDefaultCpuS = 11.6, kDefaultSteps = 180.0 * 12.0;  // README: the default case's evaluation
+  const double steps = double(c.model.vortex.steps_per_revolution) * double(c.model.vortex.max_revolutions);
+  return kDefaultCpuS * (steps / kDefaultSteps) * (steps / kDefaultSteps) * (c.rotor.blade_count / 4.0);
+}
+
+MarchWatch::MarchWatch(const Limits& limits, std::function<void(double)> progress, long evaluations)
+    : state_(std::make_shared<State>(State{limits.budget, std::move(progress), std::max(1L, evaluations), 0, 0.0})),
+      scope_([s = state_](int done, int most) {
+        if (s->budget) s->budget->check();
+        if (done == 0) ++s->marches;
+        if (!s->progress) return;
+        const double f = (double(s->marches - 1) + double(done) / double(std::max(1, most))) / double(s->evaluations);
+        s->last = std::max(s->last, std::clamp(f, 0.0, 1.0));
+        s->progress(s->last);
+      }) {}
+
+PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits,
+                                  const std::function<void(double)>& progress) {
   const rotor::RotorModel model(request.rotor_case);
+  const MarchWatch watch(limits, progress, 1);
   charge(limits);
   return {request, model.evaluate()};
 }

@@ -56,6 +56,37 @@ std::function<api::json(const api::json&, const Options&)> run_op(const char* na
   return [&op](const api::json& req, const Options&) { return op.run(req, {}).document; };
 }
 
+/// `cyclo performance`, with --flow-svg DIR: the vortex model's flow pictures written into DIR.
+api::json run_performance_command(const api::json& req, const Options& opt) {
+  const api::Operation& op = api::operation("performance");
+  if (opt.flow_svg_dir.empty()) return op.run(req, {}).document;
+  api::json body = req;
+  const api::json* model = body.is_object() && body.contains("model") ? &body["model"] : nullptr;
+  if (!model || !model->is_object() || model->value("aerodynamics", "") != "vortex")
+    throw api::FieldError(api::code::kConflict, "/model/aerodynamics",
+                          "\"vortex\" with --flow-svg (the flow pictures are the vortex model's)",
+                          model && model->is_object() && model->contains("aerodynamics") ? api::brief((*model)["aerodynamics"], 40)
+                                                                                          : "absent");
+  api::json& m = body["model"];
+  if (!m.contains("vortex")) m["vortex"] = api::json::object();
+  if (m["vortex"].is_object() && !m["vortex"].contains("flow_frames")) m["vortex"]["flow_frames"] = 24;
+  api::json out = op.run(body, {}).document;
+  if (out.contains("flow") && out["flow"].contains("svg")) {
+    std::filesystem::create_directories(opt.flow_svg_dir);
+    api::json files = api::json::array();
+    const api::json& svg = out["flow"]["svg"];
+    for (std::size_t k = 0; k < svg.size(); ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "flow-%03zu.svg", k);
+      write_file(std::filesystem::path(opt.flow_svg_dir) / name, svg[k].get<std::string>());
+      files.push_back((std::filesystem::path(opt.flow_svg_dir) / name).string());
+    }
+    out["flow"].erase("svg");
+    out["flow"]["files"] = files;
+  }
+  return out;
+}
+
 /// `cyclo cam`: writes the artifacts into --out DIR and returns the manifest.
 api::json run_cam_command(const api::json& req, const Options& opt) { return cut_cam(req, opt.out_dir, opt); }
 
@@ -159,7 +190,7 @@ api::json run_cam_set_command(const api::json& req, const Options& opt, const ch
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"performance", "mean performance and hub-load harmonics of one operating point",
-       R"(usage: cyclo performance [FILE|-] [--compact]
+       R"(usage: cyclo performance [FILE|-] [--compact] [--flow-svg DIR]
 
 Reads a performance request (JSON) from FILE, or from standard input when FILE is '-' or absent,
 and prints the response. Everything is optional; the defaults are the Bath rig at 600 RPM with a
@@ -168,9 +199,17 @@ and prints the response. Everything is optional; the defaults are the Bath rig a
   echo '{"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}},
          "hhc": [{"harmonic": 3, "amplitude_deg": 2, "phase_deg": 10}]}' | cyclo performance
 
+With "model": {"aerodynamics": "vortex"} (the 2D discrete-vortex rotor, ~10 s an evaluation) --flow-svg DIR
+writes pictures of the flow over the last revolution marched, DIR/flow-000.svg, flow-001.svg, ...
+(model.vortex.flow_frames of them, 24 when the request does not say), and the printed "flow" lists
+the files in place of the SVG text. Example:
+
+  echo '{"model": {"aerodynamics": "vortex", "vortex": {"steps_per_revolution": 120}}}' |
+    cyclo performance --flow-svg flow
+
 The contract is api/openapi.yaml (operation performance). Exit status: 0 on success, 2 on bad input
 (the error document, with the field's JSON pointer, goes to standard error), 1 on an internal error.)",
-       false, run_op("performance")},
+       false, run_performance_command, false, true},
       {"sensitivity", "HHC sensitivity matrix dz/du of the hub vibration to harmonic pitch inputs",
        R"(usage: cyclo sensitivity [FILE|-] [--compact]
 

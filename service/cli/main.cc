@@ -57,6 +57,12 @@ int main(int argc, char** argv) {
         return 2;
       }
       opt.out_dir = args[++i];
+    } else if (a == "--flow-svg" && cmd->takes_flow_svg) {
+      if (i + 1 >= args.size()) {
+        std::cerr << "cyclo " << cmd->name << ": --flow-svg needs a directory\n";
+        return 2;
+      }
+      opt.flow_svg_dir = args[++i];
     } else if (a.size() > 1 && a[0] == '-' && a != "-") {
       std::cerr << "cyclo " << cmd->name << ": unknown option '" << a << "' (see --help)\n";
       return 2;

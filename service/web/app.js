@@ -33,7 +33,10 @@ const state = {
 // The aerodynamics the form offers (MODEL 4, 11.1, 11.2), each only where the contract's enum of
 // model.aerodynamics has it. "attached" sends no model member: the service's default, the attached-flow model.
 const AERO_CHOICES = [['attached', 'attached flow, no table'], ['quasi_steady_table', 'table, quasi-steady'],
-                      ['dynamic_stall', 'table with dynamic stall']];
+                      ['dynamic_stall', 'table with dynamic stall'], ['vortex', 'vortex wake (2D, a job of seconds)']];
+// The vortex model's settings the form offers (model.vortex), and the flow pictures it asks for.
+const VX_FIELDS = [['vx_steps', 'steps_per_revolution'], ['vx_min_revs', 'min_revolutions'], ['vx_max_revs', 'max_revolutions']];
+const FLOW_FRAMES = 8;
 const DS_FORMULATIONS = [['hgm', 'HGM (UnsteadyAero UAMod 4)'], ['hgm_vortex', 'HGM with vortex lift (UAMod 5)'], ['oye', 'Øye (UAMod 6)']];
 const DS_FST = [['monotone', 'monotone: stays 0 once it reaches 0'], ['openfast', 'as OpenFAST v4.0.5 builds it']];
 const DS_FIELDS = [['ds_T_f0', 'T_f0'], ['ds_T_p', 'T_p'], ['ds_T_V0', 'T_V0'], ['ds_T_VL', 'T_VL']];
@@ -81,7 +84,11 @@ function buildRequest({mark = false} = {}) {
   const aero = $('aero_model').value;
   if (aero && aero !== 'attached') {
     form.model = {aerodynamics: aero};
-    if ($('aerofoil').value) form.rotor.aerofoil = $('aerofoil').value;
+    if ($('aerofoil').value && aero !== 'vortex') form.rotor.aerofoil = $('aerofoil').value;
+    if (aero === 'vortex') {
+      form.model.vortex = {flow_frames: FLOW_FRAMES};
+      for (const [id, member] of VX_FIELDS) form.model.vortex[member] = f(id);
+    }
     if (aero === 'dynamic_stall') {
       form.model.dynamic_stall = {formulation: $('ds_formulation').value, f_st: $('ds_f_st').value};
       for (const [id, member] of DS_FIELDS) form.model.dynamic_stall[member] = f(id);
@@ -227,10 +234,14 @@ async function predict() {
     const rc = caseOf(request);
     const withHistory = (doc) => ({...doc, model: {...(doc.model || {}), time_history: true}});
     status($('status'), 'Evaluating the rotor model…', 'busy');
-    const [base, hhc] = await Promise.all([
-      call('POST', '/v1/performance', withHistory({...rc, hhc: []})),
-      call('POST', '/v1/performance', withHistory({...rc, hhc: request.hhc})),
-    ]);
+    const vortex = request.model && request.model.aerodynamics === 'vortex';
+    // The vortex model marches for seconds: both cases as jobs, one after the other, with a progress bar.
+    const [base, hhc] = vortex
+      ? [await performanceJob(withHistory({...rc, hhc: []}), 'baseline'), await performanceJob(withHistory({...rc, hhc: request.hhc}), 'with HHC')]
+      : await Promise.all([
+        call('POST', '/v1/performance', withHistory({...rc, hhc: []})),
+        call('POST', '/v1/performance', withHistory({...rc, hhc: request.hhc})),
+      ]);
     // A table model: the static table's C_L over the angles the revolution reaches, for the lift loop.
     let lift = null;
     if (hhc.time_history && hhc.time_history.blade && hhc.time_history.blade.alpha_table_deg) {
@@ -254,8 +265,77 @@ async function predict() {
   refresh();
 }
 
+// A performance request as a job (Prefer: respond-async), polled with the progress bar; its result document.
+async function performanceJob(body, label) {
+  const bar = $('job_progress');
+  bar.value = 0;
+  bar.hidden = false;
+  try {
+    const job = await call('POST', '/v1/performance', body, {headers: {Prefer: 'respond-async'}});
+    for (;;) {
+      const j = await call('GET', job.links.self);
+      if (j.state === 'succeeded') { bar.value = 1; return j.result; }
+      if (j.state === 'failed' || j.state === 'cancelled') {
+        throw new Error(`the vortex-model job (${label}) ${j.state}` + (j.error ? `: ${j.error.message}` : ''));
+      }
+      bar.value = j.progress;
+      status($('status'), `Marching the vortex wake (${label}): ${Math.round(100 * j.progress)} %`, 'busy');
+      await new Promise((ok) => setTimeout(ok, 250));
+    }
+  } finally {
+    bar.hidden = true;
+  }
+}
+
+// The vortex model's time history (blade 1's effective angle Gamma / (pi c V) and the leading-edge suction
+// parameter A0 against azimuth, the leading-edge shedding marked) and its flow pictures of the case with HHC.
+function renderVortex(base, hhc) {
+  const box = $('vortex_box');
+  box.hidden = !(hhc.aerodynamics && hhc.aerodynamics.model === 'vortex');
+  if (box.hidden) return;
+  draw($('vortex_plot'), (host) => drawVortexHistory(host, [['baseline', 'line-base', base], ['with HHC', 'line-hhc', hhc]]));
+  const a = hhc.aerodynamics, cv = hhc.convergence;
+  $('vortex_note').textContent = `With HHC: ${a.revolutions} revolutions marched (last change ${expo(a.last_change, 2)} in C_T, ` +
+    `${cv.periodic_converged ? 'converged' : 'not converged: the phase average is the answer'}), ${a.free_vortices} vortices at the end, ` +
+    `a leading-edge vortex shed over ${pct0(a.lev_fraction)} of the revolution.`;
+  const links = (hhc.flow && hhc.flow.links) || [];
+  const slider = $('flow_frame');
+  slider.max = String(Math.max(0, links.length - 1));
+  slider.value = '0';
+  slider.disabled = links.length < 2;
+  state.flow = {links, azimuth: (hhc.flow && hhc.flow.azimuth_deg) || [], urls: new Map()};
+  showFlowFrame(0);
+}
+
+async function showFlowFrame(k) {
+  const f = state.flow;
+  const img = $('flow_img');
+  if (!f || !f.links.length) { img.removeAttribute('src'); $('flow_frame_at').textContent = 'no flow pictures'; return; }
+  $('flow_frame_at').textContent = `${k + 1} of ${f.links.length}, blade 1 at ψ = ${fixed(f.azimuth[k], 0)}°`;
+  if (!f.urls.has(k)) {
+    const bytes = await fetchBytes(f.links[k]);
+    f.urls.set(k, URL.createObjectURL(new Blob([bytes], {type: 'image/svg+xml'})));
+  }
+  if (state.flow === f) { img.src = f.urls.get(k); img.dataset.frame = String(k); }
+}
+
+function drawVortexHistory(host, series) {
+  const legend = series.flatMap(([l, cls]) => [[`${l}: α_e`, cls, 'line']]).concat([['LESP (right scale: A0 ×100)', 'line-static', 'line']]);
+  const c = new Chart(host, {title: 'Effective angle α_e and leading-edge suction parameter against azimuth', legend, height: 280});
+  const ae = series.map(([, , r]) => r.time_history.blade.alpha_effective_deg);
+  const lesp = series[series.length - 1][2].time_history.blade.lesp.map((v) => 100 * v);
+  const p = c.panel().x(0, 360).y(...extent(ae.flat().concat(lesp), {withZero: true}));
+  p.axisX({ticks: azimuthTicks(p), format: String});
+  p.axisY('α_e (deg), 100 A0');
+  const az = series[0][2].time_history.azimuth_deg;
+  series.forEach(([label, cls], k) => tip(p.line(az, ae[k], cls, {'data-series': label}), `${label}: effective angle`));
+  tip(p.line(az, lesp, 'line-static', {'data-series': 'lesp'}), 'with HHC: LESP A0 (×100)');
+  c.xLabel('azimuth ψ (deg)');
+}
+
 function renderPrediction() {
   const {base, hhc, preview, lift} = state.predicted;
+  renderVortex(base, hhc);
   $('prediction').hidden = false;
   drawSummary(base, hhc);
   draw($('bars'), (host) => drawHarmonicBars(host, [['baseline', 'bar-base', base], ['with HHC', 'bar-hhc', hhc]]));
@@ -843,8 +923,9 @@ function reopenAerodynamics(req, take) {
 
 function showAeroFields() {
   const aero = $('aero_model').value;
-  for (const e of document.querySelectorAll('#aero_box .table-only')) e.hidden = aero === 'attached';
+  for (const e of document.querySelectorAll('#aero_box .table-only')) e.hidden = aero === 'attached' || aero === 'vortex';
   for (const e of document.querySelectorAll('#aero_box .ds-only')) e.hidden = aero !== 'dynamic_stall';
+  for (const e of document.querySelectorAll('#aero_box .vortex-only')) e.hidden = aero !== 'vortex';
 }
 
 // The choices of a select: those of `choices` the contract's enum at `pointer` has, its default chosen.
@@ -1038,6 +1119,8 @@ async function init() {
   exportButtons($('bars_head'), {svg: $('bars'), name: 'hub-force-harmonics'});
   exportButtons($('pitch_head'), {svg: $('pitch_plot'), name: 'pitch-schedule'});
   exportButtons($('lift_head'), {svg: $('lift_plot'), name: 'lift-loop'});
+  exportButtons($('vortex_history_head'), {svg: $('vortex_plot'), name: 'vortex-time-history'});
+  $('flow_frame').addEventListener('input', () => showFlowFrame(Number($('flow_frame').value)).catch((e) => status($('status'), e.message, 'bad')));
   exportButtons($('checks_head'), {csv: $('checks'), name: 'cam-checks'});
   exportButtons($('cmp_table_head'), {csv: $('cmp_table'), name: 'comparison'});
   exportButtons($('cmp_pitch_head'), {svg: $('cmp_pitch'), name: 'pitch-schedules-compared'});

@@ -310,7 +310,10 @@ OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptio
                              : o.gradient == Gradient::kExact ? Scheme::kExact
                                                               : Scheme::kForward;
   Jacobian jac0;
-  s.baseline = model.Evaluate(zero, nullptr);
+  if (o.known_sensitivity &&
+      (o.known_sensitivity->rows() != model.output_count() || o.known_sensitivity->cols() != k))
+    throw std::invalid_argument("the known sensitivity matrix is not outputs x inputs of this model");
+  s.baseline = o.known_baseline ? *o.known_baseline : model.Evaluate(zero, nullptr);
   if (o.constraints.min_thrust_ratio && !(s.baseline.thrust_n > 0))
     throw std::invalid_argument("a minimum thrust ratio needs a baseline with thrust (this one has none)");
   if (o.constraints.min_power_loading_ratio && !(s.baseline.power_loading_n_per_w > 0))
@@ -322,7 +325,7 @@ OptimisationSummary optimise(const ResponseModel& model, const OptimisationOptio
   Eigen::VectorXd u_step;
   if (need_step) {
     const double h = o.method == Method::kSingleStep ? o.single_step_perturbation_rad : o.finite_difference_step_rad;
-    s.sensitivity = sensitivity_at(model, zero, s.baseline, step_scheme, h);
+    s.sensitivity = o.known_sensitivity ? *o.known_sensitivity : sensitivity_at(model, zero, s.baseline, step_scheme, h);
     u_step = single_step_inputs(s.sensitivity, s.baseline.z, zref, wz, wu, o.rank_tolerance);
   }
 

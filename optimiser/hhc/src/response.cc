@@ -61,6 +61,7 @@ RotorResponse::RotorResponse(const rotor::RotorModel& model, std::vector<int> ha
     if (!seen.insert(n).second) throw std::invalid_argument("HHC harmonic " + std::to_string(n) + " given twice");
   }
   output_count_ = static_cast<int>(model_.vibration_labels().size());
+  if (!options_.warm_start) return;  // the baseline inflow serves only as the warm starts' start
   if (options_.budget) options_.budget->charge();
   const auto& c = model_.performance_case();
   const auto kin = model_.kinematics<double>(c.harmonics);

@@ -116,6 +116,9 @@ Validation VortexModelOptions::validate() const {
   if (!(periodicity_tolerance > 0.0))
     return fail("periodicity_tolerance", "a number > 0 (a tolerance)", periodicity_tolerance, "periodicity tolerance must be > 0");
   if (!(lesp_critical > 0.0)) return fail("lesp_critical", "a number > 0 (the critical LESP)", lesp_critical, "critical LESP must be > 0");
+  if (flow_frames < 0 || flow_frames > steps_per_revolution)
+    return fail("flow_frames", "an integer in [0, steps_per_revolution] (frames)", flow_frames,
+                "flow frames must be in [0, " + std::to_string(steps_per_revolution) + "], got " + std::to_string(flow_frames));
   return std::nullopt;
 }
 

@@ -5,6 +5,8 @@
 #include "cyclo/api/operations.h"
 #include "../service_impl.h"
 
+#include <cstdio>
+
 namespace cyclo::service {
 
 /// A model operation: read the body, take a compute slot, run the api function under the request's
@@ -32,8 +34,28 @@ void Service::Impl::add_model_operation(const std::string& path, ModelOperation 
 }
 
 void Service::Impl::add_model_routes() {
-  // -- synchronous model operations --
-  add_model_operation("/v1/performance", {.op = &api::operation("performance")});
+  // A vortex-model request whose estimated work (api::estimated_evaluation_cpu_s x the evaluations it takes)
+  // passes the synchronous deadline is refused before any work, pointing at the job path; other models cost
+  // milliseconds an evaluation and stay bounded by the request's budget alone.
+  const auto vortex_check = [this](const rotor::PerformanceCase& c, long evaluations) {
+    const double each = api::estimated_evaluation_cpu_s(c);
+    const double total = each * static_cast<double>(evaluations);
+    if (!(total > static_cast<double>(config.request_deadline_s))) return;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "/model/aerodynamics: the vortex model's march takes about %.3g s of CPU an evaluation (%d steps x "
+                  "%d revolutions at most) and this request %ld evaluation%s, about %.3g s: more than the %d s a "
+                  "synchronous request may compute (--request-deadline-s); ",
+                  each, c.model.vortex.steps_per_revolution, c.model.vortex.max_revolutions, evaluations,
+                  evaluations == 1 ? "" : "s", total, config.request_deadline_s);
+    throw HttpError(422, "too_much_work", text + async_advice(), "/model/aerodynamics");
+  };
+  const api::Limits& limits = config.limits;
+  // -- model operations (synchronous; as a job with Prefer: respond-async) --
+  add_model_operation("/v1/performance",
+                      {.op = &api::operation("performance"), .job = true, .sync_check = [vortex_check, &limits](const json& body) {
+                         vortex_check(api::decode_performance_request(body, limits).rotor_case, 1);
+                       }});
   // -- measured data (the experimental loop's stateless steps; a reduction runs no model) --
   add("POST", "/v1/reductions", Access::kWrite, [this](const auto& req, auto& res, const auto&) {
     const json body = body_of(req);
@@ -43,12 +65,17 @@ void Service::Impl::add_model_routes() {
   add_model_operation("/v1/identifications", {.op = &api::operation("identification")});
   // The aerofoil on its own (issue 14 item 7): the chosen aerodynamics driven by a time series.
   add_model_operation("/v1/aerofoil-responses", {.op = &api::operation("aerofoil_response")});
-  const api::Limits& limits = config.limits;
-  add_model_operation("/v1/sensitivity", {.op = &api::operation("sensitivity"), .job = true});
+  add_model_operation("/v1/sensitivity",
+                      {.op = &api::operation("sensitivity"), .job = true, .sync_check = [vortex_check, &limits](const json& body) {
+                         const api::SensitivityRequest r = api::decode_sensitivity_request(body, limits);
+                         vortex_check(r.performance.rotor_case, api::expected_evaluations(r));
+                       }});
   // A synchronous optimisation may not ask for more evaluations than its budget allows: refused at once,
   // before any work, pointing at the member to lower (or at the job path).
-  const auto sync_check = [this, &limits](const json& body) {
-    const hhc::OptimisationOptions op = api::decode_optimisation_request(body, limits).options;
+  const auto sync_check = [this, &limits, vortex_check](const json& body) {
+    const api::OptimisationRequest request = api::decode_optimisation_request(body, limits);
+    const hhc::OptimisationOptions& op = request.options;
+    vortex_check(request.performance.rotor_case, api::expected_evaluations(request));
     const long budget = config.request_max_evaluations;
     const bool nlopt = op.method == hhc::Method::kNlopt, ipopt = op.method == hhc::Method::kIpopt;
     if ((nlopt && op.max_evaluations > budget) || (ipopt && op.max_iterations > budget)) {

@@ -23,11 +23,11 @@ export class ProblemError extends Error {
 }
 
 /// Calls the service; resolves to the JSON document (null for 204), rejects with ProblemError.
-/// A POST without a body sends {} so that every POST is JSON.
-export async function call(method, url, body) {
+/// A POST without a body sends {} so that every POST is JSON. `headers`: more request headers (Prefer).
+export async function call(method, url, body, {headers: more = {}} = {}) {
   const m = method.toUpperCase();
   const send = body !== undefined ? body : (m === 'POST' || m === 'PUT' || m === 'PATCH' ? {} : undefined);
-  const headers = authHeaders({Accept: 'application/json'});
+  const headers = authHeaders({Accept: 'application/json', ...more});
   if (send !== undefined) headers['Content-Type'] = 'application/json';
   let res;
   try {

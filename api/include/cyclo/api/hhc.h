@@ -12,6 +12,11 @@
 
 #include <atomic>
 #include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
 
 #include "cyclo/api/performance.h"
 #include "cyclo/hhc/optimise.h"
@@ -39,13 +44,49 @@ SensitivityRequest decode_sensitivity_request(const json& body, const Limits& li
 OptimisationRequest decode_optimisation_request(const json& body, const Limits& limits = {});
 SweepRequest decode_sweep_request(const json& body, const Limits& limits = {});
 
+/// Finite-difference sensitivity matrices of models without exact derivatives (the vortex model, ~10 s an
+/// evaluation), kept in this process: by the case as given (PerformanceRequest::case_key), the harmonics,
+/// the scheme used and the perturbation. The sensitivity operation and the single-step optimisation both
+/// read and fill it. Bounded (kCapacity entries, the least recently used dropped); thread-safe.
+class SensitivityCache {
+ public:
+  static constexpr std::size_t kCapacity = 16;
+  struct Entry {
+    hhc::SensitivitySummary summary;    ///< the matrix and the response at u = 0
+    rotor::PerformanceResult baseline;  ///< the baseline as the performance operation reports it
+  };
+  static SensitivityCache& instance();
+  /// The key of a matrix: the case, the harmonics, the scheme (after the fallback) and the perturbation.
+  static std::string key(const PerformanceRequest& p, const std::vector<int>& harmonics, hhc::Scheme scheme,
+                         double perturbation_rad);
+  /// A short, stable digest of a key (FNV-1a 64, hexadecimal), reported in the results.
+  static std::string digest(const std::string& key);
+  std::shared_ptr<const Entry> find(const std::string& key);
+  void put(const std::string& key, Entry entry);
+  void clear();
+  std::size_t size();
+
+ private:
+  std::mutex mu_;
+  std::list<std::pair<std::string, std::shared_ptr<const Entry>>> entries_;  ///< most recently used first
+};
+
+/// Model evaluations an operation is expected to take (the service's up-front work estimate, and the
+/// progress of a vortex-model job): the baseline, every difference column, the re-runs it reports.
+long expected_evaluations(const SensitivityRequest& request);
+long expected_evaluations(const OptimisationRequest& request);
+
 // The typed steps (api/operations.h): run on decoded parameters, then encode the result.
 struct SensitivityResult {
   SensitivityRequest request;
   hhc::SensitivitySummary summary;
   rotor::PerformanceResult baseline;
+  std::optional<bool> cached;  ///< set for a model without exact derivatives: whether the cache had the matrix
+  std::string cache_key;       ///< its digest (SensitivityCache::digest)
 };
-SensitivityResult run_sensitivity(const SensitivityRequest& request, const Limits& limits);
+/// `progress` (may be empty): per revolution of a marched model (MarchWatch) over expected_evaluations.
+SensitivityResult run_sensitivity(const SensitivityRequest& request, const Limits& limits,
+                                  const std::function<void(double fraction)>& progress = {});
 json encode_sensitivity(const SensitivityResult& result);
 
 struct OptimisationResult {
@@ -53,8 +94,11 @@ struct OptimisationResult {
   hhc::OptimisationSummary summary;
   std::vector<rotor::HarmonicInput> inputs;     ///< the optimised inputs
   rotor::PerformanceResult baseline, optimised;  ///< cold re-runs, as the performance operation reports them
+  std::optional<bool> cached;  ///< a single step on a model without exact derivatives: matrix from the cache
+  std::string cache_key;
 };
-OptimisationResult run_optimisation(const OptimisationRequest& request, const Limits& limits);
+OptimisationResult run_optimisation(const OptimisationRequest& request, const Limits& limits,
+                                    const std::function<void(double fraction)>& progress = {});
 json encode_optimisation(const OptimisationResult& result);
 
 struct SweepResult {

@@ -11,6 +11,7 @@
 
 #include "cyclo/api/reader.h"
 #include "cyclo/rotor/model.h"
+#include "cyclo/rotor/vortex/rotor.h"
 
 namespace cyclo::hhc {
 class Budget;
@@ -48,9 +49,37 @@ struct Limits {
 /// Charges limits.budget for one model evaluation (nothing without a budget); throws hhc::Interrupted.
 void charge(const Limits& limits);
 
+/// The CPU time one model evaluation of the case is expected to take, s: for the vortex model its march,
+/// scaled from the measured default case (11.6 s for 12 revolutions of 180 steps at 40 deg; README, "The
+/// vortex model") as (steps x max_revolutions)^2, the march's cost growing with the vortices it sheds; 0 for
+/// the blade-element models (milliseconds).
+double estimated_evaluation_cpu_s(const rotor::PerformanceCase& c);
+
+/// While it lives, on the calling thread: before each revolution of a marched model (the vortex model;
+/// rotor::ScopedMarchObserver) the budget is checked (its deadline and cancellation: hhc::Interrupted, which
+/// stops the march) and `progress` (may be empty) receives (marches begun - 1 + revolution / most) /
+/// evaluations, clamped to [0, 1] and never decreasing. A model without a march calls neither.
+class MarchWatch {
+ public:
+  MarchWatch(const Limits& limits, std::function<void(double)> progress, long evaluations);
+
+ private:
+  struct State {
+    const hhc::Budget* budget = nullptr;
+    std::function<void(double)> progress;
+    long evaluations = 1, marches = 0;
+    double last = 0.0;
+  };
+  std::shared_ptr<State> state_;
+  rotor::ScopedMarchObserver scope_;
+};
+
 struct PerformanceRequest {
   rotor::PerformanceCase rotor_case;   ///< eccentricity resolved from the nominal amplitude if given
   double nominal_amplitude_deg = 0.0;  ///< positive peak of the baseline schedule
+  /// The case as it was given (its members as canonical JSON, a stored aerofoil by its table): equal
+  /// strings are equal cases (the key of the HHC sensitivity cache, api/hhc.h).
+  std::string case_key;
 };
 
 /// Reads operating_point, hhc, rotor, air and model from `root` (marks them read; does not finish).
@@ -74,6 +103,10 @@ json encode_pitch(const rotor::PerformanceResult& r, const rotor::PerformanceCas
 json encode_mean(const rotor::PerformanceResult& r);
 json encode_vibration(const rotor::Vibration& v);
 
+/// The flow pictures of a vortex-model evaluation: azimuths, times, vortex counts and one SVG per frame
+/// (vortex/svg.h, one circulation scale for all).
+json encode_flow(std::span<const rotor::vortex::FlowSnapshot> frames);
+
 /// The full performance response.
 json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequest& req);
 
@@ -86,7 +119,10 @@ struct PerformanceAnswer {
   PerformanceRequest request;
   rotor::PerformanceResult result;
 };
-PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits);
+/// `progress` (may be empty): the vortex model's march per revolution (MarchWatch); the budget is checked
+/// there too, so a cancelled job or a passed deadline stops a march within a revolution.
+PerformanceAnswer run_performance(const PerformanceRequest& request, const Limits& limits,
+                                  const std::function<void(double fraction)>& progress = {});
 /// encode_performance, refused (require_finite) when a number is not finite.
 json encode_performance_answer(const PerformanceAnswer& answer);
 

@@ -28,6 +28,8 @@
 // quasi-steady thin-aerofoil circulation is the bound circulation; "lesp" (A0) and "lev" (1 where a
 // leading-edge vortex was shed, the last revolution's).
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -86,6 +88,7 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
     o_.lesp_critical = v.lesp_critical;
     o_.leading_edge_shedding = v.leading_edge_shedding;
     o_.finite_span = v.finite_span;
+    o_.snapshot_count = v.flow_frames;
     o_.harmonic_count = ctx.performance_case.model.harmonic_count;
     o_.vibration_harmonic_count = ctx.performance_case.model.vibration_harmonic_count;
     std::string why;
@@ -100,6 +103,7 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
                                   "carries the induced flow");
     vortex::VortexRotorOptions o = o_;
     o.free_stream_m_s = {in.air.x, in.air.y};
+    if (const MarchObserver* observer = ScopedMarchObserver::current()) o.on_revolution = *observer;
     const auto pitch = [&](int q, int j) {
       const int i = j * factor_;
       const KinematicsSample<double>* k = nullptr;
@@ -118,6 +122,16 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
     }
     out->statistics.revolutions = r.convergence.revolutions;
     out->statistics.periodicity_residual = r.convergence.last_change;
+    out->statistics.converged = r.convergence.converged;
+    out->statistics.free_vortices = static_cast<long>(r.wake.free_vortices);
+    {
+      const std::vector<std::uint8_t>& lev = r.blades[0].lev;
+      long shed = 0;
+      for (std::uint8_t f : lev) shed += f ? 1 : 0;
+      out->statistics.lev_fraction = lev.empty() ? 0.0 : static_cast<double>(shed) / static_cast<double>(lev.size());
+    }
+    if (!r.snapshots.empty())
+      out->statistics.flow = std::make_shared<const std::vector<vortex::FlowSnapshot>>(r.snapshots);
     if (!in.trace) return;
     BladeFlow<double> flow;
     blade_flow<double>(flow_, layout, 0, in.kinematics.grids[0], AirField<double>::uniform_field(in.air.x, in.air.y),

@@ -152,6 +152,7 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
   std::vector<double> psi_q(nb), theta_q(nb);
   Vec2 impulse_start = solver.impulse(), drag_sum;
   for (int rev = 1; rev <= o.max_revolutions; ++rev) {
+    if (o.on_revolution) o.on_revolution(rev - 1, o.max_revolutions);
     impulse_start = solver.impulse();
     drag_sum = {0.0, 0.0};
     for (int s = 1; s <= n; ++s) {

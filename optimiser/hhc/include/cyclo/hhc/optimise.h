@@ -79,6 +79,11 @@ struct OptimisationOptions {
   /// Single step: the sensitivity matrix scheme and perturbation.
   Scheme single_step_scheme = Scheme::kExact;
   double single_step_perturbation_rad = 1.0 * rotor::kRadPerDeg;
+  /// The sensitivity matrix at u = 0 (per rad) and the response there, already computed with the scheme
+  /// and perturbation this run would use (a cache's): the single step (or a single-step start) then uses
+  /// them instead of evaluating the baseline and the differences again. Empty: computed.
+  std::optional<Eigen::MatrixXd> known_sensitivity;
+  std::optional<Evaluation> known_baseline;
   double rank_tolerance = 1e-10;  ///< singular values below this fraction of the largest are dropped
   unsigned seed = 20240601;       ///< GN_ISRES
 

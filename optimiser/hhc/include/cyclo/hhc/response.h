@@ -130,7 +130,8 @@ class ResponseModel {
 class RotorResponse final : public ResponseModel {
  public:
   struct Options {
-    /// Start each inflow fixed point from the baseline's converged inflow (same convergence test).
+    /// Start each inflow fixed point from the baseline's converged inflow (same convergence test). The
+    /// constructor solves that baseline (one evaluation) only when this is set.
     bool warm_start = true;
     /// Locate the pitch peak and trough at every evaluation (needed only for a pitch constraint).
     bool pitch_extrema = true;
@@ -159,7 +160,7 @@ class RotorResponse final : public ResponseModel {
   std::vector<rotor::HarmonicInput> schedule(const Eigen::VectorXd& u) const;
   /// u's harmonic inputs alone.
   std::vector<rotor::HarmonicInput> inputs(const Eigen::VectorXd& u) const;
-  /// The converged baseline inflow (u = 0), used for warm starts.
+  /// The converged baseline inflow (u = 0), used for warm starts (default-constructed without them).
   const rotor::InflowState& baseline_inflow() const { return baseline_inflow_; }
 
  private:

@@ -38,6 +38,7 @@
 // on several threads: a model keeps no state between calls (a marching model marches inside one call).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -96,6 +97,10 @@ struct StallSummary {
   double peak_table_alpha_rad = 0.0;  ///< peak |angle the table is read at| (lagged, 2D, camber removed)
 };
 
+namespace vortex {
+struct FlowSnapshot;  // vortex/rotor.h
+}
+
 /// How a model reached its periodic state (zero for closed-form periodic models such as "attached").
 struct AeroStatistics {
   int revolutions = 0;               ///< revolutions marched (the largest over the blades)
@@ -103,6 +108,35 @@ struct AeroStatistics {
   bool converged = true;             ///< false when a march stopped at its revolution limit
   int reynolds_clamped_samples = 0;  ///< samples whose Re lay outside the tables' range (all computed blades)
   StallSummary stall;                ///< blade 1
+  // "vortex" only (zero and empty for the other models):
+  long free_vortices = 0;            ///< free vortices in the field at the end of the march
+  double lev_fraction = 0.0;         ///< fraction of blade 1's march steps (reported revolution) shedding at its leading edge
+  /// The flow at VortexModelOptions::flow_frames azimuths of the last revolution (vortex/svg.h draws them).
+  std::shared_ptr<const std::vector<vortex::FlowSnapshot>> flow;
+};
+
+/// What a marched aerodynamics model ("vortex") calls on the evaluating thread before each revolution:
+/// the revolutions done and the most it will march. It may throw (a cancelled job, a passed deadline) to
+/// stop the evaluation; the exception propagates out of RotorModel::evaluate. Installed for the calling
+/// thread while a ScopedMarchObserver lives (nested ones restore the outer one); none by default.
+using MarchObserver = std::function<void(int done, int most)>;
+
+class ScopedMarchObserver {
+ public:
+  explicit ScopedMarchObserver(MarchObserver f) : f_(std::move(f)), previous_(slot()) { slot() = &f_; }
+  ~ScopedMarchObserver() { slot() = previous_; }
+  ScopedMarchObserver(const ScopedMarchObserver&) = delete;
+  ScopedMarchObserver& operator=(const ScopedMarchObserver&) = delete;
+  /// The calling thread's innermost observer, or null.
+  static const MarchObserver* current() { return slot(); }
+
+ private:
+  static const MarchObserver*& slot() {
+    thread_local const MarchObserver* s = nullptr;
+    return s;
+  }
+  MarchObserver f_;
+  const MarchObserver* previous_;
 };
 
 /// Periodic section coefficients per sample, plus trace channels when asked.

@@ -134,6 +134,9 @@ struct VortexModelOptions {
   double lesp_critical = 0.18;          ///< vortex::kNaca0018LespCritical (NACA 0018, Re ~ 3e4)
   bool leading_edge_shedding = true;
   bool finite_span = true;              ///< the lifting-line correction with AR = S / c
+  /// Flow pictures kept (AeroStatistics::flow): the field at this many azimuths of the last revolution,
+  /// evenly spaced; in [0, steps_per_revolution]. 0: none.
+  int flow_frames = 0;
 
   Validation validate() const;
   bool IsValid(std::string* why) const;

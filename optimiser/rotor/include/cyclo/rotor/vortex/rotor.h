@@ -93,6 +93,10 @@ struct VortexRotorOptions {
   int snapshot_count = 0;            ///< flow pictures over the reported revolution, evenly spaced in azimuth
   Vec2 free_stream_m_s;              ///< a uniform free stream (inertial); zero in hover
   SummationOptions summation;
+  /// Called on the marching thread before each revolution with the revolutions done so far and the most
+  /// the march will run (max_revolutions): progress, and a cancellation point (it may throw; the march
+  /// then stops and the exception propagates). Empty: none.
+  std::function<void(int done, int most)> on_revolution;
 
   bool IsValid(std::string* why) const;
 };
