@@ -104,6 +104,44 @@ test('order an HHC cam from the form, optimised inputs, plots, downloads', async
   await context.close();
 });
 
+test('the vortex model from the form: two jobs with a progress bar, its time history and a flow picture', async () => {
+  const context = await browser.newContext();
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(String(e)));
+  const jobs = [];
+  page.on('request', (r) => {
+    if (r.method() === 'POST' && r.url().endsWith('/v1/performance')) jobs.push(r.headers().prefer || '');
+  });
+  await page.goto(svc.base + '/');
+  await page.waitForSelector('body[data-ready=true]');
+  await page.fill('#amplitude_deg', '30');
+  await page.selectOption('#aero_model', 'vortex');
+  await page.waitForSelector('#vx_steps:visible');
+  assert.equal(await page.isVisible('#aerofoil'), false, 'the vortex model reads no aerofoil table');
+  // A small march: 60 steps (6 deg; 360 is a multiple), 6 revolutions.
+  await page.fill('#vx_steps', '60');
+  await page.fill('#vx_min_revs', '6');
+  await page.fill('#vx_max_revs', '6');
+  await page.click('#predict');
+  await page.waitForSelector('#job_progress:not([hidden])', {timeout: 20000}).catch(() => {});
+  await page.waitForSelector('#vortex_box:not([hidden])', {timeout: 180000});
+  assert.deepEqual(jobs, ['respond-async', 'respond-async'], 'the baseline and the HHC case, each as a job');
+  assert.equal(await page.isHidden('#job_progress'), true, 'the bar goes once the jobs are done');
+  assert.ok(await svgHasContent(page, '#vortex_plot') > 0, 'the effective angle and LESP against azimuth');
+  assert.match(await page.textContent('#vortex_note'), /6 revolutions marched/);
+  // The first frame of the flow, then another one from the slider.
+  await page.waitForSelector('#flow_img[data-frame="0"]', {timeout: 20000});
+  const size = await page.$eval('#flow_img', (img) => img.decode().then(() => img.naturalWidth));
+  assert.ok(size > 100, `the flow picture is drawn (${size} px wide)`);
+  await page.$eval('#flow_frame', (e) => { e.value = '3'; e.dispatchEvent(new Event('input', {bubbles: true})); });
+  await page.waitForSelector('#flow_img[data-frame="3"]', {timeout: 20000});
+  assert.match(await page.textContent('#flow_frame_at'), /4 of 8/);
+  assert.ok(await svgHasContent(page, '#pitch_plot') > 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 // A synthetic force-sensor record: 600 RPM, 4/Rev side force, once-per-revolution pulse, 2 kHz for 1 s.
 function recordCsv() {
   const rows = ['time,fx,fy,mz,pulse'];

@@ -646,6 +646,116 @@ test('dynamic stall: the parameters derived from the table are reported, as Open
   assert.equal(qs.json.aerodynamics.dynamic_stall_parameters, undefined);
 });
 
+// The vortex model with a small march (60 steps of 6 deg, 2-3 revolutions: well under a second).
+const vortexCase = (v = {}, rpm = 600) => ({operating_point: {rpm, pitch: {amplitude_deg: 30}},
+  model: {aerodynamics: 'vortex', vortex: {steps_per_revolution: 60, min_revolutions: 2, max_revolutions: 3, average_revolutions: 1, ...v}}});
+
+test('the vortex model: synchronous, as a performance job with progress and flow pictures, a cancel that stops the march', async () => {
+  const sb = vortexCase({flow_frames: 2});
+  sb.model.time_history = true;
+  const s = await call('POST', '/v1/performance', {body: sb});
+  assert.equal(s.status, 200, s.text.slice(0, 300));
+  assertContract('POST', '/v1/performance', s);
+  assert.equal(s.json.aerodynamics.model, 'vortex');
+  assert.equal(s.json.inflow.model, 'none', 'the vortex model takes inflow "none" when none is given');
+  assert.ok(s.json.aerodynamics.free_vortices > 0);
+  assert.ok(s.json.aerodynamics.lev_fraction >= 0 && s.json.aerodynamics.lev_fraction <= 1);
+  assert.equal(s.json.time_history.blade.lev.length, 360);
+  assert.equal(s.json.flow.svg.length, 2, 'a synchronous answer holds the SVG text');
+  assert.match(s.json.flow.svg[0], /<svg[\s\S]*<\/svg>/);
+
+  // As a job: progress, the result with links to each frame, each frame served as SVG.
+  const j = await call('POST', '/v1/performance', {body: vortexCase({flow_frames: 3}), headers: {Prefer: 'respond-async'}});
+  assert.equal(j.status, 202, j.text);
+  assertContract('POST', '/v1/performance', j);
+  assert.equal(j.json.kind, 'performance');
+  assert.equal(j.headers.get('preference-applied'), 'respond-async');
+  const done = await waitJob(svc.base, j.json.id);
+  assert.equal(done.json.state, 'succeeded', done.text.slice(0, 300));
+  assert.equal(done.json.progress, 1);
+  const flow = done.json.result.flow;
+  assert.equal(flow.frames, 3);
+  assert.equal(flow.svg, undefined, 'a job result links its frames');
+  assert.deepEqual(flow.links, [0, 1, 2].map((k) => `/v1/jobs/${j.json.id}/flow/${k}.svg`));
+  for (const link of flow.links) {
+    const f = await call('GET', link);
+    assert.equal(f.status, 200);
+    assertContract('GET', '/v1/jobs/{id}/flow/{frame}', f);
+    assert.ok(f.headers.get('content-type').startsWith('image/svg+xml'));
+    assert.match(f.text, /^<\?xml|^<svg/);
+  }
+  for (const bad of ['3.svg', 'x.svg', '0.png']) {
+    const f = await call('GET', `/v1/jobs/${j.json.id}/flow/${bad}`);
+    assert.equal(f.status, 404, bad);
+    assertContract('GET', '/v1/jobs/{id}/flow/{frame}', f);
+  }
+  // The synchronous document and the job's result: the same members (the frames as links).
+  const sync = await call('POST', '/v1/performance', {body: vortexCase({flow_frames: 3})});
+  assert.deepEqual(Object.keys(done.json.result).sort(), Object.keys(sync.json).sort());
+  assert.equal(done.json.result.mean.ct, sync.json.mean.ct, 'the march is deterministic');
+
+  // A long march (180 steps, 50 to 100 revolutions), cancelled while it runs: it stops
+  // within a revolution, long before its end.
+  const long = await call('POST', '/v1/performance', {body: {operating_point: {rpm: 600, pitch: {amplitude_deg: 40}},
+    model: {aerodynamics: 'vortex', vortex: {min_revolutions: 50, max_revolutions: 100}}}, headers: {Prefer: 'respond-async'}});
+  assert.equal(long.status, 202, long.text);
+  for (let t = 0; t < 200; ++t) {  // until the march has begun
+    const g = await call('GET', '/v1/jobs/' + long.json.id);
+    if (g.json.state === 'running' && g.json.progress > 0) break;
+    await new Promise((ok) => setTimeout(ok, 100));
+  }
+  const t0 = Date.now();
+  const c = await call('DELETE', '/v1/jobs/' + long.json.id);
+  assert.equal(c.status, 202);
+  const ended = await waitJob(svc.base, long.json.id, {timeoutMs: 60000});
+  assert.equal(ended.json.state, 'cancelled');
+  assert.ok(ended.json.progress < 0.5, `cancelled at ${ended.json.progress}`);
+  console.log(`vortex march cancelled ${Date.now() - t0} ms after the DELETE, at progress ${ended.json.progress.toFixed(3)}`);
+});
+
+test('the vortex model: synchronous HHC refused up front; as jobs, the sensitivity matrix cached by case', async () => {
+  // The default march (12 revolutions of 180 steps, ~12 s of CPU each) times the sensitivity's evaluations.
+  const heavy = await call('POST', '/v1/sensitivity', {body: {model: {aerodynamics: 'vortex'}, sensitivity: {harmonics: [3]}}});
+  assert.equal(heavy.status, 422, heavy.text.slice(0, 300));
+  assertContract('POST', '/v1/sensitivity', heavy);
+  assert.equal(heavy.json.code, 'too_much_work');
+  assert.equal(heavy.json.pointer, '/model/aerodynamics');
+  assert.match(heavy.json.detail, /Prefer: respond-async/);
+  const opt = await call('POST', '/v1/optimisations', {body: {model: {aerodynamics: 'vortex'}, optimisation: {harmonics: [3]}}});
+  assert.equal(opt.status, 422, opt.text.slice(0, 300));
+  assert.equal(opt.json.code, 'too_much_work');
+
+  const body = (rpm) => ({...vortexCase({}, rpm), sensitivity: {harmonics: [3], scheme: 'forward'}});
+  const job = async (b) => {
+    const r = await call('POST', '/v1/sensitivity', {body: b, headers: {Prefer: 'respond-async'}});
+    assert.equal(r.status, 202, r.text);
+    const d = await waitJob(svc.base, r.json.id);
+    assert.equal(d.json.state, 'succeeded', d.text.slice(0, 300));
+    return d.json.result;
+  };
+  const first = await job(body(610));
+  const again = await job(body(610));
+  const other = await job(body(620));
+  // (610 rpm: no other test of this suite asks for this case, so the first one computes it.)
+  assert.equal(first.sensitivity.cached, false);
+  assert.ok(first.statistics.model_evaluations > 0);
+  assert.equal(again.sensitivity.cached, true, 'the same case and options: the matrix from the cache');
+  assert.equal(again.statistics.model_evaluations, 0, 'no model evaluation for a cached matrix');
+  assert.equal(again.sensitivity.key, first.sensitivity.key);
+  assert.deepEqual(again.matrix, first.matrix);
+  assert.equal(other.sensitivity.cached, false, 'another case is computed');
+  assert.notEqual(other.sensitivity.key, first.sensitivity.key);
+  assert.ok(other.statistics.model_evaluations > 0);
+  // A single-step optimisation of the same case shares the entry (its exact matrix falls back to forward, 1 deg).
+  const r = await call('POST', '/v1/optimisations', {body: {...vortexCase({}, 610), optimisation: {harmonics: [3]}},
+                                                     headers: {Prefer: 'respond-async'}});
+  assert.equal(r.status, 202, r.text);
+  const d = await waitJob(svc.base, r.json.id);
+  assert.equal(d.json.state, 'succeeded', d.text.slice(0, 300));
+  assert.equal(d.json.result.sensitivity.cached, true);
+  assert.match(d.json.result.message, /finite|forward/);
+});
+
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
   const r = await call('GET', '/metrics');
   assert.equal(r.status, 200);
