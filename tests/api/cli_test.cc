@@ -44,6 +44,31 @@ CliRun run(const std::string& args, const std::string& input) {
   return r;
 }
 
+TEST(Cli, PerformanceWritesTheVortexModelsFlowPictures) {
+  const std::string dir = testing::TempDir() + "cyclo_flow_" + std::to_string(getpid());
+  const std::string body = R"({"model": {"aerodynamics": "vortex", "vortex": {"steps_per_revolution": 60,
+      "min_revolutions": 2, "max_revolutions": 2, "flow_frames": 3}}})";
+  const CliRun r = run("performance --compact --flow-svg " + dir, body);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const cyclo::api::json out = cyclo::api::parse_json(r.out);
+  ASSERT_EQ(out["flow"]["files"].size(), 3u);
+  EXPECT_FALSE(out["flow"].contains("svg")) << "the files in place of the SVG text";
+  for (int k = 0; k < 3; ++k) {
+    const std::string file = out["flow"]["files"][k].get<std::string>();
+    EXPECT_EQ(file, dir + "/flow-00" + std::to_string(k) + ".svg");
+    std::ifstream f(file);
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("</svg>"), std::string::npos) << file;
+    std::remove(file.c_str());
+  }
+  std::remove(dir.c_str());
+  // Another model has no flow pictures: a conflict naming the field; another command does not take the option.
+  const CliRun attached = run("performance --flow-svg " + dir, "{}");
+  EXPECT_EQ(attached.status, 2);
+  EXPECT_NE(attached.err.find("/model/aerodynamics"), std::string::npos) << attached.err;
+  EXPECT_EQ(run("sensitivity --flow-svg " + dir, "{}").status, 2);
+}
+
 TEST(Cli, PerformanceAnswersTheMinimumRequest) {
   const CliRun r = run("performance -", R"({"operating_point": {"rpm": 600, "pitch": {"amplitude_deg": 40}}})");
   ASSERT_EQ(r.status, 0) << r.err;
