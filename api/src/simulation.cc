@@ -228,6 +228,14 @@ SimulationRequest decode_simulation_request(const json& body, const Limits& limi
     req.controller_model = decode_case(c, limits);
     c.finish();
   }
+  // A simulated campaign runs the plant hundreds of times and takes the controller model's exact matrix: the
+  // vortex model (~10 s an evaluation, no exact derivatives) is refused here rather than failing inside.
+  for (const auto& [which, rc] : {std::pair{"/plant", &req.plant.rotor_case}, {"/controller_model", &req.controller_model.rotor_case}}) {
+    if (rc->model.aerodynamics == "vortex")
+      throw FieldError(code::kInvalidValue, std::string(which) + "/model/aerodynamics",
+                       "a model with exact derivatives and millisecond evaluations (a simulated campaign needs both)",
+                       "\"vortex\"");
+  }
   const auto& pc = req.plant.rotor_case;
   if (output_count(req.controller_model.rotor_case) != output_count(pc) ||
       req.controller_model.rotor_case.rotor.blade_count != pc.rotor.blade_count)

@@ -268,6 +268,7 @@ async function predict() {
 // A performance request as a job (Prefer: respond-async), polled with the progress bar; its result document.
 async function performanceJob(body, label) {
   const bar = $('job_progress');
+  bar.max = 1;
   bar.value = 0;
   bar.hidden = false;
   try {
@@ -300,6 +301,8 @@ function renderVortex(base, hhc) {
     `a leading-edge vortex shed over ${pct0(a.lev_fraction)} of the revolution.`;
   const links = (hhc.flow && hhc.flow.links) || [];
   const slider = $('flow_frame');
+  slider.min = '0';
+  slider.step = '1';
   slider.max = String(Math.max(0, links.length - 1));
   slider.value = '0';
   slider.disabled = links.length < 2;

@@ -1581,7 +1581,7 @@ for (const width of WIDTHS) {
     const {context, page, log} = await open('/', width);
     const options = (sel) => page.$$eval(`${sel} option`, (o) => o.map((x) => x.value));
     const aeroEnum = S.ModelOptions.properties.aerodynamics.enum;
-    assert.deepEqual(await options('#aero_model'), ['attached', 'quasi_steady_table', 'dynamic_stall'].filter((v) => aeroEnum.includes(v)));
+    assert.deepEqual(await options('#aero_model'), ['attached', 'quasi_steady_table', 'dynamic_stall', 'vortex'].filter((v) => aeroEnum.includes(v)));
     assert.deepEqual(await options('#ds_formulation'), DS.formulation.enum);
     assert.deepEqual(await options('#ds_f_st'), DS.f_st.enum);
     assert.equal(await page.inputValue('#ds_f_st'), DS.f_st.default);
