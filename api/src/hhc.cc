@@ -283,8 +283,12 @@ long difference_columns(int inputs, hhc::Scheme scheme) { return scheme == hhc::
 long expected_evaluations(const SensitivityRequest& req) {
   const auto& c = req.performance.rotor_case;
   const int k = 2 * static_cast<int>(req.options.harmonics.size());
-  const bool exact = c.model.aerodynamics != "vortex" && req.options.scheme == hhc::Scheme::kExact;
+  const bool vortex = c.model.aerodynamics == "vortex";
+  const bool exact = !vortex && req.options.scheme == hhc::Scheme::kExact;
   const hhc::Scheme used = req.options.scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : req.options.scheme;
+  if (vortex && SensitivityCache::instance().find(
+                    SensitivityCache::key(req.performance, req.options.harmonics, used, req.options.perturbation_rad)))
+    return 0;  // the matrix and the baseline from the cache
   return (warm_start(c) ? 1 : 0) + 1 + (exact ? 0 : difference_columns(k, used)) + 1;
 }
 
@@ -296,6 +300,11 @@ long expected_evaluations(const OptimisationRequest& req) {
   long n = (warm_start(c) ? 1 : 0) + 1 + 1 + 2;  // baseline, optimised, the two re-runs reported
   if (op.constraints.min_thrust_ratio || op.constraints.min_power_loading_ratio) ++n;
   const bool step = op.method == hhc::Method::kSingleStep || op.start == hhc::StartPoint::kSingleStep;
+  const hhc::Scheme step_used = op.single_step_scheme == hhc::Scheme::kExact ? hhc::Scheme::kForward : op.single_step_scheme;
+  if (vortex && op.method == hhc::Method::kSingleStep &&
+      SensitivityCache::instance().find(
+          SensitivityCache::key(req.performance, op.harmonics, step_used, op.single_step_perturbation_rad)))
+    return 2;  // the matrix and the baseline from the cache: the optimised inputs and their reported re-run
   if (step) {
     const bool exact = !vortex && (op.method == hhc::Method::kSingleStep ? op.single_step_scheme == hhc::Scheme::kExact
                                                                            : op.gradient == hhc::Gradient::kExact);

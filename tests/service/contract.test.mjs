@@ -756,6 +756,29 @@ test('the vortex model: synchronous HHC refused up front; as jobs, the sensitivi
   assert.match(d.json.result.message, /finite|forward/);
 });
 
+test('the vortex model: a sensitivity refused synchronously runs as a job, and then synchronously from the cache', async () => {
+  // 120 steps x 6 revolutions: about 1.3 s of CPU an evaluation by the estimate, 4 evaluations, past a 3 s deadline.
+  const own = await startService({args: ['--request-deadline-s', '3']});
+  try {
+    const body = {operating_point: {rpm: 600, pitch: {amplitude_deg: 20}}, sensitivity: {harmonics: [3]},
+                  model: {aerodynamics: 'vortex', vortex: {steps_per_revolution: 120, min_revolutions: 6, max_revolutions: 6, average_revolutions: 2}}};
+    const refused = await request(own.base, 'POST', '/v1/sensitivity', {body});
+    assert.equal(refused.status, 422, refused.text.slice(0, 300));
+    assert.equal(refused.json.code, 'too_much_work');
+    const j = await request(own.base, 'POST', '/v1/sensitivity', {body, headers: {Prefer: 'respond-async'}});
+    assert.equal(j.status, 202, j.text);
+    const done = await waitJob(own.base, j.json.id, {timeoutMs: 240000});
+    assert.equal(done.json.state, 'succeeded', done.text.slice(0, 300));
+    assert.equal(done.json.result.sensitivity.cached, false);
+    const cached = await request(own.base, 'POST', '/v1/sensitivity', {body});
+    assert.equal(cached.status, 200, cached.text.slice(0, 300));
+    assertContract('POST', '/v1/sensitivity', cached);
+    assert.equal(cached.json.sensitivity.cached, true);
+    assert.equal(cached.json.statistics.model_evaluations, 0);
+    assert.deepEqual(cached.json.matrix, done.json.result.matrix);
+  } finally { await own.stop(); }
+});
+
 test('GET /metrics: Prometheus text with requests, latency, evaluations, jobs', async () => {
   const r = await call('GET', '/metrics');
   assert.equal(r.status, 200);

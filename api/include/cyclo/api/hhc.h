@@ -72,7 +72,8 @@ class SensitivityCache {
 };
 
 /// Model evaluations an operation is expected to take (the service's up-front work estimate, and the
-/// progress of a vortex-model job): the baseline, every difference column, the re-runs it reports.
+/// progress of a vortex-model job): the baseline, every difference column, the re-runs it reports; fewer when
+/// SensitivityCache holds its matrix (a vortex sensitivity 0, a single step 2).
 long expected_evaluations(const SensitivityRequest& request);
 long expected_evaluations(const OptimisationRequest& request);
 
