@@ -24,3 +24,7 @@ target_link_libraries(cyclo-bench-stall PRIVATE cyclo::rotor benchmark::benchmar
 set_target_properties(cyclo-bench-stall PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 cyclo_benchmark(cyclo-bench-vortex bench_vortex.cc)
 target_link_libraries(cyclo-bench-vortex PRIVATE cyclo::vortex)
+# The vortex rotor at chosen settings (a program: the README's cost and periodicity figures).
+add_executable(cyclo-vortex-study vortex_study.cc)
+target_link_libraries(cyclo-vortex-study PRIVATE cyclo::vortex)
+set_target_properties(cyclo-vortex-study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

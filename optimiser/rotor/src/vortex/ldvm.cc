@@ -540,17 +540,19 @@ void LdvmSolver::keep_off_plates() {
 }
 
 double LdvmSolver::wake_distance(double x, double y) const {
-  double d = std::numeric_limits<double>::infinity();
+  // The nearest chord segment by squared distance, one square root (sqrt is monotone and correctly
+  // rounded: the same result as the minimum of the distances).
+  double d2 = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < plates_.size(); ++i) {
     const Plate& p = plates_[i];
     const double c = geom_[i].chord_m;
-    // Distance to the chord segment.
     const double ex = p.te.x - p.le.x, ey = p.te.y - p.le.y;
     double s = ((x - p.le.x) * ex + (y - p.le.y) * ey) / (c * c);
     s = std::clamp(s, 0.0, 1.0);
     const double qx = x - (p.le.x + s * ex), qy = y - (p.le.y + s * ey);
-    d = std::min(d, std::sqrt(qx * qx + qy * qy));
+    d2 = std::min(d2, qx * qx + qy * qy);
   }
+  double d = std::sqrt(d2);
   if (o_.protected_circle) {
     const double rx = x - o_.protected_centre_m.x, ry = y - o_.protected_centre_m.y;
     const double r = std::sqrt(rx * rx + ry * ry);

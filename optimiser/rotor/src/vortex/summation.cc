@@ -1,6 +1,10 @@
 #include "cyclo/rotor/vortex/summation.h"
 
+// GCC 12 warns of "uninitialised" values inside its own AVX-512 intrinsics (_mm512_undefined_pd).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <array>
@@ -87,14 +91,175 @@ __attribute__((target("avx2,fma"))) void direct_block_avx2(const double* sx, con
   }
 }
 
+// The same with AVX-512, eight sources at a time: 1 / sqrt from the 14-bit double-precision estimate
+// (vrsqrt14pd) and two Newton steps (relative error 1.5 (1.5 2^-28)^2 ~ 5e-17, i.e. round-off); the
+// last sources under a mask (masked-off lanes load zeros: no circulation, nothing added).
+__attribute__((target("avx512f"), always_inline)) inline void avx512_pairs(__m512d x, __m512d y, __m512d px,
+                                                                            __m512d py, __m512d pg,
+                                                                            __m512d pc4, __m512d& au,
+                                                                            __m512d& av) {
+  const __m512d half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5), tiny = _mm512_set1_pd(1e-36);
+  const __m512d dx = _mm512_sub_pd(x, px), dy = _mm512_sub_pd(y, py);
+  const __m512d r2 = _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy));
+  const __m512d q = _mm512_max_pd(_mm512_fmadd_pd(r2, r2, pc4), tiny);
+  __m512d r = _mm512_rsqrt14_pd(q);
+  const __m512d hq = _mm512_mul_pd(half, q);
+  r = _mm512_mul_pd(r, _mm512_fnmadd_pd(hq, _mm512_mul_pd(r, r), three_halves));
+  r = _mm512_mul_pd(r, _mm512_fnmadd_pd(hq, _mm512_mul_pd(r, r), three_halves));
+  const __m512d f = _mm512_mul_pd(pg, r);
+  au = _mm512_fnmadd_pd(f, dy, au);
+  av = _mm512_fmadd_pd(f, dx, av);
+}
+
+__attribute__((target("avx512f"))) void direct_block_avx512(const double* sx, const double* sy, const double* g,
+                                                            const double* c4, int begin, int end,
+                                                            const double* tx, const double* ty, long nt,
+                                                            double* u, double* v) {
+  const int full = begin + ((end - begin) & ~7);
+  const __mmask8 tail = static_cast<__mmask8>((1u << ((end - begin) & 7)) - 1u);
+  for (long i = 0; i < nt; ++i) {
+    const __m512d x = _mm512_set1_pd(tx[i]), y = _mm512_set1_pd(ty[i]);
+    __m512d au = _mm512_setzero_pd(), av = _mm512_setzero_pd();
+    for (int k = begin; k < full; k += 8)
+      avx512_pairs(x, y, _mm512_loadu_pd(sx + k), _mm512_loadu_pd(sy + k), _mm512_loadu_pd(g + k),
+                   _mm512_loadu_pd(c4 + k), au, av);
+    if (tail)
+      avx512_pairs(x, y, _mm512_maskz_loadu_pd(tail, sx + full), _mm512_maskz_loadu_pd(tail, sy + full),
+                   _mm512_maskz_loadu_pd(tail, g + full), _mm512_maskz_loadu_pd(tail, c4 + full), au, av);
+    u[i] += _mm512_reduce_add_pd(au), v[i] += _mm512_reduce_add_pd(av);
+  }
+}
+
+const bool kHaveAvx512 = __builtin_cpu_supports("avx512f");
 const bool kHaveAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 
 inline void direct_block(const double* sx, const double* sy, const double* g, const double* c4, int begin,
                          int end, const double* tx, const double* ty, long nt, double* u, double* v) {
-  if (kHaveAvx2) {
+  if (kHaveAvx512) {
+    direct_block_avx512(sx, sy, g, c4, begin, end, tx, ty, nt, u, v);
+  } else if (kHaveAvx2) {
     direct_block_avx2(sx, sy, g, c4, begin, end, tx, ty, nt, u, v);
   } else {
     direct_block_exact(sx, sy, g, c4, begin, end, tx, ty, nt, u, v);
+  }
+}
+
+// Multipole-to-local translation (Greengard and Rokhlin 1987) of one source cell into one target
+// cell, D = z_target - z_source:
+//
+//   b_l += (-1)^l D^-(l + 1) sum_k C(k + l, k) a_k D^-k,   k, l = 0..p,
+//
+// on split real and imaginary arrays padded with zeros to TP (a multiple of 8) terms, so that every
+// loop runs over whole vectors: the powers D^-m by doubling (D^-(s + j) = D^-s D^-j, four rounds
+// for p = 12 instead of a chain of twelve products), the sums over k as TP-wide multiply-adds into
+// all l at once. binom holds row k as C(k + l, k), l = 0..TP-1 (zero beyond p). The algebra is the
+// textbook one; only the order of the additions (round-off) differs from a term-by-term loop.
+constexpr int kMaxPad = 48;  // expansion order <= 40: at most 41 terms, padded to 48
+
+template <int TP>
+__attribute__((always_inline)) inline void m2l_body(const double* __restrict a_re, const double* __restrict a_im,
+                                                    double dre, double dim, const double* __restrict binom,
+                                                    int terms, int tp_runtime, double* __restrict b_re,
+                                                    double* __restrict b_im) {
+  const int tp = TP > 0 ? TP : tp_runtime;
+  alignas(64) double p_re[kMaxPad + 8], p_im[kMaxPad + 8];
+  const double id = 1.0 / (dre * dre + dim * dim);
+  p_re[0] = 1.0, p_im[0] = 0.0, p_re[1] = dre * id, p_im[1] = -dim * id;
+  for (int s = 1; s < terms; s *= 2) {
+    const double sr = p_re[s], si = p_im[s];
+    const int lim = std::min(s, terms - s);
+    for (int j = 1; j <= lim; ++j) {
+      p_re[s + j] = sr * p_re[j] - si * p_im[j];
+      p_im[s + j] = sr * p_im[j] + si * p_re[j];
+    }
+  }
+  for (int m = terms + 1; m <= tp; ++m) p_re[m] = 0.0, p_im[m] = 0.0;
+  alignas(64) double ap_re[kMaxPad], ap_im[kMaxPad], acc_re[kMaxPad], acc_im[kMaxPad];
+#pragma omp simd
+  for (int k = 0; k < tp; ++k) {
+    ap_re[k] = a_re[k] * p_re[k] - a_im[k] * p_im[k];
+    ap_im[k] = a_re[k] * p_im[k] + a_im[k] * p_re[k];
+    acc_re[k] = 0.0, acc_im[k] = 0.0;
+  }
+  for (int k = 0; k < terms; ++k) {
+    const double xr = ap_re[k], xi = ap_im[k];
+    const double* row = binom + static_cast<std::size_t>(k) * tp;
+#pragma omp simd
+    for (int l = 0; l < tp; ++l) acc_re[l] += row[l] * xr, acc_im[l] += row[l] * xi;
+  }
+#pragma omp simd
+  for (int l = 0; l < tp; ++l) {
+    const double sg = (l & 1) ? -1.0 : 1.0;
+    const double qr = sg * p_re[l + 1], qi = sg * p_im[l + 1];
+    b_re[l] += acc_re[l] * qr - acc_im[l] * qi;
+    b_im[l] += acc_re[l] * qi + acc_im[l] * qr;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void m2l_add(
+    const double* a_re, const double* a_im, double dre, double dim, const double* binom, int terms, int tp,
+    double* b_re, double* b_im) {
+  switch (tp) {
+    case 8: return m2l_body<8>(a_re, a_im, dre, dim, binom, terms, tp, b_re, b_im);
+    case 16: return m2l_body<16>(a_re, a_im, dre, dim, binom, terms, tp, b_re, b_im);
+    case 24: return m2l_body<24>(a_re, a_im, dre, dim, binom, terms, tp, b_re, b_im);
+    default: return m2l_body<0>(a_re, a_im, dre, dim, binom, terms, tp, b_re, b_im);
+  }
+}
+
+// Multipole of sources [0, n) about (cx, cy): a_m += sum_k g_k (z_k - z_c)^m, m = 0..terms-1, eight
+// sources at a time (one lane each), the lanes added at the end.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void p2m_add(
+    const double* x, const double* y, const double* g, int n, double cx, double cy, int terms, double* a_re,
+    double* a_im) {
+  constexpr int W = 8;
+  alignas(64) double acc_re[kMaxPad][W] = {}, acc_im[kMaxPad][W] = {};
+  for (int k0 = 0; k0 < n; k0 += W) {
+    alignas(64) double zr[W], zi[W], pr[W], pi[W];
+    for (int l = 0; l < W; ++l) {
+      const bool in = k0 + l < n;
+      zr[l] = in ? x[k0 + l] - cx : 0.0, zi[l] = in ? y[k0 + l] - cy : 0.0;
+      pr[l] = in ? g[k0 + l] : 0.0, pi[l] = 0.0;
+    }
+    for (int m = 0; m < terms; ++m) {
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        acc_re[m][l] += pr[l], acc_im[m][l] += pi[l];
+        const double t = pr[l] * zr[l] - pi[l] * zi[l];
+        pi[l] = pr[l] * zi[l] + pi[l] * zr[l];
+        pr[l] = t;
+      }
+    }
+  }
+  for (int m = 0; m < terms; ++m) {
+    double sr = 0.0, si = 0.0;
+    for (int l = 0; l < W; ++l) sr += acc_re[m][l], si += acc_im[m][l];
+    a_re[m] += sr, a_im[m] += si;
+  }
+}
+
+// Local expansion at targets [0, n): w = sum_l b_l (z - z_c)^l (Horner), eight targets at a time.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void l2p(
+    const double* b_re, const double* b_im, int terms, const double* x, const double* y, int n, double cx,
+    double cy, double* w_re, double* w_im) {
+  constexpr int W = 8;
+  for (int k0 = 0; k0 < n; k0 += W) {
+    alignas(64) double zr[W], zi[W], wr[W], wi[W];
+    for (int l = 0; l < W; ++l) {
+      const bool in = k0 + l < n;
+      zr[l] = in ? x[k0 + l] - cx : 0.0, zi[l] = in ? y[k0 + l] - cy : 0.0;
+      wr[l] = b_re[terms - 1], wi[l] = b_im[terms - 1];
+    }
+    for (int m = terms - 2; m >= 0; --m) {
+      const double br = b_re[m], bi = b_im[m];
+#pragma omp simd
+      for (int l = 0; l < W; ++l) {
+        const double t = wr[l] * zr[l] - wi[l] * zi[l] + br;
+        wi[l] = wr[l] * zi[l] + wi[l] * zr[l] + bi;
+        wr[l] = t;
+      }
+    }
+    for (int l = 0; l < W && k0 + l < n; ++l) w_re[k0 + l] = wr[l], w_im[k0 + l] = wi[l];
   }
 }
 
@@ -113,11 +278,11 @@ struct Store {
   std::vector<int> perm;
   std::vector<double> x, y, g, c4;
   std::vector<Cell> cells;
-  std::vector<Cx> a, local;
+  std::vector<double> a, local;  // per cell: TP real parts, then TP imaginary parts (padded_terms())
   std::vector<std::pair<int, int>> m2l, p2p;
   std::vector<int> m2l_start, m2l_source, p2p_start, p2p_source, leaves;
   std::vector<double> binom;
-  std::vector<double> m2l_binom;  // (p + 1) x (p + 1): row l holds C(k + l, k), k = 0..p (contiguous in k)
+  std::vector<double> m2l_binom;  // (p + 1) x TP: row k holds C(k + l, k), l = 0..p, zero-padded to TP
 };
 
 Store& thread_store() {
@@ -170,9 +335,10 @@ class Tree {
         s_.binom[m * nb + l] = s_.binom[(m - 1) * nb + l - 1] + (l < m ? s_.binom[(m - 1) * nb + l] : 0.0);
     }
     const int terms = p_ + 1;
-    s_.m2l_binom.resize(static_cast<std::size_t>(terms) * terms);
-    for (int l = 0; l < terms; ++l)
-      for (int k = 0; k < terms; ++k) s_.m2l_binom[l * terms + k] = s_.binom[(k + l) * nb + k];
+    const int tp = padded_terms();
+    s_.m2l_binom.assign(static_cast<std::size_t>(terms) * tp, 0.0);
+    for (int k = 0; k < terms; ++k)
+      for (int l = 0; l < terms; ++l) s_.m2l_binom[k * tp + l] = s_.binom[(k + l) * nb + k];
     multipoles();
   }
 
@@ -183,7 +349,7 @@ class Tree {
     int stack[4 * kMaxDepth + 8];
     int top = 0;
     stack[top++] = 0;
-    const int terms = p_ + 1;
+    const int tp = padded_terms();
     while (top > 0) {
       const int ci = stack[--top];
       const Cell& c = s_.cells[ci];
@@ -191,9 +357,9 @@ class Tree {
       const double d2 = dx * dx + dy * dy, d = std::sqrt(d2);
       if (c.radius < theta_ * d && d - c.radius > clearance_ * c.max_core) {
         const Cx zeta{dx / d2, -dy / d2};  // 1 / (z - z_c)
-        const Cx* a = &s_.a[static_cast<std::size_t>(ci) * terms];
-        Cx sum = a[p_];
-        for (int m = p_ - 1; m >= 0; --m) sum = add(mul(sum, zeta), a[m]);
+        const double* a = &s_.a[static_cast<std::size_t>(ci) * 2 * tp];
+        Cx sum{a[p_], a[tp + p_]};
+        for (int m = p_ - 1; m >= 0; --m) sum = add(mul(sum, zeta), Cx{a[m], a[tp + m]});
         w = add(w, mul(sum, zeta));
       } else if (c.children == 0) {
         direct_block(s_.x.data(), s_.y.data(), s_.g.data(), s_.c4.data(), c.begin, c.end, &x, &y, 1, &su,
@@ -216,59 +382,39 @@ class Tree {
     dual(0, 0);
     group(s_.m2l, nc, s_.m2l_start, s_.m2l_source);
     group(s_.p2p, nc, s_.p2p_start, s_.p2p_source);
-    s_.local.assign(static_cast<std::size_t>(nc) * terms, Cx{});
+    const int tp = padded_terms();
+    s_.local.assign(static_cast<std::size_t>(nc) * 2 * tp, 0.0);
     detail::parallel_for(nc, threads, 16, [&](long lo, long hi) {
       for (long tc = lo; tc < hi; ++tc) {
-        Cx* b = &s_.local[static_cast<std::size_t>(tc) * terms];
+        double* b = &s_.local[static_cast<std::size_t>(tc) * 2 * tp];
         for (int e = s_.m2l_start[tc]; e < s_.m2l_start[tc + 1]; ++e) {
           const int sc = s_.m2l_source[e];
-          const Cx D{s_.cells[tc].cx - s_.cells[sc].cx, s_.cells[tc].cy - s_.cells[sc].cy};
-          const double id = 1.0 / (D.re * D.re + D.im * D.im);
-          const Cx inv{D.re * id, -D.im * id};
-          // b_l += (-1)^l D^-(l + 1) sum_k C(k + l, k) a'_k,  a'_k = a_k D^-k.
-          const Cx* a = &s_.a[static_cast<std::size_t>(sc) * terms];
-          // a'_k as separate real and imaginary arrays, so the sums over k vectorise.
-          alignas(32) double ap_re[40 + 1], ap_im[40 + 1];
-          Cx pk{1.0, 0.0};
-          for (int k = 0; k < terms; ++k) {
-            const Cx t = mul(a[k], pk);
-            ap_re[k] = t.re, ap_im[k] = t.im;
-            pk = mul(pk, inv);
-          }
-          Cx pl = inv;
-          for (int l = 0; l < terms; ++l) {
-            double re = 0.0, im = 0.0;
-            const double* bin = &s_.m2l_binom[static_cast<std::size_t>(l) * terms];
-#pragma omp simd reduction(+ : re, im)
-            for (int k = 0; k < terms; ++k) re += bin[k] * ap_re[k], im += bin[k] * ap_im[k];
-            Cx t = mul(Cx{re, im}, pl);
-            if (l & 1) t.re = -t.re, t.im = -t.im;
-            b[l] = add(b[l], t);
-            pl = mul(pl, inv);
-          }
+          const double* a = &s_.a[static_cast<std::size_t>(sc) * 2 * tp];
+          m2l_add(a, a + tp, s_.cells[tc].cx - s_.cells[sc].cx, s_.cells[tc].cy - s_.cells[sc].cy,
+                  s_.m2l_binom.data(), terms, tp, b, b + tp);
         }
       }
     });
     // L2L: parents come before their children in the cell list.
-    Cx dpow[40 + 1];
+    Cx dpow[kMaxPad];
     for (int ci = 0; ci < nc; ++ci) {
       const Cell& c = s_.cells[ci];
-      const Cx* b = &s_.local[static_cast<std::size_t>(ci) * terms];
+      const double* b = &s_.local[static_cast<std::size_t>(ci) * 2 * tp];
       for (int q = 0; q < 4; ++q) {
         const int ch = c.child[q];
         if (ch < 0) continue;
         const Cx d{s_.cells[ch].cx - c.cx, s_.cells[ch].cy - c.cy};
         dpow[0] = {1.0, 0.0};
         for (int k = 1; k < terms; ++k) dpow[k] = mul(dpow[k - 1], d);
-        Cx* cb = &s_.local[static_cast<std::size_t>(ch) * terms];
+        double* cb = &s_.local[static_cast<std::size_t>(ch) * 2 * tp];
         for (int m = 0; m < terms; ++m) {
           Cx acc;
           for (int l = m; l < terms; ++l) {
-            const Cx t = mul(b[l], dpow[l - m]);
+            const Cx t = mul(Cx{b[l], b[tp + l]}, dpow[l - m]);
             const double f = s_.binom[l * nb + m];
             acc.re += f * t.re, acc.im += f * t.im;
           }
-          cb[m] = add(cb[m], acc);
+          cb[m] += acc.re, cb[tp + m] += acc.im;
         }
       }
     }
@@ -276,30 +422,37 @@ class Tree {
     for (int ci = 0; ci < nc; ++ci)
       if (s_.cells[ci].children == 0) s_.leaves.push_back(ci);
     detail::parallel_for(static_cast<long>(s_.leaves.size()), threads, 4, [&](long lo, long hi) {
-      std::vector<double> su, sv;
+      // The sources of a leaf's near cells, gathered into one contiguous run: one pass over them per
+      // target (one reduction, one partial vector) instead of one per cell.
+      std::vector<double> su, sv, wr, wi, gx, gy, gg, gc4;
       for (long li = lo; li < hi; ++li) {
         const int tc = s_.leaves[li];
         const Cell& c = s_.cells[tc];
-        const Cx* b = &s_.local[static_cast<std::size_t>(tc) * terms];
+        const double* b = &s_.local[static_cast<std::size_t>(tc) * 2 * tp];
         const int nt = c.end - c.begin;
-        su.assign(nt, 0.0), sv.assign(nt, 0.0);
+        su.assign(nt, 0.0), sv.assign(nt, 0.0), wr.resize(nt), wi.resize(nt);
+        gx.clear(), gy.clear(), gg.clear(), gc4.clear();
         for (int e = s_.p2p_start[tc]; e < s_.p2p_start[tc + 1]; ++e) {
           const Cell& sc = s_.cells[s_.p2p_source[e]];
-          direct_block(s_.x.data(), s_.y.data(), s_.g.data(), s_.c4.data(), sc.begin, sc.end, &s_.x[c.begin],
-                       &s_.y[c.begin], nt, su.data(), sv.data());
+          gx.insert(gx.end(), s_.x.begin() + sc.begin, s_.x.begin() + sc.end);
+          gy.insert(gy.end(), s_.y.begin() + sc.begin, s_.y.begin() + sc.end);
+          gg.insert(gg.end(), s_.g.begin() + sc.begin, s_.g.begin() + sc.end);
+          gc4.insert(gc4.end(), s_.c4.begin() + sc.begin, s_.c4.begin() + sc.end);
         }
+        direct_block(gx.data(), gy.data(), gg.data(), gc4.data(), 0, static_cast<int>(gx.size()), &s_.x[c.begin],
+                     &s_.y[c.begin], nt, su.data(), sv.data());
+        l2p(b, b + tp, terms, &s_.x[c.begin], &s_.y[c.begin], nt, c.cx, c.cy, wr.data(), wi.data());
         for (int k = c.begin; k < c.end; ++k) {
-          const Cx z{s_.x[k] - c.cx, s_.y[k] - c.cy};
-          Cx w = b[p_];
-          for (int l = p_ - 1; l >= 0; --l) w = add(mul(w, z), b[l]);
-          u[s_.perm[k]] = su[k - c.begin] + w.im;
-          v[s_.perm[k]] = sv[k - c.begin] + w.re;
+          u[s_.perm[k]] = su[k - c.begin] + wi[k - c.begin];
+          v[s_.perm[k]] = sv[k - c.begin] + wr[k - c.begin];
         }
       }
     });
   }
 
  private:
+  int padded_terms() const { return (p_ + 1 + 7) / 8 * 8; }
+
   int build(const BlobSet& s, int begin, int end, double cx, double cy, double half, int depth) {
     const int ci = static_cast<int>(s_.cells.size());
     s_.cells.push_back(Cell{});
@@ -337,22 +490,15 @@ class Tree {
   }
 
   void multipoles() {
-    const int terms = p_ + 1, nb = 2 * p_ + 2;
-    s_.a.assign(s_.cells.size() * terms, Cx{});
-    Cx dpow[40 + 1];
+    const int terms = p_ + 1, nb = 2 * p_ + 2, tp = padded_terms();
+    s_.a.assign(s_.cells.size() * 2 * tp, 0.0);
+    Cx dpow[kMaxPad];
     // Children are created after their parent, so a reverse sweep sees every child first.
     for (int ci = static_cast<int>(s_.cells.size()) - 1; ci >= 0; --ci) {
       const Cell& c = s_.cells[ci];
-      Cx* a = &s_.a[static_cast<std::size_t>(ci) * terms];
+      double* a = &s_.a[static_cast<std::size_t>(ci) * 2 * tp];
       if (c.children == 0) {
-        for (int k = c.begin; k < c.end; ++k) {
-          const Cx dz{s_.x[k] - c.cx, s_.y[k] - c.cy};
-          Cx pw{s_.g[k], 0.0};
-          for (int m = 0; m < terms; ++m) {
-            a[m] = add(a[m], pw);
-            pw = mul(pw, dz);
-          }
-        }
+        p2m_add(&s_.x[c.begin], &s_.y[c.begin], &s_.g[c.begin], c.end - c.begin, c.cx, c.cy, terms, a, a + tp);
         continue;
       }
       for (int q = 0; q < 4; ++q) {
@@ -361,16 +507,16 @@ class Tree {
         const Cx d{s_.cells[ch].cx - c.cx, s_.cells[ch].cy - c.cy};
         dpow[0] = {1.0, 0.0};
         for (int m = 1; m < terms; ++m) dpow[m] = mul(dpow[m - 1], d);
-        const Cx* b = &s_.a[static_cast<std::size_t>(ch) * terms];
+        const double* b = &s_.a[static_cast<std::size_t>(ch) * 2 * tp];
         // a_m += sum_l C(m, l) b_l d^(m - l)
         for (int m = 0; m < terms; ++m) {
           Cx acc;
           for (int l = 0; l <= m; ++l) {
-            const Cx t = mul(b[l], dpow[m - l]);
+            const Cx t = mul(Cx{b[l], b[tp + l]}, dpow[m - l]);
             const double f = s_.binom[m * nb + l];
             acc.re += f * t.re, acc.im += f * t.im;
           }
-          a[m] = add(a[m], acc);
+          a[m] += acc.re, a[tp + m] += acc.im;
         }
       }
     }
