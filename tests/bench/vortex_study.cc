@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
   o.summation.opening_angle = num("theta", o.summation.opening_angle);
   o.summation.threads = static_cast<int>(num("threads", o.summation.threads));
   if (a.count("method") && a["method"] == "direct") o.summation.method = SummationOptions::Method::kDirect;
+  if (a.count("criterion") && a["criterion"] == "standard_error")
+    o.periodicity = VortexRotorOptions::Periodicity::kStandardError;
+  o.standard_error_tolerance = num("se_tol", o.standard_error_tolerance);
+  o.transient_revolutions = static_cast<int>(num("transient", o.transient_revolutions));
   const double amp = num("amp", 40.0), rpm = num("rpm", 600.0);
   const bool per_rev = num("per_rev", 1.0) != 0.0;
 
@@ -75,10 +79,19 @@ int main(int argc, char** argv) {
   std::printf("ct %.7g ctx %.7g cty %.7g cp %.7g x4 %.7g y4 %.7g x4s %.7g x4c %.7g y4s %.7g y4c %.7g\n", r.mean.ct,
               r.mean.ctx, r.mean.cty, r.mean.cp, r.ctx[3].amplitude, r.cty[3].amplitude, r.ctx[3].sine,
               r.ctx[3].cosine, r.cty[3].sine, r.cty[3].cosine);
+  std::printf("criterion %s first_averaged %d standard_error %.4g se_ct %.4g se_4rev %.4g\n",
+              r.convergence.criterion.c_str(), r.convergence.first_averaged_revolution,
+              r.convergence.standard_error, r.convergence.standard_error_ct,
+              r.convergence.standard_error_blade_passage);
   if (per_rev) {
-    for (std::size_t k = 0; k < r.convergence.ct_per_revolution.size(); ++k)
-      std::printf("rev %zu ct %.6g change %.4g\n", k + 1, r.convergence.ct_per_revolution[k],
+    // Per revolution: its own mean C_T, C_Tx, C_Ty and 4/Rev (sine, cosine) of C_Tx and C_Ty.
+    for (std::size_t k = 0; k < r.convergence.per_revolution.size(); ++k) {
+      const VortexRevolutionLoads& l = r.convergence.per_revolution[k];
+      std::printf("rev %zu ct %.6g ctx %.6g cty %.6g x4s %.6g x4c %.6g y4s %.6g y4c %.6g change %.4g\n", k + 1,
+                  r.convergence.ct_per_revolution[k], l.ctx, l.cty, l.ctx_harmonics[3].sine,
+                  l.ctx_harmonics[3].cosine, l.cty_harmonics[3].sine, l.cty_harmonics[3].cosine,
                   k > 0 ? r.convergence.change_per_revolution[k - 1] : 0.0);
+    }
   }
   return 0;
 }

@@ -125,6 +125,18 @@ TEST(VortexAerodynamics, RejectsAGridThatIsNotAMultipleAndBadOptions) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("vortex: maximum revolutions"), std::string::npos) << e.what();
   }
+  c = vortex_case(10.0);
+  c.model.vortex.periodicity = "often";
+  std::string why;
+  EXPECT_FALSE(c.model.vortex.IsValid(&why));
+  EXPECT_NE(why.find("periodicity must be \"change\" or \"standard_error\", got \"often\""), std::string::npos)
+      << why;
+  c.model.vortex.periodicity = "standard_error";
+  c.model.vortex.transient_revolutions = 1;  // max 3 revolutions: 1 + 3 needed
+  EXPECT_FALSE(c.model.vortex.IsValid(&why));
+  EXPECT_NE(why.find("transient revolutions + 3"), std::string::npos) << why;
+  c.model.vortex.transient_revolutions = 0;
+  EXPECT_TRUE(c.model.vortex.IsValid(&why)) << why;
 }
 
 TEST(NoInflow, IsStillAirWithNoUnknowns) {

@@ -234,5 +234,110 @@ TEST(VortexRotor, ReportsNotConvergedWhenTheRevolutionsRunOut) {
   EXPECT_GT(r.convergence.last_change, 1e-9);
 }
 
+
+// Sample mean and standard error of the mean (sample standard deviation / sqrt(n)) of values.
+std::pair<double, double> mean_and_standard_error(const std::vector<double>& x) {
+  double m = 0.0, ss = 0.0;
+  for (double v : x) m += v;
+  m /= static_cast<double>(x.size());
+  for (double v : x) ss += (v - m) * (v - m);
+  return {m, std::sqrt(ss / (x.size() - 1.0) / static_cast<double>(x.size()))};
+}
+
+TEST(VortexRotor, StandardErrorCriterionAveragesEveryRevolutionAfterTheTransient) {
+  // 40 deg: leading-edge shedding, the flow does not settle. With the standard-error criterion and a
+  // tolerance no run can meet, the march goes to max_revolutions and the report is the phase average
+  // of revolutions transient + 1 .. max. The average is linear: its mean C_Tx and its 4/Rev parts are
+  // the means of the single revolutions' (kRoundOff); its standard error is the revolutions' sample
+  // standard deviation over sqrt(n), the largest over the signature, and for the blade passage.
+  constexpr double kRoundOff = 1e-12;
+  const RotorGeometry g;
+  VortexRotorOptions o = coarse();
+  o.periodicity = VortexRotorOptions::Periodicity::kStandardError;
+  o.transient_revolutions = 2;
+  o.min_revolutions = 2;
+  o.max_revolutions = 6;
+  o.standard_error_tolerance = 1e-12;
+  const VortexRotorResult r = run_vortex_rotor(g, AirProperties{}, 600.0, schedule_for(g, 40.0), o);
+  const VortexConvergence& c = r.convergence;
+  EXPECT_EQ(c.criterion, "standard_error");
+  EXPECT_FALSE(c.converged);
+  EXPECT_EQ(c.revolutions, 6);
+  EXPECT_EQ(c.averaged_revolutions, 4);
+  EXPECT_EQ(c.first_averaged_revolution, 3);
+  ASSERT_EQ(c.per_revolution.size(), 6u);
+  ASSERT_EQ(c.standard_error_per_revolution.size(), 4u);  // revolutions 3..6
+  EXPECT_EQ(c.standard_error_per_revolution.front(), 0.0);  // one revolution: no spread yet
+  EXPECT_EQ(c.standard_error_per_revolution.back(), c.standard_error);
+  // Every component of the signature, from the single revolutions 3..6.
+  std::vector<std::vector<double>> components(2 + 4 * o.harmonic_count);
+  std::vector<double> ct;
+  for (int k = 2; k < 6; ++k) {
+    const VortexRevolutionLoads& l = c.per_revolution[k];
+    components[0].push_back(l.ctx), components[1].push_back(l.cty);
+    for (int h = 0; h < o.harmonic_count; ++h) {
+      components[2 + 2 * h].push_back(l.ctx_harmonics[h].sine);
+      components[3 + 2 * h].push_back(l.ctx_harmonics[h].cosine);
+      components[2 + 2 * o.harmonic_count + 2 * h].push_back(l.cty_harmonics[h].sine);
+      components[3 + 2 * o.harmonic_count + 2 * h].push_back(l.cty_harmonics[h].cosine);
+    }
+    ct.push_back(c.ct_per_revolution[k]);
+  }
+  double largest = 0.0;
+  for (const auto& v : components) largest = std::max(largest, mean_and_standard_error(v).second);
+  EXPECT_NEAR(c.standard_error, largest, kRoundOff);
+  EXPECT_GT(c.standard_error, 1e-3);  // the flow at 40 deg is far from periodic
+  double passage = 0.0;
+  for (int i : {2 + 2 * 3, 3 + 2 * 3, 2 + 2 * o.harmonic_count + 2 * 3, 3 + 2 * o.harmonic_count + 2 * 3})
+    passage = std::max(passage, mean_and_standard_error(components[i]).second);
+  EXPECT_NEAR(c.standard_error_blade_passage, passage, kRoundOff);
+  EXPECT_NEAR(c.standard_error_ct, mean_and_standard_error(ct).second, kRoundOff);
+  EXPECT_NEAR(r.mean.ctx, mean_and_standard_error(components[0]).first, kRoundOff);
+  EXPECT_NEAR(r.mean.cty, mean_and_standard_error(components[1]).first, kRoundOff);
+  EXPECT_NEAR(r.ctx[3].sine, mean_and_standard_error(components[2 + 2 * 3]).first, kRoundOff);
+  EXPECT_NEAR(r.cty[3].cosine, mean_and_standard_error(components[3 + 2 * o.harmonic_count + 2 * 3]).first,
+              kRoundOff);
+}
+
+TEST(VortexRotor, StandardErrorCriterionStopsOnceTheAverageIsPinnedDown) {
+  // A tolerance above any spread: the march stops as soon as three revolutions are averaged (and
+  // min_revolutions are marched), converged.
+  const RotorGeometry g;
+  VortexRotorOptions o = coarse();
+  o.periodicity = VortexRotorOptions::Periodicity::kStandardError;
+  o.transient_revolutions = 1;
+  o.min_revolutions = 2;
+  o.max_revolutions = 8;
+  o.standard_error_tolerance = 10.0;
+  const VortexRotorResult r = run_vortex_rotor(g, AirProperties{}, 600.0, schedule_for(g, 20.0), o);
+  EXPECT_TRUE(r.convergence.converged);
+  EXPECT_EQ(r.convergence.revolutions, 4);
+  EXPECT_EQ(r.convergence.averaged_revolutions, 3);
+  EXPECT_LT(r.convergence.standard_error, 10.0);
+  // The change criterion (the default) reports the standard error of its own average too.
+  const VortexRotorResult& ten = ten_degrees();
+  EXPECT_EQ(ten.convergence.criterion, "change");
+  EXPECT_EQ(ten.convergence.averaged_revolutions, 1);
+  EXPECT_EQ(ten.convergence.standard_error, 0.0);
+}
+
+TEST(VortexRotor, StandardErrorCriterionRejectsTooFewRevolutions) {
+  const RotorGeometry g;
+  VortexRotorOptions o = coarse();
+  o.periodicity = VortexRotorOptions::Periodicity::kStandardError;
+  o.transient_revolutions = 6;
+  o.min_revolutions = 2;
+  o.max_revolutions = 8;
+  try {
+    run_vortex_rotor(g, AirProperties{}, 600.0, schedule_for(g, 10.0), o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("transient revolutions + 3"), std::string::npos) << e.what();
+  }
+  o.transient_revolutions = 4;
+  o.standard_error_tolerance = 0.0;
+  EXPECT_THROW(run_vortex_rotor(g, AirProperties{}, 600.0, schedule_for(g, 10.0), o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace cyclo::rotor::vortex

@@ -53,9 +53,10 @@ double max_error(const std::vector<double>& u, const std::vector<double>& v, con
   return err / ref;
 }
 
-// Tolerance: theta = 0.5, p = 12 bounds each cell's truncation by 0.5^13 / 0.5 = 2.4e-4 of its
-// |Gamma| / (2 pi (d - r)); summed over cells the worst velocity error stays below that share of the
-// largest velocity. Measured: 3e-6 (tree) and 1e-5 (FMM); 1e-4 is asserted.
+// Tolerance: theta = 0.5, p = 10 (the defaults) bounds each cell's truncation by 0.5^11 / 0.5 = 9.8e-4
+// of its |Gamma| / (2 pi (d - r)); summed over cells the worst velocity error stays well below that
+// share of the largest velocity. Measured at p = 10, leaves of 64: 3e-6 (tree) and 3.3e-6 (FMM), the
+// summation's stated budget being 1e-5 (README, "Cost"); 1e-4 is asserted.
 constexpr double kTreeTolerance = 1e-4;
 
 TEST(TreeCode, MatchesTheDirectSumAtSeparateTargets) {

@@ -116,6 +116,20 @@ Validation VortexModelOptions::validate() const {
   if (!(periodicity_tolerance > 0.0))
     return fail("periodicity_tolerance", "a number > 0 (a tolerance)", periodicity_tolerance, "periodicity tolerance must be > 0");
   if (!(lesp_critical > 0.0)) return fail("lesp_critical", "a number > 0 (the critical LESP)", lesp_critical, "critical LESP must be > 0");
+  if (periodicity != "change" && periodicity != "standard_error")
+    return issue("periodicity", "\"change\" or \"standard_error\"", "\"" + periodicity + "\"",
+                 "vortex: periodicity must be \"change\" or \"standard_error\", got \"" + periodicity + "\"");
+  if (!(standard_error_tolerance > 0.0))
+    return fail("standard_error_tolerance", "a number > 0 (C_T units)", standard_error_tolerance,
+                "standard error tolerance must be > 0");
+  if (transient_revolutions < 0)
+    return fail("transient_revolutions", "an integer >= 0 (revolutions)", transient_revolutions,
+                "transient revolutions must be >= 0, got " + std::to_string(transient_revolutions));
+  if (periodicity == "standard_error" && max_revolutions < transient_revolutions + 3)
+    return fail("max_revolutions", "at least transient_revolutions + 3 (" + std::to_string(transient_revolutions + 3) + ")",
+                max_revolutions,
+                "maximum revolutions must be at least transient revolutions + 3 (the standard error needs 3 averaged "
+                "revolutions), got " + std::to_string(max_revolutions));
   return std::nullopt;
 }
 

@@ -83,6 +83,10 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
     o_.max_revolutions = v.max_revolutions;
     o_.average_revolutions = v.average_revolutions;
     o_.periodicity_tolerance = v.periodicity_tolerance;
+    o_.periodicity = v.periodicity == "standard_error" ? vortex::VortexRotorOptions::Periodicity::kStandardError
+                                                       : vortex::VortexRotorOptions::Periodicity::kChange;
+    o_.standard_error_tolerance = v.standard_error_tolerance;
+    o_.transient_revolutions = v.transient_revolutions;
     o_.lesp_critical = v.lesp_critical;
     o_.leading_edge_shedding = v.leading_edge_shedding;
     o_.finite_span = v.finite_span;
@@ -117,7 +121,10 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
       f.m_p = refine(r.blades[q].moment_n_m, factor_);
     }
     out->statistics.revolutions = r.convergence.revolutions;
-    out->statistics.periodicity_residual = r.convergence.last_change;
+    // The model's own measure: the last change, or the standard error of the phase average.
+    out->statistics.periodicity_residual = o_.periodicity == vortex::VortexRotorOptions::Periodicity::kStandardError
+                                               ? r.convergence.standard_error
+                                               : r.convergence.last_change;
     if (!in.trace) return;
     BladeFlow<double> flow;
     blade_flow<double>(flow_, layout, 0, in.kinematics.grids[0], AirField<double>::uniform_field(in.air.x, in.air.y),

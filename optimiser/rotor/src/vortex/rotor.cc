@@ -16,16 +16,38 @@ std::string num(double v) {
   return b;
 }
 
-// Mean and harmonics 1..h of C_Tx and C_Ty of one revolution, as one vector (C_T units).
-std::vector<double> signature(const std::vector<double>& ctx, const std::vector<double>& cty, int h,
-                              const TrigTable& trig) {
-  std::vector<double> s;
-  double mx = 0, my = 0;
-  for (std::size_t j = 0; j < ctx.size(); ++j) mx += ctx[j], my += cty[j];
-  s.push_back(mx / ctx.size()), s.push_back(my / cty.size());
-  for (const auto* f : {&ctx, &cty})
-    for (const Harmonic& hh : fourier(*f, h, trig)) s.push_back(hh.sine), s.push_back(hh.cosine);
+// Mean and harmonics 1..h of C_Tx and C_Ty of one revolution (C_T units).
+VortexRevolutionLoads revolution_loads(const std::vector<double>& ctx, const std::vector<double>& cty, int h,
+                                       const TrigTable& trig) {
+  VortexRevolutionLoads l;
+  for (std::size_t j = 0; j < ctx.size(); ++j) l.ctx += ctx[j], l.cty += cty[j];
+  l.ctx /= static_cast<double>(ctx.size()), l.cty /= static_cast<double>(cty.size());
+  l.ctx_harmonics = fourier(ctx, h, trig);
+  l.cty_harmonics = fourier(cty, h, trig);
+  return l;
+}
+
+// The same as one vector, the signature the convergence criteria look at: mean C_Tx, mean C_Ty, then
+// the sine and cosine parts of harmonics 1..h of C_Tx, then of C_Ty.
+std::vector<double> signature(const VortexRevolutionLoads& l) {
+  std::vector<double> s{l.ctx, l.cty};
+  for (const auto* hs : {&l.ctx_harmonics, &l.cty_harmonics})
+    for (const Harmonic& hh : *hs) s.push_back(hh.sine), s.push_back(hh.cosine);
   return s;
+}
+
+// Standard error of the mean of each row's column (sample standard deviation / sqrt(n)); n >= 2.
+std::vector<double> standard_errors(const std::deque<std::vector<double>>& rows) {
+  const std::size_t n = rows.size(), m = rows.front().size();
+  std::vector<double> se(m, 0.0);
+  for (std::size_t i = 0; i < m; ++i) {
+    double mean = 0.0, ss = 0.0;
+    for (const auto& r : rows) mean += r[i];
+    mean /= static_cast<double>(n);
+    for (const auto& r : rows) ss += (r[i] - mean) * (r[i] - mean);
+    se[i] = std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n));
+  }
+  return se;
 }
 
 }  // namespace
@@ -61,6 +83,15 @@ bool VortexRotorOptions::IsValid(std::string* why) const {
   if (vibration_harmonic_count < 1) return fail("vibration harmonic count must be >= 1");
   if (average_revolutions < 1)
     return fail("averaged revolutions must be >= 1, got " + std::to_string(average_revolutions));
+  if (!(standard_error_tolerance > 0.0))
+    return fail("standard error tolerance must be > 0, got " + num(standard_error_tolerance));
+  if (transient_revolutions < 0)
+    return fail("transient revolutions must be >= 0, got " + std::to_string(transient_revolutions));
+  if (periodicity == Periodicity::kStandardError && max_revolutions < transient_revolutions + 3)
+    return fail("maximum revolutions must be at least transient revolutions + 3 (the standard error needs 3 "
+                "averaged revolutions), got " +
+                std::to_string(max_revolutions) + " with " + std::to_string(transient_revolutions) +
+                " transient");
   if (snapshot_count < 0 || snapshot_count > steps_per_revolution)
     return fail("snapshot count must be in [0, steps per revolution], got " + std::to_string(snapshot_count));
   std::string s;
@@ -146,8 +177,17 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
   std::vector<FlowSnapshot> frames(o.snapshot_count);
 
   const TrigTable trig(n);
+  const bool by_standard_error = o.periodicity == VortexRotorOptions::Periodicity::kStandardError;
+  r.convergence.criterion = by_standard_error ? "standard_error" : "change";
+  // The revolutions of the phase average: kChange the last average_revolutions, kStandardError every
+  // one after the transient. Their histories, signatures and mean C_T.
+  const std::size_t window =
+      by_standard_error ? static_cast<std::size_t>(o.max_revolutions) : static_cast<std::size_t>(o.average_revolutions);
   std::vector<double> previous;
   std::deque<std::pair<std::vector<VortexBladeHistory>, VortexHubHistory>> recent;  // for the phase average
+  std::deque<std::vector<double>> recent_signatures;
+  std::deque<double> recent_ct;
+  const int passage = nb <= o.harmonic_count ? nb : 0;  // the blade-passage harmonic in the signature
   std::vector<PlateMotion> motion(nb);
   std::vector<double> psi_q(nb), theta_q(nb);
   Vec2 impulse_start = solver.impulse(), drag_sum;
@@ -212,18 +252,42 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
                                        -S * (p1.y - impulse_start.y) / period};
       r.convergence.induced_drag_force_n = {drag_sum.x / n, drag_sum.y / n};
     }
-    double mx = 0, my = 0;
-    for (int j = 0; j < n; ++j) mx += r.hub.ctx[j], my += r.hub.cty[j];
-    r.convergence.ct_per_revolution.push_back(std::hypot(mx / n, my / n));
-    recent.emplace_back(r.blades, r.hub);
-    if (static_cast<int>(recent.size()) > o.average_revolutions) recent.pop_front();
-    std::vector<double> sig = signature(r.hub.ctx, r.hub.cty, o.harmonic_count, trig);
+    r.convergence.per_revolution.push_back(revolution_loads(r.hub.ctx, r.hub.cty, o.harmonic_count, trig));
+    const VortexRevolutionLoads& loads = r.convergence.per_revolution.back();
+    const double ct = std::hypot(loads.ctx, loads.cty);
+    r.convergence.ct_per_revolution.push_back(ct);
+    std::vector<double> sig = signature(loads);
+    if (!by_standard_error || rev > o.transient_revolutions) {
+      recent.emplace_back(r.blades, r.hub);
+      recent_signatures.push_back(sig);
+      recent_ct.push_back(ct);
+      if (recent.size() > window) recent.pop_front(), recent_signatures.pop_front(), recent_ct.pop_front();
+      r.convergence.first_averaged_revolution = rev + 1 - static_cast<int>(recent.size());
+      double se_max = 0.0;
+      if (recent_signatures.size() >= 2) {
+        const std::vector<double> se = standard_errors(recent_signatures);
+        se_max = *std::max_element(se.begin(), se.end());
+        r.convergence.standard_error_blade_passage = 0.0;
+        if (passage > 0) {
+          const std::size_t hx = 2 + 2 * (passage - 1), hy = hx + 2 * o.harmonic_count;
+          r.convergence.standard_error_blade_passage = std::max({se[hx], se[hx + 1], se[hy], se[hy + 1]});
+        }
+        std::deque<std::vector<double>> cts;
+        for (double c : recent_ct) cts.push_back({c});
+        r.convergence.standard_error_ct = standard_errors(cts)[0];
+      }
+      r.convergence.standard_error = se_max;
+      r.convergence.standard_error_per_revolution.push_back(se_max);
+    }
     if (!previous.empty()) {
       double change = 0.0;
       for (std::size_t i = 0; i < sig.size(); ++i) change = std::max(change, std::abs(sig[i] - previous[i]));
       r.convergence.change_per_revolution.push_back(change);
       r.convergence.last_change = change;
-      if (rev >= o.min_revolutions && change < o.periodicity_tolerance) {
+      const bool settled = by_standard_error ? recent_signatures.size() >= 3 &&
+                                                   r.convergence.standard_error < o.standard_error_tolerance
+                                             : change < o.periodicity_tolerance;
+      if (rev >= o.min_revolutions && settled) {
         r.convergence.converged = true;
         break;
       }

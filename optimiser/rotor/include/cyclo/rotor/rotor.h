@@ -131,6 +131,13 @@ struct VortexModelOptions {
   int max_revolutions = 12;
   int average_revolutions = 4;          ///< the reported revolution is the phase average of the last these
   double periodicity_tolerance = 2e-3;  ///< C_T units, on the mean and harmonics of C_Tx, C_Ty
+  /// When the march stops (vortex/rotor.h, VortexRotorOptions::periodicity): "change" (the
+  /// revolution-to-revolution change below periodicity_tolerance) or "standard_error" (the standard
+  /// error of the phase average over every revolution after transient_revolutions below
+  /// standard_error_tolerance).
+  std::string periodicity = "change";
+  double standard_error_tolerance = 5e-3;  ///< C_T units ("standard_error")
+  int transient_revolutions = 4;           ///< left out of the phase average ("standard_error")
   double lesp_critical = 0.18;          ///< vortex::kNaca0018LespCritical (NACA 0018, Re ~ 3e4)
   bool leading_edge_shedding = true;
   bool finite_span = true;              ///< the lifting-line correction with AR = S / c

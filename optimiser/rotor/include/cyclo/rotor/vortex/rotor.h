@@ -81,11 +81,28 @@ struct VortexRotorOptions {
   double drop_radius_radii = 30.0;  ///< drop vortices beyond this radius from the axis; 0 = never
   int min_revolutions = 6;
   int max_revolutions = 12;
+  /// When the march stops (README, "Periodicity"):
+  /// - kChange: the revolution-to-revolution change of the hub-load signature (the mean and harmonics
+  ///   1..harmonic_count of C_Tx, C_Ty) is below periodicity_tolerance after at least min_revolutions;
+  ///   the report is the phase average of the last average_revolutions. Meaningful where the flow
+  ///   settles to a periodic state (small pitch).
+  /// - kStandardError: every revolution after the first transient_revolutions enters the phase
+  ///   average; the march stops when the standard error of the phase-averaged signature (the
+  ///   revolution-to-revolution standard deviation of each component over the square root of the
+  ///   revolutions averaged, the largest component) is below standard_error_tolerance, after at
+  ///   least min_revolutions and 3 averaged revolutions. Meaningful where the flow does not settle
+  ///   (leading-edge shedding at large pitch is chaotic in a 2D inviscid field): the answer is the
+  ///   average, and its standard error says how well the revolutions marched pin it down.
+  /// Either way, at max_revolutions the march stops with converged false.
+  enum class Periodicity { kChange, kStandardError };
+  Periodicity periodicity = Periodicity::kChange;
   double periodicity_tolerance =
       2e-3;  ///< C_T units, on the mean and harmonics 1..harmonic_count of C_Tx, C_Ty
+  double standard_error_tolerance = 5e-3;  ///< C_T units (kStandardError)
+  int transient_revolutions = 4;           ///< revolutions left out of the phase average (kStandardError)
   /// The reported series, means and harmonics are the phase average over the last this many
-  /// revolutions (1 = the last revolution). Where the flow does not settle (leading-edge shedding at
-  /// large pitch is chaotic in a 2D inviscid field) the average is what a rig's phase-locked
+  /// revolutions (1 = the last revolution; kChange only: kStandardError averages every revolution
+  /// after the transient). Where the flow does not settle the average is what a rig's phase-locked
   /// average measures; the convergence record still compares single revolutions.
   int average_revolutions = 4;
   int harmonic_count = 16;           ///< harmonics reported, n = 1..this
@@ -116,13 +133,35 @@ struct VortexHubHistory {
   std::vector<double> ctx, cty, cq;
 };
 
+/// The hub loads of one revolution on its own (C_T units): the mean and harmonics 1..harmonic_count.
+struct VortexRevolutionLoads {
+  double ctx = 0.0, cty = 0.0;
+  std::vector<Harmonic> ctx_harmonics, cty_harmonics;
+};
+
 struct VortexConvergence {
   int revolutions = 0;
   bool converged = false;
+  /// "change" or "standard_error": the criterion the march used (VortexRotorOptions::periodicity).
+  std::string criterion = "change";
   double last_change = 0.0;                   ///< C_T units
   int averaged_revolutions = 1;               ///< revolutions in the reported phase average
+  int first_averaged_revolution = 1;          ///< the first of them (1-based)
+  /// Standard error of the reported phase average (C_T units): the revolution-to-revolution sample
+  /// standard deviation of each component of the signature (mean and harmonics 1..harmonic_count of
+  /// C_Tx and C_Ty) over the averaged revolutions, divided by the square root of their number; the
+  /// largest component. 0 with fewer than 2 averaged revolutions. Assumes revolutions independent
+  /// (README: their lag-1 correlation at 40 deg).
+  double standard_error = 0.0;
+  double standard_error_ct = 0.0;  ///< the same for the mean C_T (from ct_per_revolution)
+  /// The same for the Nb/Rev harmonic (the blade passage, 4/Rev for four blades), the largest of its
+  /// sine and cosine parts in C_Tx and C_Ty.
+  double standard_error_blade_passage = 0.0;
+  /// standard_error after each revolution that entered the average (0 while fewer than 2 had).
+  std::vector<double> standard_error_per_revolution;
   std::vector<double> change_per_revolution;  ///< from the second revolution on
   std::vector<double> ct_per_revolution;      ///< mean C_T of every revolution
+  std::vector<VortexRevolutionLoads> per_revolution;  ///< every revolution's own hub loads
   double kelvin_residual_max = 0.0;  ///< max over steps of |bound + free + dropped| circulation, m^2/s
   /// Mean hub force over the reported revolution from the change of the vortical impulse,
   /// -S (P_end - P_start) / T (ldvm.h): the momentum the wake took, against the pressure integral's

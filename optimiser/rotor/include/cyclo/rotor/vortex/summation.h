@@ -18,8 +18,9 @@
 // distance of a source from the centre) and the target is more than `core_clearance` core radii
 // outside the cell, so the point-vortex expansion is exact to (r_c / d)^4 / 2. The truncation error is
 // below (theta^(p+1) / (1 - theta)) sum |Gamma| / (2 pi (d - r)) for each cell used. Nearer cells are
-// summed directly. Targets are shared out over `threads` threads (a pool of sleeping workers; small
-// sums stay on the calling thread).
+// summed directly (AVX-512 or AVX2 where the processor has them, to round-off of the exact kernel).
+// Targets are shared out over `threads` threads (a pool of sleeping workers; small sums stay on the
+// calling thread).
 //
 //   BlobSet s;  s.push_back(0.0, 0.0, 1.0, 0.01);
 //   std::vector<double> tx{1.0}, ty{0.0}, u(1), v(1);
@@ -50,9 +51,13 @@ struct BlobSet {
 struct SummationOptions {
   enum class Method { kDirect, kTree };
   Method method = Method::kTree;
-  double opening_angle = 0.5;   ///< theta in (0, 1): cell radius / distance below which a cell is used whole
-  int expansion_order = 12;     ///< p: multipole terms a_0 .. a_p
-  int leaf_size = 32;           ///< at most this many sources in a leaf cell
+  double opening_angle = 0.5;  ///< theta in (0, 1): cell radius / distance below which a cell is used whole
+  /// p: multipole terms a_0 .. a_p. 10 is the lowest order whose velocity error stays within the
+  /// budget of 1e-5 of the largest velocity (on the tests' cloud and on the rotor's wakes at 10 and
+  /// 40 deg: 2-5e-6); above it the error no longer falls, being set by the blobs' cores at
+  /// core_clearance (README, "Cost").
+  int expansion_order = 10;
+  int leaf_size = 64;  ///< at most this many sources in a leaf cell (README, "Cost": 64 beats 32 and 96)
   double core_clearance = 8.0;  ///< a cell is used whole only beyond this many core radii outside it
   int threads = 2;              ///< threads sharing the targets (the caller included)
   /// Below this many source x target pairs the direct sum is used whatever `method` says.
