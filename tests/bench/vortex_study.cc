@@ -79,9 +79,9 @@ int main(int argc, char** argv) {
   std::printf("ct %.7g ctx %.7g cty %.7g cp %.7g x4 %.7g y4 %.7g x4s %.7g x4c %.7g y4s %.7g y4c %.7g\n", r.mean.ct,
               r.mean.ctx, r.mean.cty, r.mean.cp, r.ctx[3].amplitude, r.cty[3].amplitude, r.ctx[3].sine,
               r.ctx[3].cosine, r.cty[3].sine, r.cty[3].cosine);
-  std::printf("criterion %s first_averaged %d standard_error %.4g se_ct %.4g se_4rev %.4g\n",
+  std::printf("criterion %s first_averaged %d standard_error %.4g lag1 %.3g se_ct %.4g se_4rev %.4g\n",
               r.convergence.criterion.c_str(), r.convergence.first_averaged_revolution,
-              r.convergence.standard_error, r.convergence.standard_error_ct,
+              r.convergence.standard_error, r.convergence.lag1_correlation, r.convergence.standard_error_ct,
               r.convergence.standard_error_blade_passage);
   if (per_rev) {
     // Per revolution: its own mean C_T, C_Tx, C_Ty and 4/Rev (sine, cosine) of C_Tx and C_Ty.

@@ -235,13 +235,20 @@ TEST(VortexRotor, ReportsNotConvergedWhenTheRevolutionsRunOut) {
 }
 
 
-// Sample mean and standard error of the mean (sample standard deviation / sqrt(n)) of values.
+// Sample mean and standard error of the mean of a series: sample standard deviation / sqrt(n), times
+// sqrt((1 + r1) / (1 - r1)) for the lag-1 autocorrelation r1 clamped to [0, 0.9] (the AR(1) variance
+// of a mean, rotor.h).
 std::pair<double, double> mean_and_standard_error(const std::vector<double>& x) {
-  double m = 0.0, ss = 0.0;
+  const double n = static_cast<double>(x.size());
+  double m = 0.0, ss = 0.0, s1 = 0.0;
   for (double v : x) m += v;
-  m /= static_cast<double>(x.size());
-  for (double v : x) ss += (v - m) * (v - m);
-  return {m, std::sqrt(ss / (x.size() - 1.0) / static_cast<double>(x.size()))};
+  m /= n;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    ss += (x[k] - m) * (x[k] - m);
+    if (k + 1 < x.size()) s1 += (x[k] - m) * (x[k + 1] - m);
+  }
+  const double r1 = ss > 0.0 ? std::min(std::max(s1 / ss, 0.0), 0.9) : 0.0;
+  return {m, std::sqrt(ss / (n - 1.0) / n * (1.0 + r1) / (1.0 - r1))};
 }
 
 TEST(VortexRotor, StandardErrorCriterionAveragesEveryRevolutionAfterTheTransient) {
@@ -249,7 +256,8 @@ TEST(VortexRotor, StandardErrorCriterionAveragesEveryRevolutionAfterTheTransient
   // tolerance no run can meet, the march goes to max_revolutions and the report is the phase average
   // of revolutions transient + 1 .. max. The average is linear: its mean C_Tx and its 4/Rev parts are
   // the means of the single revolutions' (kRoundOff); its standard error is the revolutions' sample
-  // standard deviation over sqrt(n), the largest over the signature, and for the blade passage.
+  // standard deviation over sqrt(n) with the lag-1 correction, the largest over the signature, and for
+  // the blade passage.
   constexpr double kRoundOff = 1e-12;
   const RotorGeometry g;
   VortexRotorOptions o = coarse();

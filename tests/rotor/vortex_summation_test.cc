@@ -55,8 +55,8 @@ double max_error(const std::vector<double>& u, const std::vector<double>& v, con
 
 // Tolerance: theta = 0.5, p = 10 (the defaults) bounds each cell's truncation by 0.5^11 / 0.5 = 9.8e-4
 // of its |Gamma| / (2 pi (d - r)); summed over cells the worst velocity error stays well below that
-// share of the largest velocity. Measured at p = 10, leaves of 64: 3e-6 (tree) and 3.3e-6 (FMM), the
-// summation's stated budget being 1e-5 (README, "Cost"); 1e-4 is asserted.
+// share of the largest velocity. Measured at p = 10, leaves of 64: 3.3e-6 (FMM, this cloud), within the
+// summation's stated budget of 1e-5 (README, "Cost"); 1e-4 is asserted.
 constexpr double kTreeTolerance = 1e-4;
 
 TEST(TreeCode, MatchesTheDirectSumAtSeparateTargets) {

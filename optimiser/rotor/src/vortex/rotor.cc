@@ -36,16 +36,26 @@ std::vector<double> signature(const VortexRevolutionLoads& l) {
   return s;
 }
 
-// Standard error of the mean of each row's column (sample standard deviation / sqrt(n)); n >= 2.
-std::vector<double> standard_errors(const std::deque<std::vector<double>>& rows) {
+// Standard error of the mean of each column over the rows (revolutions, in order; n >= 2): the
+// sample standard deviation over sqrt(n), times sqrt((1 + r1) / (1 - r1)) for the column's lag-1
+// autocorrelation r1 (clamped to [0, kMaxLag1]): the variance of the mean of an AR(1) series, so that
+// revolutions that remember the last one count for less. *lag1 gets the largest r1 used.
+constexpr double kMaxLag1 = 0.9;
+
+std::vector<double> standard_errors(const std::deque<std::vector<double>>& rows, double* lag1) {
   const std::size_t n = rows.size(), m = rows.front().size();
   std::vector<double> se(m, 0.0);
   for (std::size_t i = 0; i < m; ++i) {
-    double mean = 0.0, ss = 0.0;
+    double mean = 0.0, ss = 0.0, s1 = 0.0;
     for (const auto& r : rows) mean += r[i];
     mean /= static_cast<double>(n);
-    for (const auto& r : rows) ss += (r[i] - mean) * (r[i] - mean);
-    se[i] = std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      ss += (rows[k][i] - mean) * (rows[k][i] - mean);
+      if (k + 1 < n) s1 += (rows[k][i] - mean) * (rows[k + 1][i] - mean);
+    }
+    const double r1 = ss > 0.0 ? std::clamp(s1 / ss, 0.0, kMaxLag1) : 0.0;
+    if (lag1) *lag1 = std::max(*lag1, r1);
+    se[i] = std::sqrt(ss / static_cast<double>(n - 1) / static_cast<double>(n) * (1.0 + r1) / (1.0 - r1));
   }
   return se;
 }
@@ -265,7 +275,9 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
       r.convergence.first_averaged_revolution = rev + 1 - static_cast<int>(recent.size());
       double se_max = 0.0;
       if (recent_signatures.size() >= 2) {
-        const std::vector<double> se = standard_errors(recent_signatures);
+        double lag1 = 0.0;
+        const std::vector<double> se = standard_errors(recent_signatures, &lag1);
+        r.convergence.lag1_correlation = lag1;
         se_max = *std::max_element(se.begin(), se.end());
         r.convergence.standard_error_blade_passage = 0.0;
         if (passage > 0) {
@@ -274,7 +286,7 @@ VortexRotorResult run_vortex_rotor(const RotorGeometry& g, const AirProperties& 
         }
         std::deque<std::vector<double>> cts;
         for (double c : recent_ct) cts.push_back({c});
-        r.convergence.standard_error_ct = standard_errors(cts)[0];
+        r.convergence.standard_error_ct = standard_errors(cts, nullptr)[0];
       }
       r.convergence.standard_error = se_max;
       r.convergence.standard_error_per_revolution.push_back(se_max);

@@ -136,7 +136,7 @@ struct VortexModelOptions {
   /// error of the phase average over every revolution after transient_revolutions below
   /// standard_error_tolerance).
   std::string periodicity = "change";
-  double standard_error_tolerance = 5e-3;  ///< C_T units ("standard_error")
+  double standard_error_tolerance = 0.01;  ///< C_T units ("standard_error")
   int transient_revolutions = 4;           ///< left out of the phase average ("standard_error")
   double lesp_critical = 0.18;          ///< vortex::kNaca0018LespCritical (NACA 0018, Re ~ 3e4)
   bool leading_edge_shedding = true;

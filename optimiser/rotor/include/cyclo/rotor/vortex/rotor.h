@@ -21,7 +21,9 @@
 // `periodicity_tolerance` (C_T units) after at least `min_revolutions`, or at `max_revolutions`
 // (then `converged` is false and the last revolution is reported as it is). The reported series are
 // the last revolution (or the phase average of the last `average_revolutions`), sampled at blade 1's
-// azimuth psi_j = 2 pi j / N_psi (j = 0..N-1), as MODEL 7.
+// azimuth psi_j = 2 pi j / N_psi (j = 0..N-1), as MODEL 7. Where the flow does not settle (large
+// pitch), `periodicity` kStandardError averages every revolution after `transient_revolutions` and
+// stops when the standard error of that average is below `standard_error_tolerance` (see the option).
 //
 // Hub loads: F = sum_q F_q (aerodynamic, as MODEL 4.3); torque about +Z = sum_q (p_q x F_q)_z (as the
 // blade-element model) plus the blades' pitching moments about their pitch axes (-M_pivot, as
@@ -87,10 +89,11 @@ struct VortexRotorOptions {
   ///   the report is the phase average of the last average_revolutions. Meaningful where the flow
   ///   settles to a periodic state (small pitch).
   /// - kStandardError: every revolution after the first transient_revolutions enters the phase
-  ///   average; the march stops when the standard error of the phase-averaged signature (the
-  ///   revolution-to-revolution standard deviation of each component over the square root of the
-  ///   revolutions averaged, the largest component) is below standard_error_tolerance, after at
-  ///   least min_revolutions and 3 averaged revolutions. Meaningful where the flow does not settle
+  ///   average; the march stops when the standard error of the phase-averaged signature
+  ///   (VortexConvergence::standard_error: the revolution-to-revolution standard deviation of each
+  ///   component over the square root of the revolutions averaged, corrected for their lag-1
+  ///   correlation; the largest component) is below standard_error_tolerance, after at least
+  ///   min_revolutions and 3 averaged revolutions. Meaningful where the flow does not settle
   ///   (leading-edge shedding at large pitch is chaotic in a 2D inviscid field): the answer is the
   ///   average, and its standard error says how well the revolutions marched pin it down.
   /// Either way, at max_revolutions the march stops with converged false.
@@ -98,7 +101,7 @@ struct VortexRotorOptions {
   Periodicity periodicity = Periodicity::kChange;
   double periodicity_tolerance =
       2e-3;  ///< C_T units, on the mean and harmonics 1..harmonic_count of C_Tx, C_Ty
-  double standard_error_tolerance = 5e-3;  ///< C_T units (kStandardError)
+  double standard_error_tolerance = 0.01;  ///< C_T units (kStandardError; README: 40 deg needs ~1000 revolutions)
   int transient_revolutions = 4;           ///< revolutions left out of the phase average (kStandardError)
   /// The reported series, means and harmonics are the phase average over the last this many
   /// revolutions (1 = the last revolution; kChange only: kStandardError averages every revolution
@@ -147,12 +150,15 @@ struct VortexConvergence {
   double last_change = 0.0;                   ///< C_T units
   int averaged_revolutions = 1;               ///< revolutions in the reported phase average
   int first_averaged_revolution = 1;          ///< the first of them (1-based)
-  /// Standard error of the reported phase average (C_T units): the revolution-to-revolution sample
-  /// standard deviation of each component of the signature (mean and harmonics 1..harmonic_count of
-  /// C_Tx and C_Ty) over the averaged revolutions, divided by the square root of their number; the
-  /// largest component. 0 with fewer than 2 averaged revolutions. Assumes revolutions independent
-  /// (README: their lag-1 correlation at 40 deg).
+  /// Standard error of the reported phase average (C_T units): for each component of the signature
+  /// (mean and harmonics 1..harmonic_count of C_Tx and C_Ty), the revolution-to-revolution sample
+  /// standard deviation over the averaged revolutions divided by the square root of their number,
+  /// times sqrt((1 + r1) / (1 - r1)) for the component's lag-1 autocorrelation r1 over those
+  /// revolutions (clamped to [0, 0.9]: an AR(1) model of the revolutions' memory; at 40 deg the mean
+  /// C_Tx, C_Ty have r1 ~ 0.7, README); the largest component. 0 with fewer than 2 averaged
+  /// revolutions; with few of them r1, and so the standard error, is itself uncertain.
   double standard_error = 0.0;
+  double lag1_correlation = 0.0;   ///< the largest r1 used for standard_error
   double standard_error_ct = 0.0;  ///< the same for the mean C_T (from ct_per_revolution)
   /// The same for the Nb/Rev harmonic (the blade passage, 4/Rev for four blades), the largest of its
   /// sine and cosine parts in C_Tx and C_Ty.
