@@ -122,6 +122,21 @@ TEST(Summation, FastDirectKernelAgreesWithTheExactOne) {
   EXPECT_LT(max_error(u, v, ur, vr), 1e-12);
 }
 
+TEST(Summation, EveryDirectKernelHereAgreesWithTheExactOne) {
+  // The sums take the fastest kernel the processor has; the others are exercised here (AVX-512:
+  // 14-bit estimate and two Newton steps; AVX2: single-precision estimate and two Newton steps).
+  const BlobSet s = cloud(500, 8);
+  std::vector<double> u(s.size()), v(s.size()), ur(s.size()), vr(s.size());
+  induced_velocities_direct(s, s.x, s.y, ur, vr);
+  const std::vector<std::string> kernels = direct_kernels();
+  ASSERT_EQ(kernels.back(), "exact");
+  for (const std::string& k : kernels) {
+    induced_velocities_direct_with(k, s, s.x, s.y, u, v);
+    EXPECT_LT(max_error(u, v, ur, vr), 1e-12) << k;
+  }
+  EXPECT_THROW(induced_velocities_direct_with("sse9", s, s.x, s.y, u, v), std::invalid_argument);
+}
+
 TEST(Summation, RejectsBadInput) {
   const BlobSet s = cloud(10, 7);
   std::vector<double> tx(3), ty(2), u(3), v(3);

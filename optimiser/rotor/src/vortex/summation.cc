@@ -618,6 +618,33 @@ void induced_velocities_direct(const BlobSet& sources, std::span<const double> t
   direct_parallel(sources, tx, ty, u, v, 1, true);
 }
 
+std::vector<std::string> direct_kernels() {
+  std::vector<std::string> k;
+  if (kHaveAvx512) k.push_back("avx512");
+  if (kHaveAvx2) k.push_back("avx2");
+  k.push_back("exact");
+  return k;
+}
+
+void induced_velocities_direct_with(const std::string& kernel, const BlobSet& s, std::span<const double> tx,
+                                    std::span<const double> ty, std::span<double> u, std::span<double> v) {
+  check_spans(tx, ty, u, v);
+  const auto available = direct_kernels();
+  if (std::find(available.begin(), available.end(), kernel) == available.end())
+    throw std::invalid_argument("direct kernel \"" + kernel + "\" is not available here");
+  const int n = static_cast<int>(s.size());
+  std::vector<double> g(n), c4(n);
+  for (int k = 0; k < n; ++k) {
+    g[k] = s.gamma[k] * kInvTwoPi;
+    const double c2 = s.core[k] * s.core[k];
+    c4[k] = c2 * c2;
+  }
+  std::fill(u.begin(), u.end(), 0.0), std::fill(v.begin(), v.end(), 0.0);
+  const long m = static_cast<long>(tx.size());
+  auto* f = kernel == "avx512" ? direct_block_avx512 : kernel == "avx2" ? direct_block_avx2 : direct_block_exact;
+  f(s.x.data(), s.y.data(), g.data(), c4.data(), 0, n, tx.data(), ty.data(), m, u.data(), v.data());
+}
+
 void induced_velocities(const BlobSet& sources, std::span<const double> tx, std::span<const double> ty,
                         std::span<double> u, std::span<double> v, const SummationOptions& o) {
   check_spans(tx, ty, u, v);

@@ -96,4 +96,14 @@ void self_induced_velocities(const BlobSet& sources, std::span<double> u, std::s
 void induced_velocities_direct(const BlobSet& sources, std::span<const double> tx, std::span<const double> ty,
                                std::span<double> u, std::span<double> v);
 
+/// The direct kernels this processor runs, the one the sums use first: "avx512", "avx2" (where
+/// available), "exact". For tests: each against the exact one.
+std::vector<std::string> direct_kernels();
+
+/// The plain sum with the named kernel (one of direct_kernels()), single-threaded. Throws
+/// std::invalid_argument for another name.
+void induced_velocities_direct_with(const std::string& kernel, const BlobSet& sources,
+                                    std::span<const double> tx, std::span<const double> ty, std::span<double> u,
+                                    std::span<double> v);
+
 }  // namespace cyclo::rotor::vortex
