@@ -53,9 +53,10 @@ double max_error(const std::vector<double>& u, const std::vector<double>& v, con
   return err / ref;
 }
 
-// Tolerance: theta = 0.5, p = 12 bounds each cell's truncation by 0.5^13 / 0.5 = 2.4e-4 of its
-// |Gamma| / (2 pi (d - r)); summed over cells the worst velocity error stays below that share of the
-// largest velocity. Measured: 3e-6 (tree) and 1e-5 (FMM); 1e-4 is asserted.
+// Tolerance: theta = 0.5, p = 10 (the defaults) bounds each cell's truncation by 0.5^11 / 0.5 = 9.8e-4
+// of its |Gamma| / (2 pi (d - r)); summed over cells the worst velocity error stays well below that
+// share of the largest velocity. Measured at p = 10, leaves of 64: 3.3e-6 (FMM, this cloud), within the
+// summation's stated budget of 1e-5 (README, "Cost"); 1e-4 is asserted.
 constexpr double kTreeTolerance = 1e-4;
 
 TEST(TreeCode, MatchesTheDirectSumAtSeparateTargets) {
@@ -119,6 +120,21 @@ TEST(Summation, FastDirectKernelAgreesWithTheExactOne) {
   induced_velocities(s, s.x, s.y, u, v, o);
   induced_velocities_direct(s, s.x, s.y, ur, vr);
   EXPECT_LT(max_error(u, v, ur, vr), 1e-12);
+}
+
+TEST(Summation, EveryDirectKernelHereAgreesWithTheExactOne) {
+  // The sums take the fastest kernel the processor has; the others are exercised here (AVX-512:
+  // 14-bit estimate and two Newton steps; AVX2: single-precision estimate and two Newton steps).
+  const BlobSet s = cloud(500, 8);
+  std::vector<double> u(s.size()), v(s.size()), ur(s.size()), vr(s.size());
+  induced_velocities_direct(s, s.x, s.y, ur, vr);
+  const std::vector<std::string> kernels = direct_kernels();
+  ASSERT_EQ(kernels.back(), "exact");
+  for (const std::string& k : kernels) {
+    induced_velocities_direct_with(k, s, s.x, s.y, u, v);
+    EXPECT_LT(max_error(u, v, ur, vr), 1e-12) << k;
+  }
+  EXPECT_THROW(induced_velocities_direct_with("sse9", s, s.x, s.y, u, v), std::invalid_argument);
 }
 
 TEST(Summation, RejectsBadInput) {

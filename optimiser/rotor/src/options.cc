@@ -104,6 +104,20 @@ Validation VortexModelOptions::validate() const {
   if (flow_frames < 0 || flow_frames > steps_per_revolution)
     return fail("flow_frames", "an integer in [0, steps_per_revolution] (frames)", flow_frames,
                 "flow frames must be in [0, " + std::to_string(steps_per_revolution) + "], got " + std::to_string(flow_frames));
+  if (periodicity != "change" && periodicity != "standard_error")
+    return issue("periodicity", "\"change\" or \"standard_error\"", "\"" + periodicity + "\"",
+                 "vortex: periodicity must be \"change\" or \"standard_error\", got \"" + periodicity + "\"");
+  if (!(standard_error_tolerance > 0.0))
+    return fail("standard_error_tolerance", "a number > 0 (C_T units)", standard_error_tolerance,
+                "standard error tolerance must be > 0");
+  if (transient_revolutions < 0)
+    return fail("transient_revolutions", "an integer >= 0 (revolutions)", transient_revolutions,
+                "transient revolutions must be >= 0, got " + std::to_string(transient_revolutions));
+  if (periodicity == "standard_error" && max_revolutions < transient_revolutions + 3)
+    return fail("max_revolutions", "at least transient_revolutions + 3 (" + std::to_string(transient_revolutions + 3) + ")",
+                max_revolutions,
+                "maximum revolutions must be at least transient revolutions + 3 (the standard error needs 3 averaged "
+                "revolutions), got " + std::to_string(max_revolutions));
   return std::nullopt;
 }
 
