@@ -1690,7 +1690,13 @@ components:
         average_revolutions: {type: integer, minimum: 1, maximum: 50, default: 4,
                               description: 'The reported revolution is the phase average of the last these marched.'}
         periodicity_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.002,
-                                description: 'C_T units: converged when the mean and harmonics of C_Tx, C_Ty change by less from one revolution to the next (after min_revolutions).'}
+                                description: 'C_T units, periodicity "change": converged when the mean and harmonics of C_Tx, C_Ty change by less from one revolution to the next (after min_revolutions).'}
+        periodicity: {type: string, enum: [change, standard_error], default: change,
+                      description: 'When the march stops: "change" (the revolution-to-revolution change below periodicity_tolerance, the last average_revolutions reported), or "standard_error" (every revolution after transient_revolutions in the phase average, stopped when its standard error, corrected for the revolutions'' lag-1 correlation, is below standard_error_tolerance; at 40 deg the flow is chaotic and that takes hundreds of revolutions: README).'}
+        standard_error_tolerance: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.01,
+                                   description: 'C_T units, periodicity "standard_error".'}
+        transient_revolutions: {type: integer, minimum: 0, maximum: 50, default: 4,
+                                description: 'periodicity "standard_error": revolutions left out of the phase average; max_revolutions must be at least this + 3.'}
         lesp_critical: {type: number, exclusiveMinimum: 0, maximum: 2, default: 0.18,
                         description: 'Critical leading-edge suction parameter: a leading-edge vortex is shed above it (NACA 0018 at Re ~ 3e4; README).'}
         leading_edge_shedding: {type: boolean, default: true}
@@ -1845,6 +1851,7 @@ components:
             periodic_tolerance: {type: number}
             periodic_residual_units: {type: string, enum: [ct], description: 'vortex only.'}
             averaged_revolutions: {type: integer, description: 'vortex only: revolutions in the reported phase average.'}
+            periodic_criterion: {type: string, enum: [change, standard_error], description: 'vortex only: model.vortex.periodicity.'}
         aerodynamics:
           type: object
           additionalProperties: false
@@ -1857,7 +1864,11 @@ components:
               type: object
               description: 'vortex only: the settings used (model.vortex with its defaults).'
             revolutions: {type: integer, description: 'vortex only: revolutions marched.'}
-            last_change: {type: number, description: 'vortex only: the last revolution-to-revolution change (C_T units; convergence.periodic_residual).'}
+            last_change: {type: number, description: 'vortex only: the last revolution-to-revolution change (C_T units; convergence.periodic_residual with periodicity "change").'}
+            averaged_revolutions: {type: integer, description: 'vortex only: revolutions in the reported phase average.'}
+            standard_error: {type: number, minimum: 0, description: 'vortex only: standard error of the reported phase average, the largest over the mean and harmonics of C_Tx, C_Ty (C_T units; lag-1 corrected; 0 with fewer than 2 averaged revolutions). Whichever criterion stopped the march: the uncertainty the chaotic flow leaves in the figures.'}
+            standard_error_ct: {type: number, minimum: 0, description: 'vortex only: the same for the mean C_T.'}
+            standard_error_blade_passage: {type: number, minimum: 0, description: 'vortex only: the same for the blade-passage (Nb/Rev) harmonic of C_Tx, C_Ty.'}
             free_vortices: {type: integer, minimum: 0, description: 'vortex only: free vortices in the field at the end of the march.'}
             lev_fraction: {type: number, minimum: 0, maximum: 1,
                            description: 'vortex only: the fraction of blade 1''s march steps (last revolution) that shed a leading-edge vortex.'}

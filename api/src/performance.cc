@@ -157,6 +157,10 @@ void decode_vortex(Reader v, rotor::VortexModelOptions& o, int grid_steps, bool 
   o.leading_edge_shedding = v.boolean("leading_edge_shedding", o.leading_edge_shedding);
   o.finite_span = v.boolean("finite_span", o.finite_span);
   o.flow_frames = v.integer("flow_frames", o.flow_frames, {.min = 0, .max = 72});
+  o.periodicity = v.string("periodicity", o.periodicity, {"change", "standard_error"});
+  o.standard_error_tolerance =
+      v.number("standard_error_tolerance", o.standard_error_tolerance, {.min = 0, .max = 1, .min_exclusive = true});
+  o.transient_revolutions = v.integer("transient_revolutions", o.transient_revolutions, {.min = 0, .max = 50});
   if (grid_steps % o.steps_per_revolution != 0)
     throw FieldError(code::kConflict, v.pointer_of("steps_per_revolution"),
                      "a divisor of model.steps_per_revolution (" + std::to_string(grid_steps) +
@@ -432,13 +436,16 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
     out["convergence"]["periodic_converged"] = r.aerodynamics.converged;
     out["convergence"]["periodic_revolutions"] = r.aerodynamics.revolutions;
     out["convergence"]["periodic_residual"] = r.aerodynamics.periodicity_residual;
+    const bool by_standard_error = vortex && c.model.vortex.periodicity == "standard_error";
     out["convergence"]["periodic_tolerance"] =
-        vortex ? c.model.vortex.periodicity_tolerance : c.model.dynamic_stall.periodic_tolerance;
+        !vortex ? c.model.dynamic_stall.periodic_tolerance
+                : by_standard_error ? c.model.vortex.standard_error_tolerance : c.model.vortex.periodicity_tolerance;
   }
-  if (vortex) {  // the march's own record: the residual is the last revolution-to-revolution change (C_T units)
-    const auto& v = c.model.vortex;
+  if (vortex) {  // the march's own record: the residual is the last revolution-to-revolution change, or the
+                 // standard error of the phase average (model.vortex.periodicity), in C_T units
     out["convergence"]["periodic_residual_units"] = "ct";
-    out["convergence"]["averaged_revolutions"] = std::min(v.average_revolutions, r.aerodynamics.revolutions);
+    out["convergence"]["periodic_criterion"] = c.model.vortex.periodicity;
+    out["convergence"]["averaged_revolutions"] = r.aerodynamics.averaged_revolutions;
   }
   if (c.model.aerodynamics != "attached") {
     out["aerodynamics"] = {{"model", c.model.aerodynamics},
@@ -464,9 +471,16 @@ json encode_performance(const rotor::PerformanceResult& r, const PerformanceRequ
                      {"lesp_critical", v.lesp_critical},
                      {"leading_edge_shedding", v.leading_edge_shedding},
                      {"finite_span", v.finite_span},
-                     {"flow_frames", v.flow_frames}};
+                     {"flow_frames", v.flow_frames},
+                     {"periodicity", v.periodicity},
+                     {"standard_error_tolerance", v.standard_error_tolerance},
+                     {"transient_revolutions", v.transient_revolutions}};
       a["revolutions"] = r.aerodynamics.revolutions;
-      a["last_change"] = r.aerodynamics.periodicity_residual;
+      a["last_change"] = r.aerodynamics.last_change;
+      a["averaged_revolutions"] = r.aerodynamics.averaged_revolutions;
+      a["standard_error"] = r.aerodynamics.standard_error;
+      a["standard_error_ct"] = r.aerodynamics.standard_error_ct;
+      a["standard_error_blade_passage"] = r.aerodynamics.standard_error_blade_passage;
       a["free_vortices"] = r.aerodynamics.free_vortices;
       a["lev_fraction"] = r.aerodynamics.lev_fraction;
     }

@@ -115,7 +115,17 @@ INSTANTIATE_TEST_SUITE_P(
                   code::kOutOfRange, "/model/vortex/flow_frames"},
         BadVortex{"unknown_member", R"({"aerodynamics": "vortex", "vortex": {"steps": 60}})", code::kUnknownField,
                   "/model/vortex/steps"},
-        BadVortex{"not_an_object", R"({"aerodynamics": "vortex", "vortex": 60})", code::kWrongType, "/model/vortex"}),
+        BadVortex{"not_an_object", R"({"aerodynamics": "vortex", "vortex": 60})", code::kWrongType, "/model/vortex"},
+        BadVortex{"unknown_periodicity", R"({"aerodynamics": "vortex", "vortex": {"periodicity": "sometimes"}})",
+                  code::kInvalidValue, "/model/vortex/periodicity"},
+        BadVortex{"standard_error_tolerance_zero", R"({"aerodynamics": "vortex", "vortex": {"standard_error_tolerance": 0}})",
+                  code::kOutOfRange, "/model/vortex/standard_error_tolerance"},
+        BadVortex{"transient_negative", R"({"aerodynamics": "vortex", "vortex": {"transient_revolutions": -1}})",
+                  code::kOutOfRange, "/model/vortex/transient_revolutions"},
+        // The core's rule (three averaged revolutions at least), answered at its field.
+        BadVortex{"too_few_revolutions_for_a_standard_error",
+                  R"({"aerodynamics": "vortex", "vortex": {"periodicity": "standard_error", "transient_revolutions": 4, "max_revolutions": 6}})",
+                  code::kOutOfRange, "/model/vortex/max_revolutions"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(VortexCodec, InflowNoneWorksWithTheAttachedModel) {
@@ -175,6 +185,36 @@ TEST(VortexPerformance, ReportsTheMarchItsChannelsAndItsFlowPictures) {
     EXPECT_NE(svg.find("</svg>"), std::string::npos);
   }
   EXPECT_FALSE(run_performance(small_vortex(2, 0)).contains("flow")) << "no frames asked for, none drawn";
+}
+
+TEST(VortexPerformance, TheStandardErrorCriterionIsReportedAsTheResidual) {
+  // periodicity "standard_error": every revolution after the transient enters the phase average, and the march
+  // stops once the average's standard error is below the tolerance (1 here, the largest the contract takes:
+  // met as soon as there is one, with the second averaged revolution). The residual reported is that error.
+  json body = small_vortex(5);
+  body["model"]["vortex"]["periodicity"] = "standard_error";
+  body["model"]["vortex"]["transient_revolutions"] = 1;
+  body["model"]["vortex"]["standard_error_tolerance"] = 1.0;
+  const json r = run_performance(body);
+  const json& conv = r["convergence"];
+  const json& a = r["aerodynamics"];
+  EXPECT_EQ(conv["periodic_criterion"], "standard_error");
+  EXPECT_EQ(conv["periodic_tolerance"].get<double>(), 1.0);
+  EXPECT_TRUE(conv["periodic_converged"].get<bool>());
+  const int revs = conv["periodic_revolutions"].get<int>();
+  EXPECT_EQ(revs, 3) << "one transient revolution, then two averaged";
+  EXPECT_EQ(conv["averaged_revolutions"].get<int>(), revs - 1);
+  EXPECT_EQ(a["averaged_revolutions"].get<int>(), revs - 1);
+  EXPECT_EQ(conv["periodic_residual"].get<double>(), a["standard_error"].get<double>());
+  EXPECT_GT(a["standard_error"].get<double>(), 0.0);
+  EXPECT_LT(a["standard_error"].get<double>(), 1.0);
+  EXPECT_GE(a["standard_error_ct"].get<double>(), 0.0);
+  EXPECT_GE(a["standard_error_blade_passage"].get<double>(), 0.0);
+  EXPECT_EQ(a["vortex"]["periodicity"], "standard_error");
+  // The default criterion reports the change as the residual, and a standard error beside it.
+  const json d = run_performance(small_vortex(3));
+  EXPECT_EQ(d["convergence"]["periodic_criterion"], "change");
+  EXPECT_EQ(d["convergence"]["periodic_residual"].get<double>(), d["aerodynamics"]["last_change"].get<double>());
 }
 
 TEST(VortexPerformance, ProgressPerRevolutionAndACancelStopsTheMarch) {

@@ -130,6 +130,11 @@ class VortexAerodynamics final : public RotorAerodynamics<double> {
                                                ? r.convergence.standard_error
                                                : r.convergence.last_change;
     out->statistics.converged = r.convergence.converged;
+    out->statistics.last_change = r.convergence.last_change;
+    out->statistics.standard_error = r.convergence.standard_error;
+    out->statistics.standard_error_ct = r.convergence.standard_error_ct;
+    out->statistics.standard_error_blade_passage = r.convergence.standard_error_blade_passage;
+    out->statistics.averaged_revolutions = r.convergence.averaged_revolutions;
     out->statistics.free_vortices = static_cast<long>(r.wake.free_vortices);
     {
       const std::vector<std::uint8_t>& lev = r.blades[0].lev;

@@ -110,6 +110,14 @@ struct AeroStatistics {
   StallSummary stall;                ///< blade 1
   // "vortex" only (zero and empty for the other models):
   long free_vortices = 0;            ///< free vortices in the field at the end of the march
+  /// The march's record (vortex/rotor.h VortexConvergence): the last revolution-to-revolution change and
+  /// the standard errors of the reported phase average (C_T units: the largest component, the mean C_T,
+  /// the blade-passage harmonic), whichever criterion stopped it.
+  double last_change = 0.0;
+  double standard_error = 0.0;
+  double standard_error_ct = 0.0;
+  double standard_error_blade_passage = 0.0;
+  int averaged_revolutions = 0;
   double lev_fraction = 0.0;         ///< fraction of blade 1's march steps (reported revolution) shedding at its leading edge
   /// The flow at VortexModelOptions::flow_frames azimuths of the last revolution (vortex/svg.h draws them).
   std::shared_ptr<const std::vector<vortex::FlowSnapshot>> flow;
