@@ -8,6 +8,7 @@
 #include <random>
 
 #include "cyclo/rotor/aerofoil_io.h"
+#include "cyclo/rotor/jet.h"
 #include "cyclo/rotor/rotor.h"
 #include "stall_test_util.h"
 
@@ -238,6 +239,32 @@ TEST(MonotoneSeparation, FirstZerosLieOutsideTheAttachedRangeOfEveryDefaultTable
       EXPECT_GT(p.alpha_f_zero_upper, 5.0 * kRadPerDeg) << to_string(form) << " Re " << p.reynolds;
       EXPECT_GT(p.alpha1, p.alpha_upper) << to_string(form) << " Re " << p.reynolds;
       EXPECT_LT(p.alpha1, p.alpha_f_zero_upper) << to_string(form) << " Re " << p.reynolds;
+    }
+  }
+}
+
+TEST(DynamicStallTables, SeparationPointAloneIsTheFullLookupsToTheBit) {
+  // f_st_at (the march's and the closed form's target) reads C_L only; it must be at().f_st exactly, values
+  // and derivatives, for every formulation and construction, inside, between and outside the tables' Re, and
+  // the C_L-only table read must be lookup_table's C_L. Angles over the whole circle and beyond it (wrapped).
+  for (auto form : {DynamicStallFormulation::hgm, DynamicStallFormulation::hgm_vortex, DynamicStallFormulation::oye}) {
+    for (auto c : {SeparationConstruction::monotone, SeparationConstruction::openfast}) {
+      const DynamicStallTables t(default_aerofoil(), form, c);
+      for (double re : {1.5e4, 2e4, 3e4, 5.5e4, 1e5, 1e7}) {
+        const auto p = t.parameters(re);
+        const auto pj = t.parameters(Jet<2>::variable(re, 1));
+        for (int k = -4000; k <= 4000; ++k) {
+          const double a = k * 0.0011;  // -4.4 .. 4.4 rad, off the table angles
+          ASSERT_EQ(t.f_st_at(a, p), t.at(a, p).f_st) << to_string(form) << " Re " << re << " alpha " << a;
+          const Jet<2> aj = Jet<2>::variable(a, 0);
+          const Jet<2> fj = t.f_st_at(aj, pj), gj = t.at(aj, pj).f_st;
+          ASSERT_EQ(fj.v, gj.v) << to_string(form) << " Re " << re << " alpha " << a;
+          ASSERT_EQ(fj.d[0], gj.d[0]) << to_string(form) << " Re " << re << " alpha " << a;
+          ASSERT_EQ(fj.d[1], gj.d[1]) << to_string(form) << " Re " << re << " alpha " << a;
+          for (std::size_t i = 0; i < t.lookup().table_count(); ++i)
+            ASSERT_EQ(t.lookup().lookup_table_cl(a, i), t.lookup().lookup_table(a, i).cl) << i << " alpha " << a;
+        }
+      }
     }
   }
 }

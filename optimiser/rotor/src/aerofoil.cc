@@ -429,6 +429,7 @@ T interpolate_clamped(const std::vector<double>& x, const std::vector<double>& y
 namespace {
 constexpr std::size_t kBins = 720;  // half-degree bins: the segment search starts at most a few rows away
 constexpr double kBinWidth = 2.0 * kPiLocal / kBins;
+constexpr double kBinsPerRad = kBins / (2.0 * kPiLocal);
 }  // namespace
 
 AerofoilLookup::AerofoilLookup(Aerofoil a) : a_(std::move(a)) {
@@ -445,6 +446,13 @@ AerofoilLookup::AerofoilLookup(Aerofoil a) : a_(std::move(a)) {
       while (seg + 2 < r.size() && r[seg + 1] <= left) ++seg;
       b[k] = static_cast<std::uint32_t>(seg);
     }
+    std::vector<Segment> g(r.size() - 1);
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+      const double h = r[i + 1] - r[i];
+      g[i] = {r[i], p.cl[i], p.cd[i], p.cm[i], (p.cl[i + 1] - p.cl[i]) / h, (p.cd[i + 1] - p.cd[i]) / h,
+              (p.cm[i + 1] - p.cm[i]) / h};
+    }
+    segments_.push_back(std::move(g));
     alpha_rad_.push_back(std::move(r));
     bins_.push_back(std::move(b));
     log_re_.push_back(std::log(p.reynolds));
@@ -455,7 +463,7 @@ AerofoilLookup::AerofoilLookup(Aerofoil a) : a_(std::move(a)) {
 std::size_t AerofoilLookup::segment(std::size_t table, double v) const {
   // The segment [x_i, x_{i+1}) holding v (the last segment for v = pi), for v in [-pi, pi].
   const std::vector<double>& x = alpha_rad_[table];
-  const double f = (v + kPiLocal) / kBinWidth;
+  const double f = (v + kPiLocal) * kBinsPerRad;  // the guards below correct a bin edge's rounding
   std::size_t k = f <= 0.0 ? 0 : std::min(kBins - 1, static_cast<std::size_t>(f));
   std::size_t i = bins_[table][k];
   while (i + 2 < x.size() && x[i + 1] <= v) ++i;
@@ -494,22 +502,24 @@ ReynoldsBracket<T> AerofoilLookup::bracket(const T& reynolds) const {
 
 template <typename T>
 TableCoefficients<T> AerofoilLookup::lookup_table(const T& alpha_rad, std::size_t table) const {
-  const AerofoilPolar& p = a_.polars[table];
-  const std::vector<double>& x = alpha_rad_[table];
   const T a = wrap_angle(alpha_rad);
-  const std::size_t i = segment(table, value(a));
-  const double h = x[i + 1] - x[i];
-  const T da = a - x[i];
+  const Segment& g = segments_[table][segment(table, value(a))];
+  const T da = a - g.x;
   TableCoefficients<T> c;
-  const double scl = (p.cl[i + 1] - p.cl[i]) / h, scd = (p.cd[i + 1] - p.cd[i]) / h,
-               scm = (p.cm[i + 1] - p.cm[i]) / h;
-  c.cl = p.cl[i] + scl * da;
-  c.cd = p.cd[i] + scd * da;
-  c.cm = p.cm[i] + scm * da;
-  c.dcl_dalpha = T(scl);
-  c.dcd_dalpha = T(scd);
-  c.dcm_dalpha = T(scm);
+  c.cl = g.cl + g.scl * da;
+  c.cd = g.cd + g.scd * da;
+  c.cm = g.cm + g.scm * da;
+  c.dcl_dalpha = T(g.scl);
+  c.dcd_dalpha = T(g.scd);
+  c.dcm_dalpha = T(g.scm);
   return c;
+}
+
+template <typename T>
+T AerofoilLookup::lookup_table_cl(const T& alpha_rad, std::size_t table) const {
+  const T a = wrap_angle(alpha_rad);
+  const Segment& g = segments_[table][segment(table, value(a))];
+  return g.cl + g.scl * (a - g.x);
 }
 
 template <typename T>
@@ -543,6 +553,7 @@ TableCoefficients<T> AerofoilLookup::lookup(const T& alpha_rad, const T& reynold
   template T interpolate_clamped<T>(const std::vector<double>&, const std::vector<double>&, const T&, T*); \
   template ReynoldsBracket<T> AerofoilLookup::bracket<T>(const T&) const;                              \
   template TableCoefficients<T> AerofoilLookup::lookup_table<T>(const T&, std::size_t) const;        \
+  template T AerofoilLookup::lookup_table_cl<T>(const T&, std::size_t) const;                        \
   template TableCoefficients<T> AerofoilLookup::lookup<T>(const T&, const ReynoldsBracket<T>&) const; \
   template TableCoefficients<T> AerofoilLookup::lookup<T>(const T&, const T&) const;
 CYCLO_INSTANTIATE_AEROFOIL(double)

@@ -220,7 +220,7 @@ std::array<T, 5> DynamicStallModel::derivative(const std::array<T, 5>& x, const 
   const T a34 = wrap_near(q.u.alpha_34_rad, x[0] + x[1]);
   const T a_e = form == DynamicStallFormulation::oye ? a34 : a34 * (1.0 - w.A1 - w.A2) + x[0] + x[1];
   const T tf = opt_.T_f0 * tu, tp = opt_.T_p * tu;
-  const T f_f = opt_.hold_attached ? T(1.0) : tables_.at(alpha_f(x, a34, a_e, p), p).f_st;
+  const T f_f = opt_.hold_attached ? T(1.0) : tables_.f_st_at(alpha_f(x, a34, a_e, p), p);
   const T x4 = opt_.hold_attached ? T(1.0) : clip01(x[3]);
   std::array<T, 5> d;
   for (auto& v : d) v = 0.0;
@@ -384,8 +384,8 @@ void DynamicStallModel::advance(DynamicStallState<T>& s, const PreparedInput<T>&
   if (opt_.hold_attached) {
     xn[3] = 1.0;
   } else {
-    const T f0 = reuse ? s.targets[1] : tables_.at(alpha_f(x0, a0, ae0, p0), p0).f_st;
-    f1 = tables_.at(alpha_f(xn, a1, ae1, p1), p1).f_st;
+    const T f0 = reuse ? s.targets[1] : tables_.f_st_at(alpha_f(x0, a0, ae0, p0), p0);
+    f1 = tables_.f_st_at(alpha_f(xn, a1, ae1, p1), p1);
     xn[3] = clip01(lag(x4c0, f0, f1, opt_.T_f0));
   }
   if (form == DynamicStallFormulation::hgm_vortex) {
@@ -581,7 +581,7 @@ bool DynamicStallModel::periodic_states(std::span<const PreparedInput<T>> q, std
     std::vector<T> c(n), g(n);
     for (std::size_t j = 0; j < n; ++j) {
       const std::array<T, 5> xj{x1[j], x2[j], x3[j], T(0.0), T(0.0)};
-      c[j] = tables_.at(alpha_f(xj, a[j], ae[j], q[j].p), q[j].p).f_st;
+      c[j] = tables_.f_st_at(alpha_f(xj, a[j], ae[j], q[j].p), q[j].p);
       g[j] = exp(-0.5 * ds[j] / opt_.T_f0);
     }
     const std::vector<T> d = periodic_deficiency(c, g);

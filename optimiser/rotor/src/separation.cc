@@ -651,7 +651,26 @@ SeparationSample<T> DynamicStallTables::at(const T& alpha_rad, const UaParameter
   return s;
 }
 
+template <typename T>
+T DynamicStallTables::f_st_at(const T& alpha_rad, const UaParametersAt<T>& p) const {
+  if (construction_ != SeparationConstruction::monotone || uses_normal_force(formulation_)) return at(alpha_rad, p).f_st;
+  const T a = wrap_angle(alpha_rad);
+  auto one = [&](std::size_t t) {
+    const UaTableParameters& q = used_[t];
+    T f, fs, fa;
+    monotone_separation<T>(false, a, lookup_.lookup_table_cl(a, t), T(0.0), T(q.alpha0), T(q.c_lalpha), T(q.cd0),
+                           T(q.cn_offset), T(q.alpha_lower), T(q.alpha_upper), T(q.alpha_f_zero_lower),
+                           T(q.alpha_f_zero_upper), T(0.0), f, fs, fa);
+    return f;
+  };
+  const T f = one(p.re.lower);
+  if (p.re.lower == p.re.upper) return f;
+  const T f2 = one(p.re.upper);
+  return f + p.re.weight * (f2 - f);
+}
+
 #define CYCLO_INSTANTIATE_SEPARATION(T)                                                                 \
+  template T DynamicStallTables::f_st_at<T>(const T&, const UaParametersAt<T>&) const;                  \
   template UaParametersAt<T> DynamicStallTables::parameters<T>(const T&) const;                        \
   template SeparationSample<T> DynamicStallTables::at<T>(const T&, const UaParametersAt<T>&) const;    \
   template T DynamicStallTables::fully_attached_cn<T>(const T&, const UaParametersAt<T>&, const T&) const;

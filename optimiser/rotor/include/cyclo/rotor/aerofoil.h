@@ -201,6 +201,9 @@ class AerofoilLookup {
   /// Coefficients of one table at alpha.
   template <typename T>
   TableCoefficients<T> lookup_table(const T& alpha_rad, std::size_t table) const;
+  /// C_L of one table at alpha alone (lookup_table(alpha, table).cl, to the bit).
+  template <typename T>
+  T lookup_table_cl(const T& alpha_rad, std::size_t table) const;
 
  private:
   std::size_t segment(std::size_t table, double alpha_wrapped) const;
@@ -208,6 +211,12 @@ class AerofoilLookup {
   Aerofoil a_;
   std::vector<std::vector<double>> alpha_rad_;
   std::vector<std::vector<std::uint32_t>> bins_;  ///< per table: the segment at the start of each angle bin
+  /// Per table and segment [x_i, x_{i+1}): the left values and the slopes, computed once (the same
+  /// quotients the lookup took per call, so its results are unchanged to the bit).
+  struct Segment {
+    double x, cl, cd, cm, scl, scd, scm;
+  };
+  std::vector<std::vector<Segment>> segments_;
   std::vector<double> log_re_;
   std::vector<PolarProperties> props_;
 };

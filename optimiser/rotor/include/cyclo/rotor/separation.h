@@ -134,6 +134,10 @@ class DynamicStallTables {
   /// Static coefficients and f_st, C_fs, C_fa at alpha (wrapped into [-pi, pi)).
   template <typename T>
   SeparationSample<T> at(const T& alpha_rad, const UaParametersAt<T>& p) const;
+  /// at(alpha_rad, p).f_st alone, to the bit (the monotone construction on C_L reads C_L only; the others
+  /// take at()).
+  template <typename T>
+  T f_st_at(const T& alpha_rad, const UaParametersAt<T>& p) const;
   /// The fully attached C_n of hgm_vortex at alpha (piecewise: the static C_n inside the attached range,
   /// straight lines to the breaks and the reverse-flow line outside), and its slope.
   template <typename T>
