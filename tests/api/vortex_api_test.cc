@@ -190,7 +190,8 @@ TEST(VortexPerformance, ReportsTheMarchItsChannelsAndItsFlowPictures) {
 TEST(VortexPerformance, TheStandardErrorCriterionIsReportedAsTheResidual) {
   // periodicity "standard_error": every revolution after the transient enters the phase average, and the march
   // stops once the average's standard error is below the tolerance (1 here, the largest the contract takes:
-  // met as soon as there is one, with the second averaged revolution). The residual reported is that error.
+  // met as soon as the criterion may stop, with three averaged revolutions, the fewest it takes, vortex/rotor.h).
+  // The residual reported is that error.
   json body = small_vortex(5);
   body["model"]["vortex"]["periodicity"] = "standard_error";
   body["model"]["vortex"]["transient_revolutions"] = 1;
@@ -202,7 +203,7 @@ TEST(VortexPerformance, TheStandardErrorCriterionIsReportedAsTheResidual) {
   EXPECT_EQ(conv["periodic_tolerance"].get<double>(), 1.0);
   EXPECT_TRUE(conv["periodic_converged"].get<bool>());
   const int revs = conv["periodic_revolutions"].get<int>();
-  EXPECT_EQ(revs, 3) << "one transient revolution, then two averaged";
+  EXPECT_EQ(revs, 4) << "one transient revolution, then three averaged";
   EXPECT_EQ(conv["averaged_revolutions"].get<int>(), revs - 1);
   EXPECT_EQ(a["averaged_revolutions"].get<int>(), revs - 1);
   EXPECT_EQ(conv["periodic_residual"].get<double>(), a["standard_error"].get<double>());
