@@ -1,4 +1,5 @@
 #include "cyclo/api/aerofoil_response.h"
+#include "cyclo/api/issues.h"
 #include "cyclo/api/stall_parameters.h"
 
 #include <cmath>
@@ -167,7 +168,7 @@ AerofoilResponseRequest decode_aerofoil_response_request(const json& body, const
                                  ? rotor::SeparationConstruction::monotone : rotor::SeparationConstruction::openfast;
     q.options.integrator = d->string("integrator", "indicial", {"indicial", "abm4"}) == "indicial"
                                ? rotor::DynamicStallIntegrator::indicial : rotor::DynamicStallIntegrator::abm4;
-    const Range tc{.min = 0, .max = 1000, .min_exclusive = true};
+    const Range tc{.max = 1000};  // > 0: DynamicStallOptions::validate, answered below at the field
     q.options.T_f0 = d->number("T_f0", q.options.T_f0, tc);
     q.options.T_p = d->number("T_p", q.options.T_p, tc);
     q.options.T_V0 = d->number("T_V0", q.options.T_V0, tc);
@@ -204,8 +205,7 @@ AerofoilResponseRequest decode_aerofoil_response_request(const json& body, const
     if (re) q.series.reynolds.assign(q.series.reynolds.size(), *re);
   }
   root.finish();
-  std::string why;
-  if (!q.options.is_valid(&why)) throw FieldError(code::kInvalidValue, "/dynamic_stall", "valid dynamic-stall settings", why);
+  require_valid(q.options.validate(), "/dynamic_stall");
   if (q.series.time_s.size() * static_cast<std::size_t>(q.substeps) > 4 * kMaxSamples)
     throw FieldError(code::kOutOfRange, "/substeps", "at most " + std::to_string(4 * kMaxSamples) + " steps in all",
                      std::to_string(q.series.time_s.size() * q.substeps));

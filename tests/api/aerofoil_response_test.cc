@@ -141,6 +141,19 @@ TEST(AerofoilResponse, BadRequestsNameTheField) {
   EXPECT_EQ(pointer_of({{"aerodynamics", "quasi_steady_table"}, {"dynamic_stall", json::object()}, {"sinusoidal", json::object()}}),
             "/dynamic_stall");
   EXPECT_EQ(pointer_of({{"aerofoil", "n18"}, {"sinusoidal", json::object()}}), "/aerofoil");  // no store here
+  // The time constants' > 0 is the core's (DynamicStallOptions::validate), answered at the constant's field.
+  for (const char* name : {"T_f0", "T_p", "T_V0", "T_VL"}) {
+    for (double bad : {0.0, -2.0}) {
+      try {
+        run_aerofoil_response({{"dynamic_stall", {{name, bad}}}, {"sinusoidal", json::object()}});
+        ADD_FAILURE() << name << " = " << bad << " was accepted";
+      } catch (const FieldError& e) {
+        EXPECT_EQ(e.pointer, std::string("/dynamic_stall/") + name);
+        EXPECT_EQ(e.code, code::kOutOfRange) << name;
+        EXPECT_EQ(e.got, rotor::quote(bad)) << name;
+      }
+    }
+  }
 }
 
 }  // namespace

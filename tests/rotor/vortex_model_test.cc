@@ -94,6 +94,10 @@ TEST(VortexAerodynamics, RotorModelGivesTheVortexCoresLoads) {
   }
 }
 
+TEST(VortexAerodynamics, DefaultsAreTheVortexModulesOwn) {
+  EXPECT_EQ(VortexModelOptions{}.lesp_critical, vortex::kNaca0018LespCritical);
+}
+
 TEST(VortexAerodynamics, OwnsTheInflowAndRefusesAnother) {
   PerformanceCase c = vortex_case(10.0);
   c.model.inflow = "uniform";

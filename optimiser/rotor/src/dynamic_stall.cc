@@ -95,19 +95,29 @@ DynamicStallOptions DynamicStallOptions::openfast(DynamicStallFormulation f) {
   return o;
 }
 
-bool DynamicStallOptions::is_valid(std::string* why) const {
-  auto bad = [&](const std::string& w) {
-    if (why) *why = w;
-    return false;
+Validation DynamicStallOptions::validate() const {
+  auto bad = [](std::vector<std::string> path, std::string expected, double v, std::string message) -> Validation {
+    return FieldIssue{std::move(path), std::move(expected), quote(v), std::move(message), Violation::kOutOfRange};
   };
   for (auto [name, v] : {std::pair{"T_f0", T_f0}, {"T_p", T_p}, {"T_V0", T_V0}, {"T_VL", T_VL}}) {
-    if (!std::isfinite(v) || v <= 0.0) return bad(std::string(name) + " must be > 0 semichords; got " + std::to_string(v));
+    if (!std::isfinite(v) || v <= 0.0)
+      return bad({name}, "a number > 0 (semichords)", v, std::string(name) + " must be > 0 semichords; got " + std::to_string(v));
   }
-  if (!std::isfinite(wagner.b1) || wagner.b1 <= 0.0 || !std::isfinite(wagner.b2) || wagner.b2 <= 0.0)
-    return bad("Wagner exponents b1, b2 must be > 0");
-  if (!std::isfinite(wagner.A1) || !std::isfinite(wagner.A2)) return bad("Wagner coefficients A1, A2 must be finite");
-  if (!std::isfinite(max_tu_omega) || max_tu_omega <= 0.0) return bad("max_tu_omega must be > 0");
-  return true;
+  for (auto [name, v] : {std::pair{"b1", wagner.b1}, {"b2", wagner.b2}}) {
+    if (!std::isfinite(v) || v <= 0.0) return bad({"wagner", name}, "a number > 0", v, "Wagner exponents b1, b2 must be > 0");
+  }
+  for (auto [name, v] : {std::pair{"A1", wagner.A1}, {"A2", wagner.A2}}) {
+    if (!std::isfinite(v)) return bad({"wagner", name}, "a finite number", v, "Wagner coefficients A1, A2 must be finite");
+  }
+  if (!std::isfinite(max_tu_omega) || max_tu_omega <= 0.0)
+    return bad({"max_tu_omega"}, "a number > 0", max_tu_omega, "max_tu_omega must be > 0");
+  return std::nullopt;
+}
+
+bool DynamicStallOptions::is_valid(std::string* why) const {
+  const Validation v = validate();
+  if (v && why) *why = v->message;
+  return !v;
 }
 
 DynamicStallModel::DynamicStallModel(const Aerofoil& aerofoil, double chord_m, const DynamicStallOptions& options)

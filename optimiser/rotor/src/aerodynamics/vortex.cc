@@ -39,7 +39,9 @@
 namespace cyclo::rotor {
 namespace {
 
-static_assert(VortexModelOptions{}.lesp_critical == vortex::kNaca0018LespCritical);
+// The rotor model's default LESP_crit is the vortex module's (rotor.h does not include vortex/rotor.h): tested
+// (VortexAerodynamics.DefaultsAreTheVortexModulesOwn), not static_asserted, since VortexModelOptions's std::string
+// member keeps it from being a literal type for every compiler (clang 14 refuses it).
 
 // The periodic series `coarse` (n samples) at m n samples by trigonometric interpolation.
 std::vector<double> refine(const std::vector<double>& coarse, int m) {

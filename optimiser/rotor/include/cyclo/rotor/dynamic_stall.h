@@ -64,6 +64,7 @@
 #include "cyclo/rotor/aerofoil.h"
 #include "cyclo/rotor/indicial.h"
 #include "cyclo/rotor/separation.h"
+#include "cyclo/rotor/validation.h"
 
 namespace cyclo::rotor {
 
@@ -93,6 +94,9 @@ struct DynamicStallOptions {
 
   /// Exactly the settings of OpenFAST v4.0.5's driver runs: its f_st construction and integrator.
   static DynamicStallOptions openfast(DynamicStallFormulation f);
+  /// The first setting the model cannot take, by its member name (T_f0, T_p, T_V0, T_VL, wagner.b1, ...);
+  /// is_valid gives its sentence.
+  Validation validate() const;
   bool is_valid(std::string* why) const;
 };
 
