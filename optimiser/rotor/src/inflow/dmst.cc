@@ -302,18 +302,7 @@ class DmstInflowModel final : public InflowModel<T> {
         x[d] = std::max(x[d], -2.0 * x[u]);
       }
     }
-    if (!st.converged) s = evaluate(problem, x);
-    st.iterations = it;
-    st.residual_velocity = s.scale > 0.0 ? s.change / s.scale : 0.0;
-    st.residual_direction_rad = s.axis_change;
-    std::vector<double> speed(problem.layout().samples);
-    dmst_.inflow_speed<double>(x, problem.layout().grids[0].psi, speed);
-    double mean = 0.0;
-    for (double v : speed) mean += v / speed.size();
-    st.velocity_m_s = mean;
-    st.direction_rad = std::remainder(x[ax] + kPi, 2.0 * kPi);
-    st.state = std::move(x);
-    return {std::move(st), std::move(s.loads)};
+    return finish(problem, std::move(x), std::move(s), it, std::move(st));
   }
 
   /// The earlier solve (relaxed iteration, then Newton with the exact Jacobian), from `start`, within `budget`
@@ -393,11 +382,16 @@ class DmstInflowModel final : public InflowModel<T> {
         newton = false, stalls = 0, best_norm = std::numeric_limits<double>::infinity();
       }
     }
+    return finish(problem, std::move(x), std::move(s), it, std::move(st));
+  }
+
+  /// Both solves' end: the last step's residuals (evaluated at x when it did not converge), the orbit-mean
+  /// inflow (blade 1's samples) and the direction it moves (-e_T).
+  InflowSolution finish(const InflowProblem& problem, std::vector<double> x, Step s, int it, InflowState st) const {
     if (!st.converged) s = evaluate(problem, x);
     st.iterations = it;
     st.residual_velocity = s.scale > 0.0 ? s.change / s.scale : 0.0;
     st.residual_direction_rad = s.axis_change;
-    // The orbit-mean inflow (blade 1's samples) and the direction it moves: -e_T.
     std::vector<double> speed(problem.layout().samples);
     dmst_.inflow_speed<double>(x, problem.layout().grids[0].psi, speed);
     double mean = 0.0;

@@ -570,15 +570,22 @@ void check_spans(std::span<const double> tx, std::span<const double> ty, std::sp
     throw std::invalid_argument("induced_velocities: target and output spans must have the same length");
 }
 
-void direct_parallel(const BlobSet& s, std::span<const double> tx, std::span<const double> ty,
-                     std::span<double> u, std::span<double> v, int threads, bool exact = false) {
-  const int n = static_cast<int>(s.size());
-  std::vector<double> g(n), c4(n);
-  for (int k = 0; k < n; ++k) {
+// The direct kernels' source arrays: Gamma / (2 pi) and the Vatistas core's c^4, one per vortex.
+void kernel_sources(const BlobSet& s, std::vector<double>& g, std::vector<double>& c4) {
+  const std::size_t n = s.size();
+  g.resize(n), c4.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
     g[k] = s.gamma[k] * kInvTwoPi;
     const double c2 = s.core[k] * s.core[k];
     c4[k] = c2 * c2;
   }
+}
+
+void direct_parallel(const BlobSet& s, std::span<const double> tx, std::span<const double> ty,
+                     std::span<double> u, std::span<double> v, int threads, bool exact = false) {
+  const int n = static_cast<int>(s.size());
+  std::vector<double> g, c4;
+  kernel_sources(s, g, c4);
   const long m = static_cast<long>(tx.size());
   if (static_cast<double>(m) * n < kParallelPairs) threads = 1;
   detail::parallel_for(m, threads, 64, [&](long b, long e) {
@@ -633,12 +640,8 @@ void induced_velocities_direct_with(const std::string& kernel, const BlobSet& s,
   if (std::find(available.begin(), available.end(), kernel) == available.end())
     throw std::invalid_argument("direct kernel \"" + kernel + "\" is not available here");
   const int n = static_cast<int>(s.size());
-  std::vector<double> g(n), c4(n);
-  for (int k = 0; k < n; ++k) {
-    g[k] = s.gamma[k] * kInvTwoPi;
-    const double c2 = s.core[k] * s.core[k];
-    c4[k] = c2 * c2;
-  }
+  std::vector<double> g, c4;
+  kernel_sources(s, g, c4);
   std::fill(u.begin(), u.end(), 0.0), std::fill(v.begin(), v.end(), 0.0);
   const long m = static_cast<long>(tx.size());
   auto* f = kernel == "avx512" ? direct_block_avx512 : kernel == "avx2" ? direct_block_avx2 : direct_block_exact;
